@@ -1,0 +1,1 @@
+"""inner: nonlinear finite-strain FE of the isolated half-space sulcus; eps_c, a, b."""
