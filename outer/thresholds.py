@@ -1,0 +1,127 @@
+"""Linear thresholds: the strains at which a flat compressed slab has a nontrivial incremental mode.
+
+Scaling: lengths by the reference slab thickness; ``L`` is the reference period, so the modes
+of a periodic slab have ``k_n = 2 pi n / L``.
+
+Notes
+-----
+A mode of wavenumber ``k`` exists where ``det bc_matrix(k, lam) = 0`` (:mod:`outer.modes`). At
+``eps -> 0`` the two exponent families coincide (``k = k/lam**2``), so the determinant vanishes
+there like ``(lam**-2 - 1)**(2 n_layers)``; dividing by that factor leaves a function that is
+nonzero at small strain and changes sign at each threshold. Roots are bracketed on a grid in
+``eps`` and polished by Brent's method. For a free slab the mid-plane symmetry splits the
+modes into flexural (``u2`` the same on both faces) and extensional (opposite) families.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import null_space
+from scipy.optimize import brentq
+
+from .biot import eps_biot
+from .errors import ParameterError
+from .modes import Slab, basis_exponents, bc_matrix, component_factors
+
+__all__ = ["mode_determinant", "mode_thresholds", "Threshold", "buckling_strain",
+           "check_flat_stable"]
+
+_GRID = 400
+
+
+def mode_determinant(k: float, eps, slab: Slab) -> np.ndarray:
+    """Scaled determinant of the homogeneous boundary-value problem at wavenumber ``k``."""
+    eps = np.atleast_1d(np.asarray(eps, dtype=float))
+    out = np.empty(eps.shape)
+    nl = len(slab.layers)
+    for i, e in enumerate(eps):
+        lam = 1.0 - e
+        M = bc_matrix(np.array([k]), lam, slab)[0]
+        out[i] = np.linalg.det(M) / (lam**-2 - 1.0) ** (2 * nl)
+    return out
+
+
+@dataclass(frozen=True)
+class Threshold:
+    """A linear threshold: strain, wavenumber, and the mode's family (``'flexural'``,
+    ``'extensional'`` or ``'surface'`` where no mid-plane symmetry applies)."""
+
+    eps: float
+    k: float
+    family: str
+
+
+def _family(k: float, eps: float, slab: Slab) -> str:
+    if not (slab.top == slab.bottom and len(slab.layers) == 1):
+        return "surface"
+    lam = 1.0 - eps
+    v = null_space(bc_matrix(np.array([k]), lam, slab)[0], rcond=1e-8)
+    if v.shape[1] != 1:
+        return "degenerate"
+    c = v[:, 0]
+    m = basis_exponents(np.array(k), lam)
+    U2 = component_factors(k, m, lam)["u2"]
+    H = slab.thickness
+    top = np.sum(c * U2 * np.exp(m * (0.0 - np.array([0, 0, -H, -H]))))
+    bot = np.sum(c * U2 * np.exp(m * (-H - np.array([0, 0, -H, -H]))))
+    return "flexural" if top * bot > 0 else "extensional"
+
+
+def mode_thresholds(k: float, slab: Slab, eps_max: float | None = None) -> list[Threshold]:
+    """All thresholds ``0 < eps < eps_max`` (default Biot's) of the mode ``k``, ascending."""
+    if not (np.isfinite(k) and k > 0):
+        raise ParameterError(f"wavenumber k = {k!r} must be > 0")
+    top = eps_biot() if eps_max is None else float(eps_max)
+    grid = np.concatenate([np.geomspace(1e-6, 0.02, 60), np.linspace(0.02, top, _GRID)[1:]])
+    grid = grid[grid < top * (1 - 1e-9)]
+    d = mode_determinant(k, grid, slab)
+    out = []
+    for lo, hi, dlo, dhi in zip(grid[:-1], grid[1:], d[:-1], d[1:]):
+        if dlo == 0.0 or np.sign(dlo) != np.sign(dhi):
+            root = brentq(lambda e: mode_determinant(k, e, slab)[0], lo, hi, xtol=1e-13,
+                          rtol=1e-13, maxiter=200)
+            out.append(Threshold(float(root), float(k), _family(k, root, slab)))
+    return out
+
+
+def buckling_strain(slab: Slab, L: float, n_max: int = 8,
+                    eps_max: float | None = None) -> Threshold | None:
+    """Smallest threshold over the modes ``k_n = 2 pi n / L``, ``n = 1..n_max``, or ``None``.
+
+    ``None`` means: no nontrivial incremental solution of period ``L`` for ``0 < eps <
+    eps_max`` (default Biot's threshold ``eps_B``) among the first ``n_max`` harmonics.
+    """
+    try:
+        L = float(L)
+    except (TypeError, ValueError):
+        raise ParameterError(f"L must be a number, got {L!r}") from None
+    if not (np.isfinite(L) and L > 0):
+        raise ParameterError(f"L = {L!r} is invalid: the period must satisfy 0 < L < inf")
+    found = []
+    for n in range(1, n_max + 1):
+        found += mode_thresholds(2 * np.pi * n / L, slab, eps_max)[:1]
+    return min(found, key=lambda t: t.eps) if found else None
+
+
+def check_flat_stable(slab: Slab, eps: float, L: float | None) -> None:
+    """Raise :class:`ParameterError` if the flat slab is already linearly unstable at ``eps``.
+
+    Periodic slabs are checked mode by mode (all harmonics of ``L``); an isolated source in a
+    slab with no support on either face is refused outright, because such a slab buckles at
+    long wavelengths under any compression.
+    """
+    if L is None or np.isinf(L):
+        if slab.top == "free" and slab.bottom == "free":
+            raise ParameterError(
+                "an unsupported (free-free) slab of infinite period buckles under any "
+                "compression; give a finite period L")
+        return
+    n_max = max(8, int(np.ceil(L)))
+    t = buckling_strain(slab, L, n_max=n_max, eps_max=eps)
+    if t is not None:
+        raise ParameterError(
+            f"the flat {slab.bottom}-bottom slab of period L = {L:g} is linearly unstable at "
+            f"eps = {eps:.6f} ({t.family} mode k = {t.k:.4g} buckles at eps = {t.eps:.6f}); "
+            f"valid: eps below that, or a shorter period")
