@@ -68,8 +68,8 @@ conditions force (complex) ``alpha = beta = 0`` unless the map
 
 **Closed forms** (``r**2 = X1**2 + X2**2``, ``rb**2 = X1**2 + X2**2/lam**4``):
 
-    f1/r:  u1 = lam**2 X1 (1/r**2 - 2 X2**2/(lam**4 r**2 rb**2)),
-           u2 = (X2 / (1 - lam**4)) (-(1 + lam**4)/r**2 + 2/rb**2),
+    f1/r:  u = g (lam**2 X1, X2),   g = 1/r**2 - 2 X2**2/(lam**4 r**2 rb**2)
+           (isotropic limit: u = cos(2 theta) e_r / r),
            q  = 2 (X1**2 - X2**2/lam**4) / (lam rb**4);
     on the surface u1 = lam**2/X1 and u2 = pi (1 - z)/(1 + z) delta(X1);
 

@@ -141,8 +141,9 @@ def test_closed_forms_in_docstring(eps):
     X1, X2 = X
     r2, rb2 = X1**2 + X2**2, X1**2 + X2**2 / lam**4
     f1 = dipole_field(X, eps)
-    u1 = lam**2 * X1 * (1 / r2 - 2 * X2**2 / (lam**4 * r2 * rb2))
-    u2 = X2 / (1 - lam**4) * (-(1 + lam**4) / r2 + 2 / rb2)
+    g = 1 / r2 - 2 * X2**2 / (lam**4 * r2 * rb2)
+    u1, u2 = g * lam**2 * X1, g * X2
+    assert np.max(abs(u2 - X2 / (1 - lam**4) * (2 / rb2 - (1 + lam**4) / r2))) < 1e-13
     q = 2 * (X1**2 - X2**2 / lam**4) / (lam * rb2**2)
     assert np.max(abs(f1.u - [u1, u2])) < 1e-13 and np.max(abs(f1.q - q)) < 1e-12
     D = (1 - lam**4) * (2 + lam**4)
@@ -176,6 +177,8 @@ def test_isotropic_limit_is_flamant_dipole():
     P = dipole_moment_per_amplitude(eps)
     assert abs(P - 2 * np.pi) < 1e-3
     assert np.max(abs(dS - (-P * d1))) < 1e-4 * np.max(abs(dS))
+    r2 = X[0] ** 2 + X[1] ** 2
+    assert np.max(abs(f.u - X * (X[0] ** 2 - X[1] ** 2) / r2**2)) < 1e-4  # cos(2 theta) e_r / r
 
 
 def _semicircle(R, n=200):
