@@ -1,0 +1,54 @@
+"""Argument types and output helpers shared by the CLI subcommands (no physics here)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+
+from outer.modes import SUPPORTS
+
+from .patterns import FACES
+
+__all__ = ["period", "add_support", "add_faces", "emit_json"]
+
+
+def period(text: str) -> float:
+    """argparse type for a period: a finite number ``0 < L``."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"L must be a number, got {text!r}") from None
+    if math.isnan(value) or not (0.0 < value < math.inf):
+        raise argparse.ArgumentTypeError(
+            f"L = {text} is invalid: the period must satisfy 0 < L < inf")
+    return value
+
+
+def add_support(parser: argparse.ArgumentParser) -> None:
+    """``--support {sliding,bonded,free}`` (required)."""
+    parser.add_argument("--support", required=True, choices=SUPPORTS,
+                        help="bottom support: sliding (u2 = 0, shear-free), bonded (u = 0), "
+                             "free (unsupported)")
+
+
+def add_faces(parser: argparse.ArgumentParser) -> None:
+    """``--faces {one,both}``."""
+    parser.add_argument("--faces", default="one", choices=FACES,
+                        help="sulci on the top face only, or on both faces (free slab; the "
+                             "bottom ones shifted by L/2)")
+
+
+def emit_json(data: dict) -> None:
+    """Print ``data`` as JSON (NaN/inf written as null)."""
+
+    def clean(v):
+        if isinstance(v, float) and not math.isfinite(v):
+            return None
+        if isinstance(v, dict):
+            return {k: clean(x) for k, x in v.items()}
+        if isinstance(v, (list, tuple)):
+            return [clean(x) for x in v]
+        return v
+
+    print(json.dumps(clean(data), indent=2))
