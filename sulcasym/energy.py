@@ -24,6 +24,15 @@ reciprocity). Then ``dE/d(h_i**2) = -m a (residual strain at i)``: the stationar
 
 ``a`` cancels (``alpha ~ 1/a``); ``Delta E~ < 0`` for a supercritical pattern (``alpha > 0``,
 contractile dipoles ``m a < 0``), ``> 0`` (an energy barrier) for a subcritical one.
+
+A second route to the same number, which does not model the sulcus as a load: along an
+equilibrium branch with displacement control, ``d(Delta E)/d eps`` is the change of the work
+of the end forces, and by Betti's theorem (between the dipole field and the uniform increment)
+the end-force change caused by a dipole of moment ``P`` is such that ``d(Delta E)/d eps =
+sum_i P_i``. Integrating along ``h_i**2 = alpha_i delta`` from ``eps_c`` (where ``Delta E = 0``,
+Eq. inner_energy) gives ``Delta E = 1/2 m a delta**2 sum alpha_i`` again. The moment ``m`` per
+unit amplitude is the Betti moment (checked against the half-space field in
+``tests/test_halfspace.py``).
 """
 
 from __future__ import annotations
