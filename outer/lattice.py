@@ -24,10 +24,13 @@ image sums in the tests.
 from __future__ import annotations
 
 import math
+from fractions import Fraction
+from functools import lru_cache
 
 import numpy as np
 
-__all__ = ["polylog_neg", "lattice_sum", "regular_lattice_sum", "ZETA_NEG"]
+__all__ = ["polylog_neg", "lattice_sum", "lattice_sum_regular", "regular_lattice_sum",
+           "ZETA_NEG"]
 
 #: ``zeta(-p)`` for ``p = 0, 1, 2, 3``.
 ZETA_NEG = (-0.5, -1.0 / 12.0, 0.0, 1.0 / 120.0)
@@ -63,6 +66,62 @@ def lattice_sum(p: int, trig: str, x, depth, L: float | None) -> np.ndarray:
         w = np.exp(2j * np.pi * zeta / L)
         value = (2.0 / L) * (2.0 * np.pi / L) ** p * polylog_neg(p, w)
     return value.imag if trig == "sin" else value.real
+
+
+def _bernoulli(n_max: int) -> list[Fraction]:
+    """Exact Bernoulli numbers ``B_0..B_n_max`` (``B_1 = -1/2``), Akiyama-Tanigawa."""
+    out, a = [], []
+    for m in range(n_max + 1):
+        a.append(Fraction(1, m + 1))
+        for j in range(m, 0, -1):
+            a[j - 1] = j * (a[j - 1] - a[j])
+        out.append(a[0])
+    if n_max >= 1:
+        out[1] = -out[1]
+    return out
+
+
+@lru_cache(maxsize=8)
+def _series_coefficients(p: int) -> np.ndarray:
+    """``zeta(-p-j) / j!`` for ``j < _SERIES_TERMS``."""
+    j = np.arange(_SERIES_TERMS)
+    return _zeta_neg(p + j) / np.array([math.factorial(int(i)) for i in j], dtype=float)
+
+
+def _zeta_neg(n: np.ndarray) -> np.ndarray:
+    """``zeta(-n)`` for integers ``n >= 0``: ``-1/2`` at 0, ``-B_{n+1}/(n+1)`` otherwise."""
+    n = np.asarray(n, dtype=int)
+    B = _bernoulli(int(n.max()) + 1)
+    return np.array([-0.5 if i == 0 else float(-B[i + 1] / (i + 1)) for i in n.ravel()])
+
+
+#: Terms of the Taylor series of the regular part near the source (ratio ``<= 1/4`` per term).
+_SERIES_TERMS = 48
+
+
+def lattice_sum_regular(p: int, trig: str, x, depth, L: float | None) -> np.ndarray:
+    """``lattice_sum(p, trig, x, depth, L)`` minus the isolated (central) source, stably.
+
+    The plain difference loses ``~ log10(|zeta|**-(p+1))`` digits near the source point; for
+    ``|x + i depth| < L/4`` the Taylor series ``(2/L) (2 pi/L)**p sum_j zeta(-p-j) t**j / j!``,
+    ``t = 2 pi i (x + i depth) / L``, is summed instead (see the module notes). The isolated
+    limit (``L is None``) is identically zero.
+    """
+    x = np.asarray(x, dtype=float)
+    depth = np.asarray(depth, dtype=float)
+    if L is None:
+        return np.zeros(np.broadcast(x, depth).shape)
+    zeta = x + 1j * depth
+    near = np.abs(zeta) < 0.25 * L
+    out = np.asarray(lattice_sum(p, trig, x, depth, L) - lattice_sum(p, trig, x, depth, None),
+                     dtype=float)
+    if np.any(near):
+        t = 2j * np.pi * np.broadcast_to(zeta, out.shape)[near] / L
+        series = np.polynomial.polynomial.polyval(t, _series_coefficients(p))
+        value = (2.0 / L) * (2.0 * np.pi / L) ** p * series
+        out = np.array(out, copy=True)
+        out[near] = value.imag if trig == "sin" else value.real
+    return out
 
 
 def regular_lattice_sum(p: int, trig: str, L: float | None) -> float:

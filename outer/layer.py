@@ -12,14 +12,18 @@ Notes
 A dipole of moment ``P`` on a face is the tangential surface traction ``t1 = -P delta'(X1 -
 s)`` (``t = dS . n`` with the outward normal): a pair of forces ``+-F`` at ``s +- d/2`` pointing
 away from each other, ``P = F d``. A quadrupole of strength ``Q`` is the normal traction ``t2 =
--Q delta''(X1 - s)``. In the periodic cell (period ``L``, mean strain held fixed) the loads
+-Q delta''(X1 - s)`` on the top face; on the bottom face the load is the mirror image of
+the top one (``t1`` as above, ``t2 = +Q delta''``), so that a bottom source's field is the
+mirror image of the top source's (amplitudes as defined above). A source on a face of a layer of
+modulus ``mu_s`` has moment ``amplitude * mu_s * moment_per_amplitude(eps)``, so that its
+singular part still has the stated amplitude. In the periodic cell (period ``L``, mean strain held fixed) the loads
 expand in ``k_n = 2 pi n / L``, ``n >= 1`` (the zero mode carries no load and no mean strain)::
 
     t1 = (2P/L) sum k_n sin(k_n (X1 - s)),     t2 = (2Q/L) sum k_n**2 cos(k_n (X1 - s)),
 
 and isolated sources replace ``(2/L) sum`` by ``(1/pi) int dk``. Each mode solves the
 boundary-value system of :func:`outer.modes.bc_matrix` exactly. The half-space response of the
-loaded face is subtracted mode by mode (the remainder decays like ``exp(-2 k H)``, so a few dozen
+loaded face is subtracted mode by mode in every layer (the remainder decays like ``exp(-2 k H)``, so a few dozen
 modes per unit ``k``-range suffice) and added back in closed form (:mod:`outer.lattice`).
 This gives fields everywhere and, at a source point, the **regular part**: the field minus that
 source's own singular half-space field.
@@ -34,7 +38,7 @@ from functools import lru_cache
 import numpy as np
 
 from .errors import ParameterError
-from .lattice import lattice_sum, regular_lattice_sum
+from .lattice import lattice_sum, lattice_sum_regular, regular_lattice_sum
 from .modes import Slab, basis_exponents, bc_matrix, component_factors
 from .prestress import check_strain
 
@@ -135,11 +139,17 @@ def halfspace_coefficients(lam: float, kind: str) -> np.ndarray:
     return np.linalg.solve(A, rhs)
 
 
-def _halfspace_component(lam: float, kind: str, name: str) -> np.ndarray:
-    """Per-basis constant of component ``name`` of the unit half-space source at ``k = 1``."""
+@lru_cache(maxsize=256)
+def _halfspace_components(lam: float, kind: str) -> dict[str, np.ndarray]:
+    """Per-basis constants of every component of the unit half-space source at ``k = 1``."""
     c = halfspace_coefficients(lam, kind)
     m = basis_exponents(np.array(1.0), lam)[:2]
-    return c * component_factors(1.0, m, lam)[name]
+    return {name: c * value for name, value in component_factors(1.0, m, lam).items()}
+
+
+def _halfspace_component(lam: float, kind: str, name: str) -> np.ndarray:
+    """Per-basis constant of component ``name`` of the unit half-space source at ``k = 1``."""
+    return _halfspace_components(lam, kind)[name]
 
 
 def moment_per_amplitude(eps: float, kind: str = "dipole") -> float:
@@ -149,7 +159,11 @@ def moment_per_amplitude(eps: float, kind: str = "dipole") -> float:
     c_j Gamma(w) U2_j / mu_j**w`` (from ``int_0^inf k**(w-1) exp(-mu k r) dk``); the amplitude
     is ``g * moment``, so the moment per unit amplitude is ``1/g``.
     """
-    lam = 1.0 - check_strain(eps)
+    return _moment_per_amplitude(1.0 - check_strain(eps), kind)
+
+
+@lru_cache(maxsize=256)
+def _moment_per_amplitude(lam: float, kind: str) -> float:
     w = _KIND_POWER[kind]
     mu = np.array([1.0, lam**-2])
     u2 = _halfspace_component(lam, kind, "u2")  # k**(w-2) * k (U2 ~ k) -> k**(w-1)
@@ -173,8 +187,19 @@ def _quadrature(L: float | None, H: float) -> tuple[np.ndarray, np.ndarray]:
     return np.concatenate(ks), np.concatenate(ws)
 
 
+def _loaded_modulus(slab: Slab, face: str) -> float:
+    """Shear modulus of the layer that carries the loaded face."""
+    return slab.layers[0 if face == "top" else -1].modulus
+
+
 def _modal_difference(k: np.ndarray, lam: float, slab: Slab, face: str, kind: str) -> np.ndarray:
-    """Slab amplitudes minus the loaded face's half-space amplitudes, per unit moment."""
+    """Slab amplitudes minus the loaded face's half-space amplitudes, per unit moment.
+
+    The half-space field of the loaded layer (modulus ``mu_s``) is subtracted in *every*
+    layer, expressed in that layer's basis (factor ``exp(m z_i) <= 1``), because its closed
+    form is added back at every point. On the bottom face the load is the mirror image of the
+    top one (traction ``(T1, -T2)``), so that the field is the mirror image of the top field.
+    """
     n = len(slab.layers)
     M = bc_matrix(k, lam, slab)
     w = _KIND_POWER[kind]
@@ -183,13 +208,18 @@ def _modal_difference(k: np.ndarray, lam: float, slab: Slab, face: str, kind: st
         raise ParameterError(f"sources need a traction-free face; the {face} face is "
                              f"{slab.support(face)}")
     rhs = np.zeros(k.shape + (4 * n,))
-    rhs[:, row + (0 if kind == "dipole" else 1)] = k**w / k**2
+    mirror = -1.0 if (face == "bottom" and kind == "quadrupole") else 1.0
+    rhs[:, row + (0 if kind == "dipole" else 1)] = mirror * k**w / k**2
     c = np.linalg.solve(M, rhs[..., None])[..., 0]
     chs = halfspace_coefficients(lam, kind)[None, :] * (k ** (w - 2))[:, None]
-    if face == "top":
-        c[:, 0:2] -= chs
-    else:  # mirror image of the top half-space solution: bottom-referred basis, amplitude -c
-        c[:, 4 * n - 2:4 * n] += chs
+    chs = chs / _loaded_modulus(slab, face)
+    m = basis_exponents(k, lam)  # (K, 4)
+    z = slab.interfaces()
+    for i in range(n):
+        if face == "top":  # exp(m X2) = exp(m z_i) exp(m (X2 - z_i)), top-referred functions
+            c[:, 4 * i:4 * i + 2] -= chs * np.exp(m[:, 0:2] * z[i])
+        else:  # mirror image: bottom-referred functions, amplitude -c, referred to z_{i+1}
+            c[:, 4 * i + 2:4 * i + 4] += chs * np.exp(m[:, 2:4] * (z[i + 1] - z[-1]))
     return c
 
 
@@ -213,10 +243,13 @@ def source_field(X: np.ndarray, source: Source, slab: Slab, eps: float, L: float
     k, wk = _quadrature(L, min(ly.thickness for ly in slab.layers))
     c = _modal_difference(k, lam, slab, source.face, source.kind)
     m = basis_exponents(k, lam)
-    P = source.amplitude * moment_per_amplitude(eps, source.kind)
+    mu_s = _loaded_modulus(slab, source.face)
+    P = source.amplitude * _moment_per_amplitude(lam, source.kind) * mu_s
+    mu_pt = np.array([ly.modulus for ly in slab.layers])[layer_of]
+    comps = component_factors(k[:, None], m, lam)
     out = {}
     for name, trig in COMPONENTS.items():
-        comp = component_factors(k[:, None], m, lam)[name]  # (K, 4)
+        comp = comps[name]  # (K, 4)
         total = np.zeros(X1.shape)
         for i, layer in enumerate(slab.layers):
             sel = layer_of == i
@@ -229,13 +262,14 @@ def source_field(X: np.ndarray, source: Source, slab: Slab, eps: float, L: float
             mu = slab.layers[i].modulus
             scale = mu if name == "q" else 1.0  # pressure increment in units of the top modulus
             total[sel] = scale * np.einsum("k,kn,kn->n", wk, amp, tr(np.outer(k, X1[sel])))
-        total += _halfspace_lattice(name, X1, X2, source, slab, lam, L, singular)
+        hs = _halfspace_lattice(name, X1, X2, source, slab, lam, L, singular) / mu_s
+        total += hs * (mu_pt if name == "q" else 1.0)
         out[name] = P * total.reshape(shape)
     return LayerField(out)
 
 
 def _halfspace_lattice(name, X1, X2, source, slab, lam, L, singular):
-    """Closed-form half-space part of a source (periodic images, or isolated) at points."""
+    """Closed-form half-space part of a unit-moment source in a unit-modulus half-space."""
     w = _KIND_POWER[source.kind]
     p = _POWER[name] + w - 2
     trig = COMPONENTS[name]
@@ -244,10 +278,10 @@ def _halfspace_lattice(name, X1, X2, source, slab, lam, L, singular):
     consts = _halfspace_component(lam, source.kind, name)
     total = np.zeros(X1.shape)
     for cj, mu in zip(consts, (1.0, lam**-2)):
-        value = lattice_sum(p, trig, X1, mu * depth, L)
-        if not singular:
-            value = value - lattice_sum(p, trig, X1, mu * depth, None)
-        total += cj * value
+        if singular:
+            total += cj * lattice_sum(p, trig, X1, mu * depth, L)
+        else:
+            total += cj * lattice_sum_regular(p, trig, X1, mu * depth, L)
     return sign * total
 
 
@@ -273,20 +307,22 @@ def regular_at_source(source: Source, slab: Slab, eps: float, L: float | None = 
     z = slab.interfaces()
     ref = np.array([z[i], z[i], z[i + 1], z[i + 1]])
     phi = np.exp(m * (X2 - ref))
-    P = source.amplitude * moment_per_amplitude(eps, source.kind)
+    mu_s = slab.layers[i].modulus
+    P = source.amplitude * _moment_per_amplitude(lam, source.kind) * mu_s
     w = _KIND_POWER[source.kind]
+    comps = component_factors(k[:, None], m, lam)
     out = {}
     for name, trig in COMPONENTS.items():
         if trig == "sin":
             out[name] = 0.0
             continue
-        comp = component_factors(k[:, None], m, lam)[name]
+        comp = comps[name]
         modal = float(np.sum(wk * np.sum(c[:, 4 * i:4 * i + 4] * comp * phi, axis=1)))
         p = _POWER[name] + w - 2
         sign = -1.0 if (source.face == "bottom" and name in _ODD_UNDER_REFLECTION) else 1.0
         hs = sign * float(np.sum(_halfspace_component(lam, source.kind, name)))
-        scale = slab.layers[i].modulus if name == "q" else 1.0
-        out[name] = P * (scale * modal + hs * regular_lattice_sum(p, trig, L))
+        scale = mu_s if name == "q" else 1.0
+        out[name] = P * scale * (modal + hs * regular_lattice_sum(p, trig, L) / mu_s)
     return out
 
 

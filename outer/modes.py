@@ -109,10 +109,19 @@ class Slab:
         return self.top if face == "top" else self.bottom
 
 
-def basis_exponents(k: np.ndarray, lam: float) -> np.ndarray:
-    """Exponents ``m`` of the four basis functions of a layer, shape ``k.shape + (4,)``."""
-    k = np.asarray(k, dtype=float)[..., None]
-    return k * np.array([1.0, lam**-2, -1.0, -(lam**-2)])
+def basis_exponents(k: np.ndarray, lam) -> np.ndarray:
+    """Exponents ``m`` of the four basis functions of a layer, shape ``k.shape + (4,)``.
+
+    ``lam`` is a float or an array that broadcasts against ``k`` (then the shape is the
+    broadcast shape ``+ (4,)``).
+    """
+    k, r = np.broadcast_arrays(np.asarray(k, dtype=float), np.asarray(lam, dtype=float) ** -2)
+    return np.stack([k, k * r, -k, -k * r], axis=-1)
+
+
+def _column(lam):
+    """``lam`` shaped to broadcast against ``(..., 4)`` arrays of basis quantities."""
+    return np.asarray(lam, dtype=float)[..., None] if np.ndim(lam) else float(lam)
 
 
 def component_factors(k: np.ndarray, m: np.ndarray, lam: float) -> dict[str, np.ndarray]:
@@ -146,7 +155,7 @@ def _face_rows(k, lam, support, sign, mu):
     Returned as the dict of component factors needed, scaled so rows are O(1) in ``k``:
     displacements by ``1/k``, tractions by ``1/k**2``.
     """
-    comp = component_factors(k[..., None], basis_exponents(k, lam), lam)
+    comp = component_factors(k[..., None], basis_exponents(k, lam), _column(lam))
     kk = k[..., None]
     if support == "free":
         return [sign * mu * comp["t1"] / kk**2, sign * mu * comp["t2"] / kk**2], "traction"
@@ -155,8 +164,11 @@ def _face_rows(k, lam, support, sign, mu):
     return [comp["u1"] / kk, comp["u2"] / kk], "displacement"
 
 
-def bc_matrix(k: np.ndarray, lam: float, slab: Slab) -> np.ndarray:
+def bc_matrix(k: np.ndarray, lam, slab: Slab) -> np.ndarray:
     """Boundary-value matrix of the even family, shape ``k.shape + (4n, 4n)`` for ``n`` layers.
+
+    ``k`` is a 1-d array (or scalar); ``lam`` a float or an array of the same shape as ``k``
+    (one stretch per wavenumber, used to evaluate many strains at once).
 
     Unknowns: the four basis amplitudes of each layer, top layer first. Rows: two for the top
     face, four per interface (continuity of ``U1, U2, dS12, dS22``), two for the bottom face.
@@ -165,6 +177,9 @@ def bc_matrix(k: np.ndarray, lam: float, slab: Slab) -> np.ndarray:
     loaded by tractions ``(t1 sin, t2 cos)`` is ``(t1, t2) / k**2`` in that face's two rows.
     """
     k = np.atleast_1d(np.asarray(k, dtype=float))
+    if np.ndim(lam):
+        k, lam = np.broadcast_arrays(k, np.asarray(lam, dtype=float))
+        k = np.ascontiguousarray(k)
     n = len(slab.layers)
     z = slab.interfaces()
     m = basis_exponents(k, lam)  # (K, 4)
@@ -174,7 +189,7 @@ def bc_matrix(k: np.ndarray, lam: float, slab: Slab) -> np.ndarray:
         ref = np.array([z[layer], z[layer], z[layer + 1], z[layer + 1]])
         return np.exp(m * (X2 - ref))  # (K, 4), <= 1 inside the layer
 
-    comp = component_factors(k[:, None], m, lam)
+    comp = component_factors(k[:, None], m, _column(lam))
     kk = k[:, None]
     for face, row, layer, sign in (("top", 0, 0, 1.0), ("bottom", 4 * n - 2, n - 1, -1.0)):
         X2 = z[0] if face == "top" else z[-1]

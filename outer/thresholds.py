@@ -25,22 +25,24 @@ from .biot import eps_biot
 from .errors import ParameterError
 from .modes import Slab, basis_exponents, bc_matrix, component_factors
 
-__all__ = ["mode_determinant", "mode_thresholds", "Threshold", "buckling_strain",
+__all__ = ["mode_determinant", "family_determinants", "mode_thresholds", "Threshold", "buckling_strain",
            "check_flat_stable"]
 
 _GRID = 400
+_RESOLUTION = 1e-11  # roots closer than this to eps_max are not resolved
 
 
 def mode_determinant(k: float, eps, slab: Slab) -> np.ndarray:
-    """Scaled determinant of the homogeneous boundary-value problem at wavenumber ``k``."""
+    """Scaled determinant of the homogeneous boundary-value problem at wavenumber ``k``.
+
+    Vectorised over ``eps``: one batched determinant of all the boundary-value matrices.
+    """
     eps = np.atleast_1d(np.asarray(eps, dtype=float))
-    out = np.empty(eps.shape)
+    lam = 1.0 - eps.ravel()
     nl = len(slab.layers)
-    for i, e in enumerate(eps):
-        lam = 1.0 - e
-        M = bc_matrix(np.array([k]), lam, slab)[0]
-        out[i] = np.linalg.det(M) / (lam**-2 - 1.0) ** (2 * nl)
-    return out
+    M = bc_matrix(np.full(lam.shape, float(k)), lam, slab)
+    out = np.linalg.det(M) / (lam**-2 - 1.0) ** (2 * nl)
+    return out.reshape(eps.shape)
 
 
 @dataclass(frozen=True)
@@ -69,21 +71,60 @@ def _family(k: float, eps: float, slab: Slab) -> str:
     return "flexural" if top * bot > 0 else "extensional"
 
 
+def _mirror_symmetric(slab: Slab) -> bool:
+    return slab.top == slab.bottom and len(slab.layers) == 1
+
+
+def family_determinants(k: float, eps, slab: Slab) -> dict[str, np.ndarray]:
+    """Scaled determinant of each mode family at wavenumber ``k``, vectorised over ``eps``.
+
+    A single layer with the same support on both faces is symmetric about its mid-plane; the
+    mirror maps the amplitudes ``(a, b)`` (top- and bottom-referred pairs) to ``(-b, -a)``, so
+    the modes split into flexural (``b = a``: ``u2`` equal on both faces) and extensional
+    (``b = -a``) ones, with ``det M = -det(A + B) det(A - B)`` where ``A, B`` are the top
+    face's rows against the two pairs. Each factor has simple roots even where the two
+    families' thresholds nearly coincide (both tend to Biot's at large ``k``, ``exp(-k H)``
+    apart), which a sign change of the full determinant would miss. Otherwise one family,
+    ``'surface'``, with :func:`mode_determinant`.
+    """
+    eps = np.atleast_1d(np.asarray(eps, dtype=float))
+    if not _mirror_symmetric(slab):
+        return {"surface": mode_determinant(k, eps, slab)}
+    lam = 1.0 - eps.ravel()
+    M = bc_matrix(np.full(lam.shape, float(k)), lam, slab)
+    A, B = M[:, :2, :2], M[:, :2, 2:4]
+    scale = lam**-2 - 1.0
+    return {"flexural": (np.linalg.det(A + B) / scale).reshape(eps.shape),
+            "extensional": (np.linalg.det(A - B) / scale).reshape(eps.shape)}
+
+
 def mode_thresholds(k: float, slab: Slab, eps_max: float | None = None) -> list[Threshold]:
-    """All thresholds ``0 < eps < eps_max`` (default Biot's) of the mode ``k``, ascending."""
+    """All thresholds ``0 < eps < eps_max`` (default Biot's) of the mode ``k``, ascending.
+
+    Each family's determinant (:func:`family_determinants`) is bracketed on a grid in ``eps``
+    whose last point is ``eps_max - 1e-11`` and its roots polished by Brent's method. Roots
+    within ``1e-11`` of ``eps_max`` are not resolved: at large ``k`` the slab modes tend to
+    Biot's threshold exponentially (``~exp(-2 k H)``), so the default bound cannot tell a
+    root there from round-off.
+    """
     if not (np.isfinite(k) and k > 0):
         raise ParameterError(f"wavenumber k = {k!r} must be > 0")
     top = eps_biot() if eps_max is None else float(eps_max)
+    if not (0.0 < top < 1.0):
+        raise ParameterError(f"eps_max = {eps_max!r} must satisfy 0 < eps_max < 1")
     grid = np.concatenate([np.geomspace(1e-6, 0.02, 60), np.linspace(0.02, top, _GRID)[1:]])
-    grid = grid[grid < top * (1 - 1e-9)]
-    d = mode_determinant(k, grid, slab)
+    grid = np.unique(np.append(grid[grid < top - _RESOLUTION], top - _RESOLUTION))
     out = []
-    for lo, hi, dlo, dhi in zip(grid[:-1], grid[1:], d[:-1], d[1:]):
-        if dlo == 0.0 or np.sign(dlo) != np.sign(dhi):
-            root = brentq(lambda e: mode_determinant(k, e, slab)[0], lo, hi, xtol=1e-13,
-                          rtol=1e-13, maxiter=200)
-            out.append(Threshold(float(root), float(k), _family(k, root, slab)))
-    return out
+    for family, d in family_determinants(k, grid, slab).items():
+        def f(e, family=family):
+            return family_determinants(k, e, slab)[family][0]
+
+        for lo, hi, dlo, dhi in zip(grid[:-1], grid[1:], d[:-1], d[1:]):
+            if dlo == 0.0 or np.sign(dlo) != np.sign(dhi):
+                root = brentq(f, lo, hi, xtol=1e-13, rtol=1e-13, maxiter=200)
+                name = family if family != "surface" else _family(k, root, slab)
+                out.append(Threshold(float(root), float(k), name))
+    return sorted(out, key=lambda t: t.eps)
 
 
 def buckling_strain(slab: Slab, L: float, n_max: int = 8,
