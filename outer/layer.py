@@ -67,6 +67,7 @@ _ODD_UNDER_REFLECTION = {"u2", "u12", "u21"}
 #: Power ``w`` of ``k`` in the modal load weight of each source kind.
 _KIND_POWER = {"dipole": 1, "quadrupole": 2}
 _KMAX = 48.0  # modal remainder ~ exp(-k H) at worst: exp(-48) ~ 1e-21
+_PANEL_PHASE = 40.0  # max growth of k |X1 - s| over one 48-point Gauss panel (isolated sources)
 
 
 @dataclass(frozen=True)
@@ -171,8 +172,13 @@ def _moment_per_amplitude(lam: float, kind: str) -> float:
     return 1.0 / g
 
 
-def _quadrature(L: float | None, H: float) -> tuple[np.ndarray, np.ndarray]:
-    """Wavenumbers and weights: ``(2/L)`` at ``k_n`` or ``(1/pi)`` Gauss-Legendre panels."""
+def _quadrature(L: float | None, H: float, xmax: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """Wavenumbers and weights: ``(2/L)`` at ``k_n`` or ``(1/pi)`` Gauss-Legendre panels.
+
+    Isolated sources: 48-point panels, graded toward ``k = 0`` and split so that the phase
+    ``k |X1 - s|`` grows by at most ``_PANEL_PHASE`` per panel at the farthest point ``xmax``
+    (fixed panels lose accuracy beyond ``|X1 - s| ~ 15``).
+    """
     kmax = _KMAX / H
     if L is not None:
         n = np.arange(1, int(np.ceil(kmax * L / (2 * np.pi))) + 1)
@@ -181,9 +187,12 @@ def _quadrature(L: float | None, H: float) -> tuple[np.ndarray, np.ndarray]:
     edges = kmax * np.array([0.0, 1e-3, 1e-2, 0.04, 0.1, 0.25, 0.5, 1.0])
     x, wq = np.polynomial.legendre.leggauss(48)
     ks, ws = [], []
-    for lo, hi in zip(edges[:-1], edges[1:]):
-        ks.append(0.5 * (hi - lo) * x + 0.5 * (hi + lo))
-        ws.append(0.5 * (hi - lo) * wq / np.pi)
+    for a, b in zip(edges[:-1], edges[1:]):
+        n_sub = max(1, int(np.ceil((b - a) * xmax / _PANEL_PHASE)))
+        sub = np.linspace(a, b, n_sub + 1)
+        for lo, hi in zip(sub[:-1], sub[1:]):
+            ks.append(0.5 * (hi - lo) * x + 0.5 * (hi + lo))
+            ws.append(0.5 * (hi - lo) * wq / np.pi)
     return np.concatenate(ks), np.concatenate(ws)
 
 
@@ -240,7 +249,8 @@ def source_field(X: np.ndarray, source: Source, slab: Slab, eps: float, L: float
         raise ParameterError(f"points must lie in the slab -{H} <= X2 <= 0")
     z = slab.interfaces()
     layer_of = np.clip(np.searchsorted(-z[1:], -X2, side="left"), 0, len(slab.layers) - 1)
-    k, wk = _quadrature(L, min(ly.thickness for ly in slab.layers))
+    xmax = float(np.max(np.abs(X1), initial=0.0))
+    k, wk = _quadrature(L, min(ly.thickness for ly in slab.layers), xmax)
     c = _modal_difference(k, lam, slab, source.face, source.kind)
     m = basis_exponents(k, lam)
     mu_s = _loaded_modulus(slab, source.face)

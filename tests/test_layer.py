@@ -387,7 +387,7 @@ def test_isolated_quadrature_converges(monkeypatch):
     base = source_field(X, src, slab, EPS, None, singular=False)
     reg = regular_at_source(src, slab, EPS, None)
 
-    def fine(L, H):
+    def fine(L, H, xmax=0.0):
         # 40 Gauss-Legendre panels of 32 points on a geometric-then-uniform grid to k = 80
         edges = np.concatenate([[0.0], np.geomspace(1e-5, 1.0, 20), np.linspace(1.0, 80.0, 41)[1:]])
         x, w = np.polynomial.legendre.leggauss(32)
@@ -415,3 +415,20 @@ def test_isolated_quadrature_converges(monkeypatch):
     val = quad(integrand, 0, 20, limit=100, epsabs=1e-12, epsrel=1e-11)[0]
     # isolated: the half-space part contributes nothing to the regular part at the source
     assert abs(val * moment_per_amplitude(EPS) - reg["u11"]) < 1e-10, (val, reg["u11"])
+
+
+def test_isolated_far_field_membrane_and_decay():
+    # Far from an isolated dipole the sliding slab is a membrane: u1 -> +-Delta/2 with the
+    # length change Delta = P / (1 + 3 lam**-4) (same stiffness as in the 1/L test), at every
+    # depth; a bonded slab holds its length and its field decays exponentially. Points at
+    # |X1| = 30, 50 also test the isolated quadrature where k |X1| oscillates fast.
+    half = moment_per_amplitude(EPS) / (1 + 3 * LAM**-4) / 2
+    X1 = np.array([30.0, -30.0, 50.0, 50.0])
+    X2 = np.array([0.0, -0.5, -1.0, -0.3])
+    f = _at(X1, X2, Source(0.0), Slab("sliding"), None)
+    assert np.max(np.abs(f["u1"] - np.sign(X1) * half)) < 1e-12, (f["u1"], half)
+    assert np.max(np.abs(f["u11"])) < 1e-12
+    g = _at(X1, X2, Source(0.0), Slab("bonded"), None)
+    # measured decay ~exp(-0.35 |X1|): 5e-6 at 30, 5e-9 at 50 (a leftover 1/k mode would not)
+    assert np.max(np.abs(g.u[:, :2])) < 1e-4 and np.max(np.abs(g.u[:, 3])) < 1e-2 * np.max(
+        np.abs(g.u[:, 0])), g.u
