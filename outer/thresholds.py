@@ -29,6 +29,7 @@ __all__ = ["mode_determinant", "family_determinants", "mode_thresholds", "Thresh
            "check_flat_stable"]
 
 _GRID = 400
+_EPS_REF = 1e-7  # reference strain at which every mode of period <= 1e3 is stable
 _RESOLUTION = 1e-11  # roots closer than this to eps_max are not resolved
 
 
@@ -149,9 +150,12 @@ def buckling_strain(slab: Slab, L: float, n_max: int = 8,
 def check_flat_stable(slab: Slab, eps: float, L: float | None) -> None:
     """Raise :class:`ParameterError` if the flat slab is already linearly unstable at ``eps``.
 
-    Periodic slabs are checked mode by mode (all harmonics of ``L``); an isolated source in a
-    slab with no support on either face is refused outright, because such a slab buckles at
-    long wavelengths under any compression.
+    Periodic slabs are checked mode by mode over the harmonics ``k_n = 2 pi n / L``, ``n <=
+    max(8, L)`` (at ``k >= 2 pi`` every family's threshold exceeds 0.43): a mode is unstable at
+    ``eps`` when a family determinant has changed sign between ``eps_ref = 1e-7`` and ``eps``
+    (one batched evaluation; the full root search of :func:`buckling_strain` runs only to word
+    the error). An isolated source in a slab with no support on either face is refused
+    outright, because such a slab buckles at long wavelengths under any compression.
     """
     if L is None or np.isinf(L):
         if slab.top == "free" and slab.bottom == "free":
@@ -160,9 +164,16 @@ def check_flat_stable(slab: Slab, eps: float, L: float | None) -> None:
                 "compression; give a finite period L")
         return
     n_max = max(8, int(np.ceil(L)))
+    probe = np.array([_EPS_REF, float(eps)])
+    flipped = False
+    for n in range(1, n_max + 1):
+        for d in family_determinants(2 * np.pi * n / L, probe, slab).values():
+            flipped |= bool(np.sign(d[0]) != np.sign(d[1]))
+    if not flipped:
+        return
     t = buckling_strain(slab, L, n_max=n_max, eps_max=eps)
-    if t is not None:
-        raise ParameterError(
-            f"the flat {slab.bottom}-bottom slab of period L = {L:g} is linearly unstable at "
-            f"eps = {eps:.6f} ({t.family} mode k = {t.k:.4g} buckles at eps = {t.eps:.6f}); "
-            f"valid: eps below that, or a shorter period")
+    where = "" if t is None else (f" ({t.family} mode k = {t.k:.4g} buckles at eps = "
+                                  f"{t.eps:.6f})")
+    raise ParameterError(
+        f"the flat {slab.bottom}-bottom slab of period L = {L:g} is linearly unstable at "
+        f"eps = {eps:.6f}{where}; valid: eps below that, or a shorter period")

@@ -146,3 +146,22 @@ def test_invalid_support_and_wavenumber():
         mode_thresholds(-1.0, Slab("free"))
     with pytest.raises(ParameterError):
         mode_thresholds(float("nan"), Slab("free"))
+
+
+def test_fast_stability_check_agrees_with_root_search():
+    # check_flat_stable uses determinant sign changes; buckling_strain finds the roots. For a
+    # free slab at eps = 0.354 they must agree on every period of a grid spanning the
+    # stability limit (~2.72), and supported slabs are stable at all these periods.
+    from outer.errors import ParameterError
+    from outer.thresholds import buckling_strain, check_flat_stable
+
+    for L in np.linspace(0.5, 6.0, 23):
+        t = buckling_strain(Slab("free"), L, n_max=max(8, int(np.ceil(L))), eps_max=0.354)
+        try:
+            check_flat_stable(Slab("free"), 0.354, L)
+            stable = True
+        except ParameterError:
+            stable = False
+        assert stable == (t is None), L
+        check_flat_stable(Slab("sliding"), 0.354, L)
+        check_flat_stable(Slab("bonded"), 0.354, L)
