@@ -23,7 +23,7 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from .solve import _pypardiso, symmetric_scaling
+from .linear import _pypardiso, symmetric_scaling
 
 __all__ = ["inertia", "count_unstable_modes"]
 

@@ -50,6 +50,8 @@ class LinearSolver:
         ``"pardiso"`` (falls back to SuperLU when needed) or ``"superlu"``.
     rtol
         Largest accepted relative residual ``|S(A x - b)| / |S b|`` of the scaled system.
+    refinement_steps
+        Extra iterative-refinement sweeps with the PARDISO factors before falling back.
 
     Attributes
     ----------
@@ -59,7 +61,8 @@ class LinearSolver:
         Counters (symbolic analyses done, fallbacks to SuperLU).
     """
 
-    def __init__(self, backend: str = "pardiso", rtol: float = 1e-8):
+    def __init__(self, backend: str = "pardiso", rtol: float = 1e-8, refinement_steps: int = 4):
+        self.refinement_steps = refinement_steps
         self.backend = backend if _pypardiso is not None else "superlu"
         self.rtol = rtol
         self._ps = None
@@ -101,6 +104,10 @@ class LinearSolver:
                 self._ps, self._key = None, None
         self._lu = spla.splu(sp.csc_matrix(As))
 
+    def _pardiso_solve(self, bs: np.ndarray) -> np.ndarray:
+        self._ps.set_phase(33)
+        return self._ps._call_pardiso(self._As, np.asfortranarray(bs.reshape(bs.shape[0], -1))).reshape(bs.shape)
+
     def _superlu(self, bs: np.ndarray) -> np.ndarray:
         if self._lu is None:
             self._lu = spla.splu(sp.csc_matrix(self._As))
@@ -117,8 +124,12 @@ class LinearSolver:
         if self._lu is None and self._ps is not None:
             try:
                 self._ps.set_phase(33)
-                y = self._ps._call_pardiso(self._As, np.asfortranarray(bs.reshape(bs.shape[0], -1))).reshape(bs.shape)
+                y = self._pardiso_solve(bs)
                 used = "pardiso"
+                for _ in range(self.refinement_steps):  # iterative refinement
+                    if self._residual(y, bs) <= self.rtol:
+                        break
+                    y = y + self._pardiso_solve(bs - self._As @ y)
             except Exception as exc:  # noqa: BLE001
                 log.warning("PARDISO solve failed (%s)", exc)
                 y = None
