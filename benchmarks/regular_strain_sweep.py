@@ -24,7 +24,7 @@ from outer.modes import Slab
 
 EPS = 0.354  # test value; replace by the computed eps_c
 L_VALUES = np.linspace(0.5, 10.0, 200)
-FE_CANDIDATES = ("outer.fe.linear", "outer.fe.layer", "outer.fe.dipole", "outer.fe.regular")
+FE_CANDIDATES = ("outer.linear_fe", "outer.fe.linear", "outer.fe.layer", "outer.fe.dipole", "outer.fe.regular")
 
 
 def sweep(slab: Slab, eps: float, L_values: np.ndarray) -> np.ndarray:
