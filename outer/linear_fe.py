@@ -77,8 +77,8 @@ vertical force, so this only absorbs the quadrature error of that balance). The 
 this tangent has spurious unstable surface modes from ``eps ~ 0.22``, which make the solution
 erratic near ``eps_c``.
 
-Expected runtime (``L = 2``): 0.3 s at ``n = 48`` (6.6e3 dofs, relative error ~7e-4), 0.7 s at
-``n = 64`` (1.2e4 dofs, ~1e-4), 3 s at ``n = 96`` (2.6e4 dofs, ~2e-5).
+Expected runtime (``L = 2``): 0.3 s at ``n = 48`` (6.6e3 dofs, relative error ~4e-4), 0.7 s at
+``n = 64`` (1.2e4 dofs, ~1e-5), 3-6 s at ``n = 96`` (2.6e4 dofs, ~2e-6).
 """
 
 from __future__ import annotations
