@@ -61,7 +61,7 @@ class LinearSolver:
         Counters (symbolic analyses done, fallbacks to SuperLU).
     """
 
-    def __init__(self, backend: str = "pardiso", rtol: float = 1e-8, refinement_steps: int = 4):
+    def __init__(self, backend: str = "pardiso", rtol: float = 1e-8, refinement_steps: int = 8):
         self.refinement_steps = refinement_steps
         self.backend = backend if _pypardiso is not None else "superlu"
         self.rtol = rtol
@@ -105,8 +105,11 @@ class LinearSolver:
         self._lu = spla.splu(sp.csc_matrix(As))
 
     def _pardiso_solve(self, bs: np.ndarray) -> np.ndarray:
+        # one right-hand side per call (mixing nrhs between calls corrupted MKL's memory here)
         self._ps.set_phase(33)
-        return self._ps._call_pardiso(self._As, np.asfortranarray(bs.reshape(bs.shape[0], -1))).reshape(bs.shape)
+        B = bs.reshape(bs.shape[0], -1)
+        cols = [self._ps._call_pardiso(self._As, np.ascontiguousarray(B[:, k])) for k in range(B.shape[1])]
+        return np.column_stack(cols).reshape(bs.shape)
 
     def _superlu(self, bs: np.ndarray) -> np.ndarray:
         if self._lu is None:
@@ -130,6 +133,7 @@ class LinearSolver:
                     if self._residual(y, bs) <= self.rtol:
                         break
                     y = y + self._pardiso_solve(bs - self._As @ y)
+
             except Exception as exc:  # noqa: BLE001
                 log.warning("PARDISO solve failed (%s)", exc)
                 y = None
