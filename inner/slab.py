@@ -1,0 +1,232 @@
+"""The compressed slab cell with sulci: mirror sides, bottom support, crease contact.
+
+Scaling: lengths by the reference slab thickness, stresses by the shear modulus; reference
+coordinates, top face ``X2 = 0``, bottom ``X2 = -1``; ``L`` the reference period. Energies are
+per cell (half a period): double them for a full period.
+
+Notes
+-----
+The cell ``0 <= X1 <= L/2`` has mirror sides, so the mean strain is displacement-controlled:
+
+- ``X1 = 0`` (the plane of the top sulcus): ``u1 = 0``; top-surface nodes ``X1 > 0`` may touch
+  it, frictionless and unilateral (``x1 >= 0``).
+- ``X1 = L/2``: ``x1 = lam L/2`` (``u1 = -eps L/2``). For ``faces='both'`` the bottom sulcus
+  sits here: bottom-face nodes ``X1 < L/2`` satisfy ``x1 <= lam L/2``.
+- bottom ``X2 = -1``: ``sliding`` -- ``x2 = -1/lam`` (``u2`` fixed, no shear); ``bonded`` --
+  ``x = A X`` (the rigid substrate is compressed with the slab); ``free`` -- traction-free,
+  with the vertical rigid translation removed by pinning ``u2`` at the cell centre
+  ``(L/4, -1/2)`` to its homogeneous value (the flexural mode of period ``L`` has a node
+  there, so the pin does not suppress it). The bottom is held at the homogeneous position
+  ``x_r = A X``; the more common ``u2 = 0`` at ``X2 = -1`` differs by a rigid translation
+  only, and this choice keeps ``x_r = (lam X1, X2/lam)`` an exact solution of every variant.
+
+``h = x_r2(0) - x_s2(0) = -u2(0, 0)`` (the top crease tip is node ``tip``), and
+``Delta E = Pi[z_s] - Pi[z_r]`` at the same ``eps`` (the mirrors and supports do no work).
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from outer.errors import ParameterError
+from outer.fe.linear import LinearSolver
+from outer.fe.space import MixedSpace
+from outer.modes import SUPPORTS
+
+from .neohooke import NeoHookeMixed
+from .slab_mesh import SlabMeshSpec, slab_cell_mesh
+from .slab_newton import CellConstraints, CellNewtonResult, ContactSet, cell_newton
+from .solver import NewtonOptions
+
+__all__ = ["SlabCell", "CellState"]
+
+log = logging.getLogger(__name__)
+
+
+@dataclass
+class CellState:
+    """A state of a :class:`SlabCell` (usually a converged equilibrium)."""
+
+    z: np.ndarray
+    eps: float
+    active: np.ndarray
+    result: CellNewtonResult | None = None
+
+
+@dataclass
+class SlabCell:
+    """Mesh, model and boundary conditions of the slab cell.
+
+    Parameters
+    ----------
+    support
+        ``'sliding'``, ``'bonded'`` or ``'free'`` (bottom face).
+    faces
+        ``'one'`` (a sulcus at the top of ``X1 = 0``) or ``'both'`` (and one at the bottom of
+        ``X1 = L/2``; the top and bottom meshes are then graded alike).
+    mesh
+        Mesh parameters (its ``L`` is the period).
+    contact_reach
+        Fraction of the face (from the crease) whose nodes carry the contact condition.
+    """
+
+    support: str
+    mesh: SlabMeshSpec
+    faces: str = "one"
+    contact_reach: float = 0.5
+    space: MixedSpace = field(init=False, repr=False)
+
+    def __post_init__(self):
+        if self.support not in SUPPORTS:
+            raise ParameterError(f"support {self.support!r} is not one of {SUPPORTS}")
+        if self.faces not in ("one", "both"):
+            raise ParameterError(f"faces {self.faces!r} must be 'one' or 'both'")
+        self.L = float(self.mesh.L)
+        self.w = 0.5 * self.L
+        self.fe_mesh = slab_cell_mesh(self.mesh)
+        self.space = s = MixedSpace(self.fe_mesh)
+        self.model = NeoHookeMixed(s)
+        self.solver = LinearSolver()
+        self.laplacian = self.model.laplacian()
+        X = s.node_x
+        nodes = {k: s.boundary_nodes(k) for k in ("mirror0", "mirror1", "top", "bottom")}
+        self.nodes = nodes
+        tip = np.flatnonzero((np.abs(X[0]) < 1e-14) & (np.abs(X[1]) < 1e-14))
+        self.tip = int(tip[0])
+        self.depth_dof = 2 * self.tip + 1
+        d1 = [2 * nodes["mirror0"], 2 * nodes["mirror1"]]
+        d2 = []
+        if self.support == "sliding":
+            d2.append(2 * nodes["bottom"] + 1)
+        elif self.support == "bonded":
+            d1.append(2 * nodes["bottom"])
+            d2.append(2 * nodes["bottom"] + 1)
+        else:
+            c = np.flatnonzero((np.abs(X[0] - 0.5 * self.w) < 1e-12) & (np.abs(X[1] + 0.5) < 1e-12))
+            if c.size != 1:
+                raise ParameterError("the mesh has no node at the cell centre (n_seg must be even)")
+            self.pin = int(c[0])
+            d2.append(np.array([2 * self.pin + 1]))
+        self.dirichlet = np.unique(np.concatenate(d1 + d2))
+        side = np.concatenate([nodes["mirror0"], nodes["mirror1"]])
+        top = np.setdiff1d(nodes["top"], side)
+        top = top[X[0, top] < self.contact_reach * self.w]
+        sign, o0, o1 = [np.ones(top.size)], [np.zeros(top.size)], [np.zeros(top.size)]
+        cnodes = [top]
+        if self.faces == "both":
+            if self.support != "free":
+                raise ParameterError("sulci on both faces need a free (unsupported) bottom")
+            bot = np.setdiff1d(nodes["bottom"], side)
+            bot = bot[X[0, bot] > (1 - self.contact_reach) * self.w]
+            cnodes.append(bot)
+            sign.append(-np.ones(bot.size))
+            o0.append(np.full(bot.size, self.w))
+            o1.append(np.full(bot.size, -self.w))
+        self.contact = ContactSet(np.concatenate(cnodes), np.concatenate(sign), np.concatenate(o0), np.concatenate(o1))
+        self.bottom_tip = None
+        if self.faces == "both":
+            self.bottom_tip = int(np.flatnonzero((np.abs(X[0] - self.w) < 1e-12) & (np.abs(X[1] + 1) < 1e-12))[0])
+
+    # ------------------------------------------------------------------ states
+    @property
+    def n_dofs(self) -> int:
+        return self.space.n
+
+    def reference_field(self, eps: float) -> np.ndarray:
+        """The homogeneous state ``x_r = A X``, ``p = lam**-2``."""
+        lam = 1.0 - eps
+        s = self.space
+        z = np.zeros(s.n)
+        X = s.node_x
+        z[: s.n_u] = np.column_stack([(lam - 1.0) * X[0], (1.0 / lam - 1.0) * X[1]]).ravel()
+        z[s.p_dofs[:, 0]] = lam**-2
+        return z
+
+    def direction(self, eps: float) -> np.ndarray:
+        """``d z_r / d eps``."""
+        lam = 1.0 - eps
+        s = self.space
+        d = np.zeros(s.n)
+        X = s.node_x
+        d[: s.n_u] = np.column_stack([-X[0], X[1] / lam**2]).ravel()
+        d[s.p_dofs[:, 0]] = 2.0 / lam**3
+        return d
+
+    def constraints(self, load: np.ndarray | None = None) -> CellConstraints:
+        """Boundary conditions (values exact in ``eps``) and the contact set."""
+        dd = self.dirichlet
+        return CellConstraints(
+            dirichlet=dd,
+            values=lambda e: self.reference_field(e)[dd],
+            dvalues=lambda e: self.direction(e)[dd],
+            direction=self.direction,
+            contact=self.contact,
+            load=load,
+        )
+
+    def homogeneous(self, eps: float) -> CellState:
+        """The flat state at ``eps``."""
+        return CellState(self.reference_field(eps), float(eps), np.zeros(self.contact.nodes.size, bool))
+
+    def h(self, state: CellState) -> float:
+        """Depth of the top crease tip below the uniformly compressed surface."""
+        return float(-state.z[self.depth_dof])
+
+    def h_bottom(self, state: CellState) -> float:
+        """Height of the bottom crease tip above the compressed bottom face (both faces)."""
+        if self.bottom_tip is None:
+            return 0.0
+        lam = 1.0 - state.eps
+        return float(state.z[2 * self.bottom_tip + 1] - (1.0 / lam - 1.0) * -1.0)
+
+    # ------------------------------------------------------------------ loads, energy
+    def surface_load(self, q: float, ell: float) -> np.ndarray:
+        """Dead normal pressure ``q w`` pushing into the slab near each crease,
+        ``w = (1 - d/ell)^2`` for distance ``d < ell`` along the face from the crease."""
+        from skfem import ElementQuad2, FacetBasis, LinearForm, asm
+
+        f = np.zeros(self.space.n)
+        faces = [("top", 0.0, -1.0)] + ([("bottom", self.w, 1.0)] if self.faces == "both" else [])
+        for name, x0, direction in faces:
+            fb = FacetBasis(self.fe_mesh, ElementQuad2(), facets=self.fe_mesh.boundaries[name], intorder=6)
+
+            @LinearForm
+            def lf(v, w, x0=x0):
+                d = np.abs(w.x[0] - x0)
+                return np.where(d < ell, (1 - d / ell) ** 2, 0.0) * v
+
+            f[1: self.space.n_u: 2] += direction * q * asm(lf, fb)
+        return f
+
+    def energy_density_excess(self, state: CellState) -> np.ndarray:
+        """``W(F_s) - W(F_r)`` at the quadrature points (the constraint term vanishes weakly)."""
+        m = self.model
+        return m.energy_density(state.z) - m.energy_density(self.reference_field(state.eps))
+
+    def energy_excess(self, state: CellState) -> float:
+        """``Delta E = Pi[z_s] - Pi[z_r]`` per cell (pointwise difference, no cancellation)."""
+        return float(np.sum(self.energy_density_excess(state) * self.space.dx))
+
+    # ------------------------------------------------------------------ solves
+    def solve(self, state: CellState, eps: float | None = None, depth: float | None = None,
+              options: NewtonOptions = NewtonOptions(), load=None, eta: float = 0.0,
+              z_prev=None) -> CellState:
+        """Newton at fixed ``eps`` or (``depth`` given) at fixed tip depth with ``eps`` unknown."""
+        eps = state.eps if eps is None else float(eps)
+        r = cell_newton(self.model, self.constraints(load), state.z, eps, state.active, options,
+                        depth_dof=self.depth_dof if depth is not None else None,
+                        depth_value=-depth if depth is not None else 0.0,
+                        eta=eta, z_prev=z_prev, laplacian=self.laplacian if eta > 0 else None,
+                        solver=self.solver)
+        return CellState(r.z, r.eps, r.active, r)
+
+    def unstable_modes(self, state: CellState) -> int:
+        """Number of unstable modes of the constrained tangent (contact-active dofs fixed)."""
+        from outer.fe.stability import count_unstable_modes
+
+        s = self.space
+        fixed = np.concatenate([self.dirichlet, 2 * self.contact.nodes[state.active]])
+        return count_unstable_modes(self.model.tangent(state.z), s.p_dofs.ravel(), fixed)

@@ -1,0 +1,186 @@
+"""Sulcus branches of the slab cell: nucleation, mesh transfer, tip-depth continuation, fits.
+
+Scaling: lengths by the reference slab thickness, stresses by the shear modulus. ``h`` is the
+top tip depth, ``Delta E`` the energy excess per cell (half a period).
+
+Notes
+-----
+*Nucleation* follows :func:`inner.isolated.nucleate` (static Newton cannot cross the multiple
+bifurcation of the flat path): damped pseudo-time steps ``R(z) - f(t) + eta L (u - u_prev) = 0``
+with a normal surface pressure near the crease(s) pushed up, held, released and relaxed
+(``eta`` raised when a step fails), on a mildly graded mesh; the creased state is then
+interpolated to the fine mesh (:func:`transfer`) and relaxed by the tip-depth controlled
+Newton. *Continuation*: the tip depth ``h`` is prescribed and ``eps`` solved for (bordered
+Newton), which follows stable and unstable parts alike and passes turning points in ``eps``
+(the branches met here are monotone in ``h``). This replaces the paper's pseudo-arclength
+continuation in ``eps``.
+
+*Fit*: near threshold ``h**2 = alpha (eps - eps_c)``; :func:`fit_alpha` fits
+``eps = eps_c + h**2 / alpha + c h**3`` (``c = 0`` with ``order=1``) by least squares over the
+points with ``h_lo <= h <= h_hi``.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from outer.errors import ConvergenceError
+
+from .slab import CellState, SlabCell
+from .solver import NewtonOptions
+
+__all__ = ["SlabBranchPoint", "nucleate", "transfer", "follow_branch", "fit_alpha", "AlphaFit"]
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class SlabBranchPoint:
+    """One equilibrium of the cell at prescribed top tip depth ``h``."""
+
+    h: float
+    eps: float
+    energy_excess: float
+    h_bottom: float
+    n_active: int
+    max_penetration: float
+    iterations: int
+    unstable_modes: int
+    seconds: float
+
+
+def nucleate(cell: SlabCell, eps: float, ell: float = 0.05, q_max: float = 1.5, n_push: int = 30,
+             n_hold: int = 5, n_release: int = 15, n_relax: int = 20, eta: float = 5.0,
+             max_eta: float = 500.0, progress=None) -> CellState:
+    """Create crease(s) at ``eps`` by push / hold / release / relax of a damped surface pressure.
+
+    Raises :class:`ConvergenceError` if no contact remains after the release.
+    """
+    sched = list(np.linspace(q_max / n_push, q_max, n_push)) + [q_max] * n_hold
+    sched += list(np.linspace(q_max, 0.0, n_release + 1)[1:]) + [0.0] * n_relax
+    st = cell.homogeneous(eps)
+    opt = NewtonOptions(max_iter=30)
+    loads = {}
+    k = 0
+    while k < len(sched):
+        q = sched[k]
+        if q not in loads:
+            loads[q] = cell.surface_load(q, ell) if q > 0 else None
+        try:
+            new = cell.solve(st, eps, options=opt, load=loads[q], eta=eta, z_prev=st.z)
+        except ConvergenceError:
+            eta *= 4.0
+            log.info("nucleation step %d failed; eta -> %g", k, eta)
+            if eta > max_eta:
+                raise
+            continue
+        st = new
+        k += 1
+        if progress is not None:
+            progress(k, len(sched), f"nucleate q={q:.3f} h={cell.h(st):.4f} contacts={int(st.active.sum())}")
+    if not st.active.any():
+        raise ConvergenceError("nucleation left no crease (no contact after release)", {"h": cell.h(st)})
+    return st
+
+
+def transfer(state: CellState, src: SlabCell, dst: SlabCell) -> CellState:
+    """Interpolate a state to another cell mesh (perturbation of ``u`` and element-mean ``p``)."""
+    eps = state.eps
+    w = state.z - src.reference_field(eps)
+    ws = src.space.u_of(w)
+    X = dst.space.node_x
+    P = src.space.basis.probes(X)
+    z = dst.reference_field(eps)
+    z[: dst.space.n_u] += np.vstack([P @ ws[0], P @ ws[1]]).T.ravel()
+    xc = np.einsum("ieq,eq->ie", dst.space.xq, dst.space.dx) / dst.space.elem_area
+    z[dst.space.p_dofs[:, 0]] = _pressure_at(src, state.z, xc)
+    cs = dst.contact
+    gap = cs.sign * (X[0][cs.nodes] + z[2 * cs.nodes] - cs.offset(eps))
+    return CellState(z, eps, gap < 1e-9)
+
+
+def _pressure_at(cell: SlabCell, z: np.ndarray, pts: np.ndarray) -> np.ndarray:
+    s = cell.space
+    e = cell.fe_mesh.element_finder()(pts[0], pts[1])
+    cent = np.einsum("ieq,eq->ie", s.xq[:, e], s.dx[e]) / s.elem_area[e]
+    hk = s.elem_h[e]
+    pe = z[s.p_dofs[e]]
+    return pe[:, 0] + pe[:, 1] * (pts[0] - cent[0]) / hk + pe[:, 2] * (pts[1] - cent[1]) / hk
+
+
+def branch_point(cell: SlabCell, st: CellState, seconds: float = 0.0, stability: bool = False) -> SlabBranchPoint:
+    """Diagnostics of a converged branch state."""
+    r = st.result
+    return SlabBranchPoint(
+        h=cell.h(st), eps=st.eps, energy_excess=cell.energy_excess(st), h_bottom=cell.h_bottom(st),
+        n_active=int(st.active.sum()), max_penetration=r.max_penetration if r else 0.0,
+        iterations=r.iterations if r else 0,
+        unstable_modes=cell.unstable_modes(st) if stability else -1, seconds=seconds)
+
+
+def follow_branch(cell: SlabCell, state: CellState, depths, options: NewtonOptions = NewtonOptions(),
+                  stability_every: int = 0, progress=None):
+    """Tip-depth continuation through ``depths``; returns ``(points, states)``.
+
+    Each solve starts from the previous state extrapolated linearly in ``h`` (secant). With
+    ``stability_every = k > 0`` the unstable modes are counted at every k-th point.
+    """
+    pts, states = [], []
+    prev, st = None, state
+    for i, h in enumerate(depths):
+        t0 = time.perf_counter()
+        guess = st
+        if prev is not None:
+            hp, hc = cell.h(prev), cell.h(st)
+            if abs(hc - hp) > 0:
+                t = (h - hc) / (hc - hp)
+                guess = CellState(st.z + t * (st.z - prev.z), st.eps + t * (st.eps - prev.eps), st.active)
+        try:
+            new = cell.solve(guess, depth=float(h), options=options)
+        except ConvergenceError:
+            new = cell.solve(st, depth=float(h), options=options)
+        prev, st = st, new
+        stab = stability_every > 0 and i % stability_every == 0
+        p = branch_point(cell, st, time.perf_counter() - t0, stab)
+        log.info("branch h=%.5f eps=%.6f dE=%.3e contacts=%d its=%d", p.h, p.eps, p.energy_excess, p.n_active, p.iterations)
+        if progress is not None:
+            progress(i + 1, len(depths), f"h={p.h:.4f} eps={p.eps:.6f} dE={p.energy_excess:.3e}")
+        pts.append(p)
+        states.append(st)
+    return pts, states
+
+
+@dataclass(frozen=True)
+class AlphaFit:
+    """``eps = eps_c + h**2 / alpha (+ c h**3)`` fitted on ``h_lo <= h <= h_hi``."""
+
+    alpha: float
+    eps_c: float
+    alpha_stderr: float
+    eps_c_stderr: float
+    h_range: tuple
+    n_points: int
+    order: int
+
+
+def fit_alpha(h, eps, h_lo: float = 0.0, h_hi: float = np.inf, order: int = 1) -> AlphaFit:
+    """Least-squares fit of the near-threshold branch (see the module notes)."""
+    h, eps = np.asarray(h, float), np.asarray(eps, float)
+    m = (h >= h_lo) & (h <= h_hi)
+    h, eps = h[m], eps[m]
+    cols = [np.ones_like(h), h**2] + ([h**3] if order >= 2 else [])
+    V = np.column_stack(cols)
+    if len(h) < V.shape[1]:
+        raise ValueError(f"need at least {V.shape[1]} branch points in [{h_lo}, {h_hi}], got {len(h)}")
+    coef, *_ = np.linalg.lstsq(V, eps, rcond=None)
+    dof = max(1, len(h) - V.shape[1])
+    r = eps - V @ coef
+    cov = (float(r @ r) / dof) * np.linalg.pinv(V.T @ V)
+    a = 1.0 / coef[1]
+    return AlphaFit(alpha=float(a), eps_c=float(coef[0]), alpha_stderr=float(np.sqrt(cov[1, 1]) * a * a),
+                    eps_c_stderr=float(np.sqrt(cov[0, 0])), h_range=(float(h.min()), float(h.max())),
+                    n_points=int(len(h)), order=order)

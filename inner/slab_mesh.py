@@ -1,0 +1,153 @@
+"""Quad meshes of the periodic mirror cell of a slab, graded geometrically toward the creases.
+
+Scaling: lengths by the reference slab thickness; reference coordinates, top face ``X2 = 0``,
+bottom ``X2 = -1``; ``L`` is the reference period, the cell is ``0 <= X1 <= L/2``.
+
+Notes
+-----
+The diagonal from ``(0, -1)`` to ``(L/2, 0)`` cuts the cell into two right triangles, one with
+its right angle at the top crease point ``P = (0, 0)`` and one at ``P' = (L/2, -1)`` (where the
+bottom sulcus of the both-faces pattern sits). Each triangle is meshed as a self-similar fan
+about its corner: "rings" are the segments parallel to the diagonal at fractions
+``r_k = q**(k - n)`` of it, each split into ``n_seg`` equal pieces, with the ring ratio ``q``
+chosen so that the cells between rings are near-square; the corner triangle ``r < r_min`` is a
+fan of ``n_seg`` triangles. Every cell is cut into four triangles by its centre and every
+triangle into three quads (:func:`outer.fe.mesh.split_triangles`), the construction of the
+isolated-sulcus mesh, so the element size is proportional to the distance from the corner,
+down to ``~(q - 1) r_min``. Both fans put ``n_seg`` equal pieces on the shared diagonal, so the
+two halves conform. Meshes with the same ``n_seg`` but a smaller ``r_min`` coincide with
+coarser ones outside the coarser ``r_min`` (rings are geometric from the diagonal inward).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from skfem import MeshQuad, MeshTri
+
+from outer.errors import ParameterError
+from outer.fe.mesh import split_triangles
+
+__all__ = ["SlabMeshSpec", "slab_cell_mesh"]
+
+
+@dataclass(frozen=True)
+class SlabMeshSpec:
+    """Parameters of the graded mirror-cell mesh.
+
+    Parameters
+    ----------
+    L
+        Reference period (cell width ``L/2``).
+    r_min
+        Innermost ring fraction at the top crease (local size ``~(q - 1) r_min``, in thicknesses
+        times the corner-to-diagonal distance).
+    r_min_bottom
+        The same at the bottom corner ``(L/2, -1)`` (small for a bottom sulcus, ~0.05 otherwise).
+    n_seg
+        Pieces of each ring (even, >= 2); sets the angular resolution at every scale.
+    aspect
+        Radial over tangential size of the ring cells.
+    """
+
+    L: float = 2.0
+    r_min: float = 1e-5
+    r_min_bottom: float = 0.05
+    n_seg: int = 8
+    aspect: float = 1.0
+
+    def __post_init__(self):
+        if not (math.isfinite(self.L) and self.L > 0):
+            raise ParameterError(f"SlabMeshSpec.L = {self.L!r} must be a finite positive period")
+        for name in ("r_min", "r_min_bottom"):
+            v = getattr(self, name)
+            if not (0 < v < 1):
+                raise ParameterError(f"SlabMeshSpec.{name} = {v!r} must satisfy 0 < {name} < 1")
+        if self.n_seg < 2 or self.n_seg % 2:
+            raise ParameterError(f"SlabMeshSpec.n_seg = {self.n_seg!r} must be even and >= 2")
+        if not self.aspect > 0:
+            raise ParameterError("SlabMeshSpec.aspect must be positive")
+
+    @property
+    def ratio(self) -> float:
+        """Ring ratio ``q``: radial step ``(q - 1) r d`` equals ``aspect`` times the piece
+        ``r |diag| / n_seg`` (``d`` the corner-to-diagonal distance)."""
+        w = 0.5 * self.L
+        diag = math.hypot(w, 1.0)
+        d = w / diag
+        return math.exp(self.aspect * diag / (self.n_seg * d))
+
+    def radii(self, r_min: float) -> np.ndarray:
+        """Ring fractions from ``q**-n <= r_min`` to 1."""
+        q = self.ratio
+        n = int(math.ceil(math.log(1.0 / r_min) / math.log(q) - 1e-9))
+        return q ** (np.arange(n + 1) - n)
+
+    def tip_size(self) -> float:
+        """Smallest element edge at the top crease (thicknesses), about ``(q-1) r_min / 2``."""
+        return 0.5 * (self.ratio - 1.0) * self.radii(self.r_min)[0] * min(1.0, 0.5 * self.L)
+
+
+def _fan(P, A, B, radii, n_seg):
+    """Triangles of the graded fan about corner ``P`` with outer ring ``A -> B``."""
+    P, A, B = (np.asarray(v, float) for v in (P, A, B))
+    t = np.arange(n_seg + 1) / n_seg
+    ring = (1 - t)[:, None] * (A - P) + t[:, None] * (B - P)  # (n_seg+1, 2) at r = 1
+    pts = [P[None, :]]
+    for r in radii:
+        pts.append(P + r * ring)
+    pts = np.vstack(pts)
+    nid = lambda k, j: 1 + k * (n_seg + 1) + j  # noqa: E731
+    k, j = np.meshgrid(np.arange(len(radii) - 1), np.arange(n_seg), indexing="ij")
+    k, j = k.ravel(), j.ravel()
+    c = np.column_stack([nid(k, j), nid(k + 1, j), nid(k + 1, j + 1), nid(k, j + 1)])
+    centre = pts.shape[0] + np.arange(c.shape[0])
+    pts = np.vstack([pts, pts[c].mean(axis=1)])
+    tris = [np.column_stack([c[:, i], c[:, (i + 1) % 4], centre]) for i in range(4)]
+    fan = np.column_stack([np.zeros(n_seg, int), nid(0, np.arange(n_seg)), nid(0, np.arange(n_seg) + 1)])
+    return pts, np.vstack([fan] + tris)
+
+
+def slab_cell_mesh(spec: SlabMeshSpec) -> MeshQuad:
+    """Graded quad mesh of the mirror cell with boundaries ``mirror0`` (``X1 = 0``),
+    ``mirror1`` (``X1 = L/2``), ``top`` (``X2 = 0``) and ``bottom`` (``X2 = -1``).
+
+    Examples
+    --------
+    >>> m = slab_cell_mesh(SlabMeshSpec(L=2.0, r_min=1e-2, n_seg=4))
+    >>> sorted(m.boundaries)
+    ['bottom', 'mirror0', 'mirror1', 'top']
+    """
+    w = 0.5 * spec.L
+    p1, t1 = _fan((0.0, 0.0), (0.0, -1.0), (w, 0.0), spec.radii(spec.r_min), spec.n_seg)
+    p2, t2 = _fan((w, -1.0), (w, 0.0), (0.0, -1.0), spec.radii(spec.r_min_bottom), spec.n_seg)
+    pts = np.vstack([p1, p2])
+    tri = np.vstack([t1, t2 + p1.shape[0]])
+    # merge the coincident diagonal nodes
+    key = np.round(pts / 1e-12).astype(np.int64)
+    _, first, inv = np.unique(key, axis=0, return_index=True, return_inverse=True)
+    inv = inv.ravel()
+    pts_u = pts[first]
+    tri = inv[tri]
+    # snap boundary coordinates exactly
+    for c, vals in ((0, (0.0, w)), (1, (0.0, -1.0))):
+        for v in vals:
+            pts_u[np.abs(pts_u[:, c] - v) < 1e-12, c] = v
+    area = 0.5 * ((pts_u[tri[:, 1], 0] - pts_u[tri[:, 0], 0]) * (pts_u[tri[:, 2], 1] - pts_u[tri[:, 0], 1])
+                  - (pts_u[tri[:, 2], 0] - pts_u[tri[:, 0], 0]) * (pts_u[tri[:, 1], 1] - pts_u[tri[:, 0], 1]))
+    tri[area < 0] = tri[area < 0][:, ::-1]
+    mesh = split_triangles(MeshTri(pts_u.T.copy(), tri.T.copy()))
+    return _tag(mesh, w)
+
+
+def _tag(mesh: MeshQuad, w: float) -> MeshQuad:
+    tol = 1e-12
+    fac = mesh.boundary_facets()
+    ends = mesh.p[:, mesh.facets[:, fac]]
+
+    def on(c, v):
+        return fac[np.all(np.abs(ends[c] - v) < tol, axis=0)]
+
+    return mesh.with_boundaries({"mirror0": on(0, 0.0), "mirror1": on(0, w), "top": on(1, 0.0), "bottom": on(1, -1.0)})

@@ -1,0 +1,198 @@
+"""One full slab simulation: nucleate, transfer, trace the branch both ways, fit ``alpha``.
+
+Scaling: lengths by the reference slab thickness, stresses by the shear modulus; energies per
+cell (half a period) unless said otherwise.
+
+Expected runtime on 2 cores: ``quick`` (~3e4 dofs) about 1-2 minutes, full resolution
+(~7e4 dofs, tip elements ~5e-7) about 5-10 minutes per branch.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import logging
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from outer.errors import ConvergenceError, ParameterError
+
+from .slab import CellState, SlabCell
+from .slab_branch import AlphaFit, SlabBranchPoint, branch_point, fit_alpha, nucleate, transfer
+from .slab_mesh import SlabMeshSpec
+from .solver import NewtonOptions
+
+__all__ = ["SimulationSpec", "SimulationResult", "simulate"]
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class SimulationSpec:
+    """What to simulate and how finely.
+
+    Parameters
+    ----------
+    support, L, faces
+        The pattern: bottom support, reference period, ``'one'`` or ``'both'`` faces.
+    quick
+        Coarse meshes and fewer branch points (the CI setting).
+    eps_nucleate
+        Strain at which the crease is nucleated (default 0.37, or 0.36 for a free slab).
+    h_fit
+        Tip-depth range of the near-threshold fit (default: quick (0.012, 0.05), full
+        (0.006, 0.04)).
+    h_max
+        Deepest point traced (for the bifurcation diagram).
+    n_seg, r_min
+        Fine-mesh resolution (defaults depend on ``quick``).
+    stability_every
+        Count the unstable modes at every k-th point (0: never).
+    """
+
+    support: str = "sliding"
+    L: float = 2.0
+    faces: str = "one"
+    quick: bool = False
+    eps_nucleate: float | None = None
+    h_fit: tuple | None = None
+    h_max: float = 0.25
+    n_seg: int | None = None
+    r_min: float | None = None
+    aspect: float = 1.0
+    stability_every: int = 0
+
+    def __post_init__(self):
+        if not (np.isfinite(self.L) and self.L > 0):
+            raise ParameterError(f"L = {self.L!r} must be a finite positive period")
+        if self.faces == "both" and self.support != "free":
+            raise ParameterError("sulci on both faces are simulated for the free (unsupported) slab only")
+
+    @property
+    def eps_nuc(self) -> float:
+        if self.eps_nucleate is not None:
+            return float(self.eps_nucleate)
+        return 0.36 if self.support == "free" else 0.37
+
+    @property
+    def fit_range(self) -> tuple:
+        if self.h_fit is not None:
+            return tuple(self.h_fit)
+        return (0.012, 0.05) if self.quick else (0.006, 0.04)
+
+    def fine_mesh(self) -> SlabMeshSpec:
+        n_seg = self.n_seg or (6 if self.quick else 8)
+        r_min = self.r_min or (1e-4 if self.quick else 1e-5)
+        rb = r_min if self.faces == "both" else 0.05
+        return SlabMeshSpec(L=self.L, r_min=r_min, r_min_bottom=rb, n_seg=n_seg, aspect=self.aspect)
+
+    def nucleation_mesh(self) -> SlabMeshSpec:
+        rb = 3e-3 if self.faces == "both" else 0.05
+        return SlabMeshSpec(L=self.L, r_min=3e-3, r_min_bottom=rb, n_seg=4)
+
+    def depth_grid(self) -> np.ndarray:
+        """Tip depths ``q**-k`` commensurate with the fine mesh (``q`` its ring ratio), from
+        half the fit range's lower end to ``h_max``: the mesh seen from the tip is then the
+        same at every point, so the discretisation error of the crease is a constant offset
+        of ``eps`` rather than noise in ``h`` (see :mod:`inner.slab_mesh`)."""
+        q = self.fine_mesh().ratio
+        k_hi = int(np.floor(np.log(2.0 / self.fit_range[0]) / np.log(q)))
+        k_lo = int(np.ceil(np.log(1.0 / self.h_max) / np.log(q)))
+        return q ** -np.arange(k_lo, k_hi + 1, dtype=float)
+
+
+@dataclass
+class SimulationResult:
+    """The traced branch (sorted by ``h``), the fit, and what produced them."""
+
+    spec: SimulationSpec
+    points: list
+    fit: AlphaFit
+    grid: np.ndarray
+    cell: SlabCell = field(repr=False)
+    states: dict = field(repr=False)
+    seconds: float = 0.0
+    n_dofs: int = 0
+    tip_size: float = 0.0
+
+    def energy_ratio(self, eps_c: float) -> np.ndarray:
+        """``Delta E_period / (L delta**2)`` with ``delta = eps - eps_c`` at each point."""
+        L = self.spec.L
+        return np.array([2 * p.energy_excess / (L * (p.eps - eps_c) ** 2) for p in self.points])
+
+
+def _trace(cell: SlabCell, st: CellState, depths, stab_every: int, progress, max_halvings: int = 5,
+           strict: bool = True):
+    """Depth continuation with secant predictor and step halving; returns (points, states)."""
+    out_p, out_s = [], []
+    prev = None
+    targets = list(depths)
+    opt = NewtonOptions(max_iter=25)
+    k = halvings = 0
+    while targets:
+        h = float(targets[0])
+        t0 = time.perf_counter()
+        guess = st
+        hc = cell.h(st)
+        if prev is not None and abs(hc - cell.h(prev)) > 0:
+            t = (h - hc) / (hc - cell.h(prev))
+            guess = CellState(st.z + t * (st.z - prev.z), st.eps + t * (st.eps - prev.eps), st.active)
+        try:
+            try:
+                new = cell.solve(guess, depth=h, options=opt)
+            except ConvergenceError:
+                new = cell.solve(st, depth=h, options=opt)
+        except ConvergenceError:
+            if halvings >= max_halvings:
+                if strict:
+                    raise
+                log.warning("branch stopped at h = %.4f (no convergence towards %.4f)", hc, h)
+                if progress is not None:
+                    progress(f"branch stopped at h = {hc:.4f}: no convergence towards {h:.4f}")
+                break
+            halvings += 1
+            targets.insert(0, 0.5 * (h + hc))
+            log.info("depth step to %.5f failed; inserting %.5f", h, targets[0])
+            continue
+        targets.pop(0)
+        halvings = 0
+        prev, st = st, new
+        p = branch_point(cell, st, time.perf_counter() - t0, stab_every > 0 and k % stab_every == 0)
+        k += 1
+        if progress is not None:
+            progress(f"h={p.h:.5f} eps={p.eps:.6f} dE={p.energy_excess:.3e} its={p.iterations} ({p.seconds:.1f}s)")
+        out_p.append(p)
+        out_s.append(st)
+    return out_p, out_s
+
+
+def simulate(spec: SimulationSpec, progress=None) -> SimulationResult:
+    """Run the branch of ``spec``; ``progress(message)`` is called after each stage/point."""
+    t_start = time.perf_counter()
+    say = progress or (lambda m: None)
+    coarse = SlabCell(spec.support, spec.nucleation_mesh(), spec.faces)
+    say(f"nucleating on the coarse mesh ({coarse.n_dofs} dofs) at eps = {spec.eps_nuc}")
+    st = nucleate(coarse, spec.eps_nuc, ell=0.08, n_push=10, n_hold=2, n_release=6, n_relax=4)
+    st = coarse.solve(st, depth=coarse.h(st))
+    h0 = coarse.h(st)
+    fine = SlabCell(spec.support, spec.fine_mesh(), spec.faces)
+    say(f"creased: h = {h0:.4f}, eps = {st.eps:.5f}; transfer to the fine mesh ({fine.n_dofs} dofs, "
+        f"smallest element {fine.space.elem_h.min():.2e})")
+    grid = spec.depth_grid()
+    i0 = int(np.argmin(np.abs(np.log(grid / h0))))
+    st = fine.solve(transfer(st, coarse, fine), depth=h0, options=NewtonOptions(max_iter=40))
+    down_p, down_s = _trace(fine, st, grid[i0:], spec.stability_every, say)
+    up_p, up_s = _trace(fine, down_s[0], grid[:i0][::-1], spec.stability_every, say, strict=False)
+    pts = down_p[::-1] + up_p
+    sts = down_s[::-1] + up_s
+    on_grid = [p for p in pts if np.min(np.abs(np.log(grid / p.h))) < 1e-9]
+    fit = fit_alpha([p.h for p in on_grid], [p.eps for p in on_grid], *spec.fit_range)
+    say(f"alpha_fe = {fit.alpha:.4f} +- {fit.alpha_stderr:.1e}, eps_c_fe = {fit.eps_c:.5f}")
+    keep = {}
+    for target in (spec.fit_range[1], 0.5 * (spec.fit_range[1] + spec.h_max), spec.h_max):
+        i = int(np.argmin([abs(p.h - target) for p in pts]))
+        keep[round(pts[i].h, 6)] = sts[i]
+    return SimulationResult(spec=spec, points=pts, fit=fit, grid=grid, cell=fine, states=keep,
+                            seconds=time.perf_counter() - t_start, n_dofs=fine.n_dofs,
+                            tip_size=float(fine.space.elem_h.min()))

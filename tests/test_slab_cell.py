@@ -1,0 +1,76 @@
+"""The slab cell machinery: mesh, exact homogeneous state, closed-form energy, linear buckling
+of the free slab seen by the nonlinear tangent, and the near-threshold fit."""
+
+import numpy as np
+import pytest
+
+from inner.slab import SlabCell
+from inner.slab_branch import fit_alpha
+from inner.slab_mesh import SlabMeshSpec, slab_cell_mesh
+from outer.fe.space import MixedSpace
+from outer.modes import Slab
+from outer.thresholds import buckling_strain
+
+
+@pytest.mark.parametrize("L, both", [(2.0, False), (2.4, True), (1.2, False)])
+def test_mesh_covers_cell_and_is_graded(L, both):
+    # reason: the two fans must tile the cell exactly (area L/2, every boundary facet on one of
+    # the four named sides, i.e. no hanging nodes on the diagonal) and be graded to ~r_min
+    spec = SlabMeshSpec(L=L, r_min=1e-4, r_min_bottom=1e-4 if both else 0.05, n_seg=4)
+    m = slab_cell_mesh(spec)
+    s = MixedSpace(m)
+    assert s.elem_area.sum() == pytest.approx(L / 2, rel=1e-12)
+    named = np.concatenate([m.boundaries[k] for k in ("mirror0", "mirror1", "top", "bottom")])
+    assert np.array_equal(np.sort(named), np.sort(m.boundary_facets()))
+    assert np.all(s.elem_area > 0)
+    # smallest elements sit at a crease point, ~r_min in size (within the ring ratio)
+    i = np.argmin(s.elem_h)
+    c = s.xq[:, i].mean(axis=1)
+    d = min(np.hypot(*c), np.hypot(c[0] - L / 2, c[1] + 1) if both else np.inf)
+    assert d < 3e-4
+    assert 1e-6 < s.elem_h.min() < 1e-4
+
+
+@pytest.mark.parametrize("support, faces", [("sliding", "one"), ("bonded", "one"), ("free", "one"), ("free", "both")])
+def test_homogeneous_state_is_exact(support, faces):
+    # reason: x_r = A X, p = lam^-2 solves every variant exactly (Q2 reproduces linear fields):
+    # the scaled residual on free dofs is round-off, and the energy equals the closed form
+    # (L/2) W(A) = (L/4) (lam^2 + lam^-2 - 2) per cell
+    L, eps = 2.4, 0.3
+    cell = SlabCell(support, SlabMeshSpec(L=L, r_min=1e-2, r_min_bottom=1e-2, n_seg=4), faces)
+    st = cell.homogeneous(eps)
+    r = cell.model.residual(st.z)
+    r[cell.dirichlet] = 0.0
+    assert np.max(np.abs(r) / cell.space.dof_scale()) < 1e-9
+    lam = 1 - eps
+    assert cell.model.energy(st.z) == pytest.approx(0.25 * L * (lam**2 + lam**-2 - 2), rel=1e-12)
+    assert cell.energy_excess(st) == 0.0
+    assert cell.h(st) == 0.0
+
+
+def test_free_slab_buckles_at_linear_threshold():
+    # reason: the unstable-mode count of the flat free slab's nonlinear tangent must flip from 0
+    # to 1 at the flexural buckling strain of the linear theory (spectral, outer/thresholds):
+    # an independent, sharp check of the cell's BCs (mirrors, pin) and tangent. Tolerance 1.5e-3
+    # in eps: the coarse mesh's discretisation error (measured flip 0.386-0.387 vs 0.38645)
+    L = 2.4
+    eb = buckling_strain(Slab("free"), L).eps
+    cell = SlabCell("free", SlabMeshSpec(L=L, r_min=1e-2, n_seg=4))
+    assert cell.unstable_modes(cell.homogeneous(eb - 1.5e-3)) == 0
+    assert cell.unstable_modes(cell.homogeneous(eb + 1.5e-3)) == 1
+
+
+def test_supported_slab_is_stable_near_eps_c():
+    # reason: a sliding slab has no linear threshold below Biot's (~0.456): no unstable mode
+    cell = SlabCell("sliding", SlabMeshSpec(L=2.0, r_min=1e-2, n_seg=4))
+    assert cell.unstable_modes(cell.homogeneous(0.40)) == 0
+
+
+def test_fit_alpha_recovers_synthetic_branch():
+    # reason: the fit must return the exact alpha and eps_c of eps = eps_c + h^2/alpha + c h^3
+    h = np.geomspace(0.005, 0.1, 12)
+    eps = 0.35 + h**2 / 2.0 + 0.3 * h**3
+    f1 = fit_alpha(h, eps, 0.0, 0.1, order=2)
+    assert f1.alpha == pytest.approx(2.0, rel=1e-9) and f1.eps_c == pytest.approx(0.35, abs=1e-12)
+    f2 = fit_alpha(h, eps, 0.0, 0.02, order=1)
+    assert f2.alpha == pytest.approx(2.0, rel=0.02)
