@@ -12,7 +12,7 @@ import sys
 
 from outer.errors import SulcasymError
 
-from . import __version__, cli_inner, cli_theory, cli_thresholds
+from . import __version__, cli_inner, cli_simulate, cli_theory, cli_thresholds
 
 __all__ = ["main", "build_parser"]
 
@@ -22,6 +22,7 @@ COMMANDS = {
     "wavelength": (cli_theory.Wavelength, "the wavelength selected at onset"),
     "plot": (cli_theory.Plot, "plot alpha(L) or the reduced energy"),
     "inner": (cli_inner, "the inner constants eps_c, a, b (cached; --recompute)"),
+    "simulate": (cli_simulate, "full nonlinear FE of a slab cell: branch vs theory"),
 }
 
 
