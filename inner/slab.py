@@ -126,6 +126,7 @@ class SlabCell:
             o0.append(np.full(bot.size, self.w))
             o1.append(np.full(bot.size, -self.w))
         self.contact = ContactSet(np.concatenate(cnodes), np.concatenate(sign), np.concatenate(o0), np.concatenate(o1))
+        self.far_top = int(np.flatnonzero((np.abs(X[0] - self.w) < 1e-12) & (np.abs(X[1]) < 1e-12))[0])
         self.bottom_tip = None
         if self.faces == "both":
             self.bottom_tip = int(np.flatnonzero((np.abs(X[0] - self.w) < 1e-12) & (np.abs(X[1] + 1) < 1e-12))[0])
@@ -174,6 +175,11 @@ class SlabCell:
     def h(self, state: CellState) -> float:
         """Depth of the top crease tip below the uniformly compressed surface."""
         return float(-state.z[self.depth_dof])
+
+    def far_surface_shift(self, state: CellState) -> float:
+        """``u2 - u_r2`` of the top surface at the far mirror ``(L/2, 0)`` (the outer field there;
+        for a free slab it includes the flexural response, which shifts the reference of ``h``)."""
+        return float(state.z[2 * self.far_top + 1] - self.reference_field(state.eps)[2 * self.far_top + 1])
 
     def h_bottom(self, state: CellState) -> float:
         """Height of the bottom crease tip above the compressed bottom face (both faces)."""

@@ -23,7 +23,6 @@ points with ``h_lo <= h <= h_hi``.
 from __future__ import annotations
 
 import logging
-import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -33,7 +32,7 @@ from outer.errors import ConvergenceError
 from .slab import CellState, SlabCell
 from .solver import NewtonOptions
 
-__all__ = ["SlabBranchPoint", "nucleate", "transfer", "follow_branch", "fit_alpha", "AlphaFit"]
+__all__ = ["SlabBranchPoint", "nucleate", "transfer", "branch_point", "fit_alpha", "AlphaFit"]
 
 log = logging.getLogger(__name__)
 
@@ -46,6 +45,7 @@ class SlabBranchPoint:
     eps: float
     energy_excess: float
     h_bottom: float
+    far_shift: float
     n_active: int
     max_penetration: float
     iterations: int
@@ -93,9 +93,12 @@ def transfer(state: CellState, src: SlabCell, dst: SlabCell) -> CellState:
     w = state.z - src.reference_field(eps)
     ws = src.space.u_of(w)
     X = dst.space.node_x
-    P = src.space.basis.probes(X)
+    wd = np.zeros((2, X.shape[1]))
+    for corner, idx, pts in _by_corner(src, X):
+        P = _basis_about(src, corner).probes(pts)
+        wd[:, idx] = np.vstack([P @ ws[0], P @ ws[1]])
     z = dst.reference_field(eps)
-    z[: dst.space.n_u] += np.vstack([P @ ws[0], P @ ws[1]]).T.ravel()
+    z[: dst.space.n_u] += wd.T.ravel()
     xc = np.einsum("ieq,eq->ie", dst.space.xq, dst.space.dx) / dst.space.elem_area
     z[dst.space.p_dofs[:, 0]] = _pressure_at(src, state.z, xc)
     cs = dst.contact
@@ -103,9 +106,38 @@ def transfer(state: CellState, src: SlabCell, dst: SlabCell) -> CellState:
     return CellState(z, eps, gap < 1e-9)
 
 
+def _by_corner(cell: SlabCell, X: np.ndarray):
+    """Split points by the nearer crease corner and express them relative to it (inverse
+    mappings of tiny elements far from the origin lose accuracy in absolute coordinates)."""
+    corners = [np.array([0.0, 0.0]), np.array([cell.w, -1.0])]
+    d = np.stack([np.hypot(X[0] - c[0], X[1] - c[1]) for c in corners])
+    near = np.argmin(d, axis=0)
+    for k, c in enumerate(corners):
+        idx = np.flatnonzero(near == k)
+        if idx.size:
+            yield k, idx, X[:, idx] - c[:, None]
+
+
+def _mesh_about(cell: SlabCell, corner: int):
+    from skfem import MeshQuad
+
+    c = np.array([[0.0], [0.0]]) if corner == 0 else np.array([[cell.w], [-1.0]])
+    return MeshQuad(cell.fe_mesh.p - c, cell.fe_mesh.t)
+
+
+def _basis_about(cell: SlabCell, corner: int):
+    from skfem import CellBasis, ElementQuad2
+
+    if corner == 0:
+        return cell.space.basis
+    return CellBasis(_mesh_about(cell, corner), ElementQuad2(), intorder=cell.space.intorder)
+
+
 def _pressure_at(cell: SlabCell, z: np.ndarray, pts: np.ndarray) -> np.ndarray:
     s = cell.space
-    e = cell.fe_mesh.element_finder()(pts[0], pts[1])
+    e = np.zeros(pts.shape[1], int)
+    for corner, idx, q in _by_corner(cell, pts):
+        e[idx] = _mesh_about(cell, corner).element_finder()(q[0], q[1])
     cent = np.einsum("ieq,eq->ie", s.xq[:, e], s.dx[e]) / s.elem_area[e]
     hk = s.elem_h[e]
     pe = z[s.p_dofs[e]]
@@ -116,42 +148,10 @@ def branch_point(cell: SlabCell, st: CellState, seconds: float = 0.0, stability:
     """Diagnostics of a converged branch state."""
     r = st.result
     return SlabBranchPoint(
-        h=cell.h(st), eps=st.eps, energy_excess=cell.energy_excess(st), h_bottom=cell.h_bottom(st),
+        h=cell.h(st), eps=st.eps, energy_excess=cell.energy_excess(st), h_bottom=cell.h_bottom(st), far_shift=cell.far_surface_shift(st),
         n_active=int(st.active.sum()), max_penetration=r.max_penetration if r else 0.0,
         iterations=r.iterations if r else 0,
         unstable_modes=cell.unstable_modes(st) if stability else -1, seconds=seconds)
-
-
-def follow_branch(cell: SlabCell, state: CellState, depths, options: NewtonOptions = NewtonOptions(),
-                  stability_every: int = 0, progress=None):
-    """Tip-depth continuation through ``depths``; returns ``(points, states)``.
-
-    Each solve starts from the previous state extrapolated linearly in ``h`` (secant). With
-    ``stability_every = k > 0`` the unstable modes are counted at every k-th point.
-    """
-    pts, states = [], []
-    prev, st = None, state
-    for i, h in enumerate(depths):
-        t0 = time.perf_counter()
-        guess = st
-        if prev is not None:
-            hp, hc = cell.h(prev), cell.h(st)
-            if abs(hc - hp) > 0:
-                t = (h - hc) / (hc - hp)
-                guess = CellState(st.z + t * (st.z - prev.z), st.eps + t * (st.eps - prev.eps), st.active)
-        try:
-            new = cell.solve(guess, depth=float(h), options=options)
-        except ConvergenceError:
-            new = cell.solve(st, depth=float(h), options=options)
-        prev, st = st, new
-        stab = stability_every > 0 and i % stability_every == 0
-        p = branch_point(cell, st, time.perf_counter() - t0, stab)
-        log.info("branch h=%.5f eps=%.6f dE=%.3e contacts=%d its=%d", p.h, p.eps, p.energy_excess, p.n_active, p.iterations)
-        if progress is not None:
-            progress(i + 1, len(depths), f"h={p.h:.4f} eps={p.eps:.6f} dE={p.energy_excess:.3e}")
-        pts.append(p)
-        states.append(st)
-    return pts, states
 
 
 @dataclass(frozen=True)

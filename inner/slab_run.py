@@ -9,7 +9,6 @@ Expected runtime on 2 cores: ``quick`` (~3e4 dofs) about 1-2 minutes, full resol
 
 from __future__ import annotations
 
-import dataclasses
 import logging
 import time
 from dataclasses import dataclass, field
@@ -19,7 +18,7 @@ import numpy as np
 from outer.errors import ConvergenceError, ParameterError
 
 from .slab import CellState, SlabCell
-from .slab_branch import AlphaFit, SlabBranchPoint, branch_point, fit_alpha, nucleate, transfer
+from .slab_branch import AlphaFit, branch_point, fit_alpha, nucleate, transfer
 from .slab_mesh import SlabMeshSpec
 from .solver import NewtonOptions
 
@@ -167,6 +166,22 @@ def _trace(cell: SlabCell, st: CellState, depths, stab_every: int, progress, max
     return out_p, out_s
 
 
+def _settle(cell: SlabCell, st: CellState, rounds: int = 4, steps: int = 10, eta: float = 5.0) -> CellState:
+    """Bordered (depth-controlled) solve of a freshly nucleated state; if it fails, relax with
+    more damped steps at fixed ``eps`` and try again (a crease on the unstable part of a
+    subcritical branch drifts slowly after the release)."""
+    for k in range(rounds):
+        try:
+            return cell.solve(st, depth=cell.h(st))
+        except ConvergenceError:
+            if k == rounds - 1:
+                raise
+            for _ in range(steps):
+                st = cell.solve(st, st.eps, eta=eta, z_prev=st.z)
+            log.info("settling the nucleated crease: h = %.4f after %d more damped steps", cell.h(st), steps)
+    raise AssertionError("unreachable")
+
+
 def simulate(spec: SimulationSpec, progress=None) -> SimulationResult:
     """Run the branch of ``spec``; ``progress(message)`` is called after each stage/point."""
     t_start = time.perf_counter()
@@ -174,7 +189,7 @@ def simulate(spec: SimulationSpec, progress=None) -> SimulationResult:
     coarse = SlabCell(spec.support, spec.nucleation_mesh(), spec.faces)
     say(f"nucleating on the coarse mesh ({coarse.n_dofs} dofs) at eps = {spec.eps_nuc}")
     st = nucleate(coarse, spec.eps_nuc, ell=0.08, n_push=10, n_hold=2, n_release=6, n_relax=4)
-    st = coarse.solve(st, depth=coarse.h(st))
+    st = _settle(coarse, st)
     h0 = coarse.h(st)
     fine = SlabCell(spec.support, spec.fine_mesh(), spec.faces)
     say(f"creased: h = {h0:.4f}, eps = {st.eps:.5f}; transfer to the fine mesh ({fine.n_dofs} dofs, "
@@ -194,5 +209,5 @@ def simulate(spec: SimulationSpec, progress=None) -> SimulationResult:
         i = int(np.argmin([abs(p.h - target) for p in pts]))
         keep[round(pts[i].h, 6)] = sts[i]
     return SimulationResult(spec=spec, points=pts, fit=fit, grid=grid, cell=fine, states=keep,
-                            seconds=time.perf_counter() - t_start, n_dofs=fine.n_dofs,
+                            seconds=time.perf_counter() - t_start, n_dofs=int(fine.n_dofs),
                             tip_size=float(fine.space.elem_h.min()))

@@ -10,7 +10,7 @@ import numpy as np
 
 __all__ = ["plot_bifurcation", "plot_deformed", "write_vtu", "write_branch_csv"]
 
-_CSV_FIELDS = ("h", "eps", "energy_excess", "energy_per_period", "h_bottom", "n_active",
+_CSV_FIELDS = ("h", "eps", "energy_excess", "energy_per_period", "h_bottom", "far_shift", "n_active",
                "max_penetration", "iterations", "unstable_modes", "seconds")
 
 

@@ -74,3 +74,25 @@ def test_fit_alpha_recovers_synthetic_branch():
     assert f1.alpha == pytest.approx(2.0, rel=1e-9) and f1.eps_c == pytest.approx(0.35, abs=1e-12)
     f2 = fit_alpha(h, eps, 0.0, 0.02, order=1)
     assert f2.alpha == pytest.approx(2.0, rel=0.02)
+
+
+@pytest.mark.parametrize("faces", ["one", "both"])
+def test_transfer_is_exact_for_quadratic_fields(faces):
+    # reason: mesh transfer interpolates with the source's Q2 basis, so a quadratic
+    # displacement perturbation must arrive exactly (round-off) on the finer mesh, including
+    # the nodes at the bottom crease corner (probed relative to that corner)
+    from inner.slab_branch import transfer
+
+    c = SlabCell("free", SlabMeshSpec(L=2.4, r_min=3e-3, r_min_bottom=3e-3 if faces == "both" else 0.05, n_seg=4), faces)
+    f = SlabCell("free", SlabMeshSpec(L=2.4, r_min=1e-4, r_min_bottom=1e-4 if faces == "both" else 0.05, n_seg=6), faces)
+
+    def perturbed(cell):
+        st = cell.homogeneous(0.3)
+        X = cell.space.node_x
+        st.z[0: cell.space.n_u: 2] += 0.01 * X[0] * X[1]
+        st.z[1: cell.space.n_u: 2] += 0.02 * X[0] ** 2
+        return st
+
+    t = transfer(perturbed(c), c, f)
+    n = f.space.n_u
+    assert np.max(np.abs(t.z[:n] - perturbed(f).z[:n])) < 1e-14
