@@ -9,9 +9,12 @@ Procedure (all bounded, all logged):
 1. nucleate a crease once on a mildly graded mesh (:func:`inner.isolated.nucleate`);
 2. for each mesh: transfer, relax, follow the branch ``eps(h)`` down the list of depths;
 3. ``eps_c`` (branch): least-squares ``eps = eps_c + k h^2`` over the depths ``<= h_fit``;
-4. ``eps_c`` (energy): zero of the excess energy at fixed ``h`` (tip held), extrapolated
-   linearly in ``h^2`` (paper Eq. inner_energy);
-5. ``a``, ``b``: reciprocity integrals on several annuli and depths, least-squares fit as a
+4. ``eps_c`` (energy): the strain ``eps_E(h)`` at which a crease of depth ``h`` has zero
+   excess energy over the flat state (paper Eq. inner_energy), from the branch point by one
+   Newton step in ``eps`` with the exact envelope derivative
+   (:func:`inner.isolated.energy_zero_estimate`), extrapolated linearly in ``h^2``;
+5. ``a``, ``b``: reciprocity integrals on several annuli and depths (domain sizes ``R/h``),
+   extrapolated to ``R/h -> inf`` (:func:`_extrapolate_domain`); least-squares fits as a
    cross-check; ``c``: fit of the element pressures against ``ln |Y|`` near the tip.
 
 Error estimates: the finest mesh gives the value; its uncertainty is the largest of (i) the
@@ -29,7 +32,7 @@ import numpy as np
 
 from outer.fe.mesh import QuarterDiscSpec
 
-from .isolated import energy_zero_strain, fit_eps_c, follow_branch, nucleate, relax, transfer
+from .isolated import energy_strain_derivative, energy_zero_estimate, fit_eps_c, follow_branch, nucleate, relax, transfer
 from .multipole import fit_multipoles, reciprocity_coefficients, tip_pressure_log_coefficient
 from .sulcus import SulcusDomain
 
@@ -45,7 +48,6 @@ class ComputeSettings:
     meshes: tuple = ((6, 1.5, 1e-5), (8, 1.5, 1e-5), (12, 1.5, 1e-5))  # (n_theta, aspect, r_min)
     depths: tuple = (0.04, 0.03, 0.02, 0.015, 0.01, 0.007, 0.005)
     h_fit: float = 0.02
-    energy_depths: tuple = (0.02, 0.01, 0.005)
     multipole_depths: tuple = (0.02, 0.01, 0.005)
     multipole_reference_depth: float = 0.01
     annuli: tuple = ((3.0, 12.0), (4.0, 16.0), (6.0, 24.0), (8.0, 32.0), (12.0, 48.0))
@@ -57,9 +59,8 @@ class ComputeSettings:
 
 FULL = ComputeSettings()
 QUICK = ComputeSettings(
-    meshes=((4, 1.5, 1e-4), (6, 1.5, 1e-4)),
+    meshes=((4, 1.5, 1e-5), (6, 1.5, 1e-5)),
     depths=(0.04, 0.03, 0.02, 0.015, 0.01),
-    energy_depths=(0.02, 0.01),
     multipole_depths=(0.02, 0.01),
 )
 
@@ -67,6 +68,33 @@ QUICK = ComputeSettings(
 def _mesh(m) -> QuarterDiscSpec:
     nt, aspect, r_min = m
     return QuarterDiscSpec(R=1.0, r_min=r_min, n_theta=nt, aspect=aspect)
+
+
+def _extrapolate_domain(mult: list, s: ComputeSettings) -> dict:
+    """``a``, ``b`` extrapolated to an infinite domain.
+
+    The reciprocity values drift with the domain size roughly linearly in ``h/R`` (measured:
+    halving ``h/R`` halves the change), so for each annulus the two largest domains are
+    combined as ``x_inf = 2 x(h_min) - x(2 h_min)`` (needs depths ``h_min`` and ``2 h_min``);
+    the value is the median over annuli, the spread over annuli and the size of the
+    extrapolation step enter the uncertainty.
+    """
+    hs = sorted({m["h"] for m in mult})
+    h1 = hs[0]
+    h2 = min(hs[1:], key=lambda x: abs(x - 2 * h1))
+    out = {}
+    for key in ("a", "b"):
+        x1 = {tuple(m["annulus"]): m[key] for m in mult if m["h"] == h1}
+        x2 = {tuple(m["annulus"]): m[key] for m in mult if m["h"] == h2}
+        r = (h2 / h1 - 1.0)
+        xinf = [x1[k] + (x1[k] - x2[k]) / r for k in x1]
+        val = float(np.median(xinf))
+        out[key] = val
+        out[f"{key}_largest_domain"] = float(np.median(list(x1.values())))
+        out[f"{key}_spread_annuli"] = float(np.ptp(xinf))
+        out[f"{key}_extrapolation_step"] = abs(val - out[f"{key}_largest_domain"])
+        out[f"{key}_by_annulus_inf"] = [float(x) for x in xinf]
+    return out
 
 
 def _per_mesh(dom: SulcusDomain, seed_state, seed_dom, s: ComputeSettings) -> dict:
@@ -78,11 +106,12 @@ def _per_mesh(dom: SulcusDomain, seed_state, seed_dom, s: ComputeSettings) -> di
     eps = np.array([p.eps for p in pts])
     sel = h <= s.h_fit + 1e-12
     ec_b, se_b, coef_b = fit_eps_c(h[sel], eps[sel])
-    e_E = []
-    for hh in s.energy_depths:
-        e_E.append(energy_zero_strain(dom, by_h[hh], hh))
-        log.info("energy-zero strain at h=%.3g: %.6f", hh, e_E[-1])
-    ec_e, se_e, coef_e = fit_eps_c(np.array(s.energy_depths), np.array(e_E))
+    sel2 = h <= s.h_fit / 1.5 + 1e-12
+    ec_b2 = fit_eps_c(h[sel2], eps[sel2])[0] if sel2.sum() >= 3 else ec_b
+    e_E = [energy_zero_estimate(dom, stt) for stt in states]
+    k_E = [-energy_strain_derivative(dom, stt) / p.h**2 for p, stt in zip(pts, states)]
+    ec_e, se_e, coef_e = fit_eps_c(h[sel], np.array(e_E)[sel])
+    ec_e2 = fit_eps_c(h[sel2], np.array(e_E)[sel2])[0] if sel2.sum() >= 3 else ec_e
     mult = []
     for hh in s.multipole_depths:
         stt = by_h[hh]
@@ -96,22 +125,27 @@ def _per_mesh(dom: SulcusDomain, seed_state, seed_dom, s: ComputeSettings) -> di
             f = fit_multipoles(dom, by_h[hh], r_in=r_in)
             lsq_all.append({"h": hh, "annulus": list(f.annulus), "a": f.a, "b": f.b, "rel_residual": f.rel_residual})
     c, gmax = tip_pressure_log_coefficient(dom, by_h[s.multipole_reference_depth], s.tip_range)
-    ref = [m for m in mult if m["h"] == s.multipole_reference_depth]
+    mid = float(np.sqrt(s.tip_range[0] * s.tip_range[1]))
+    c_lo, _ = tip_pressure_log_coefficient(dom, by_h[s.multipole_reference_depth], (s.tip_range[0], mid))
+    c_hi, _ = tip_pressure_log_coefficient(dom, by_h[s.multipole_reference_depth], (mid, s.tip_range[1]))
+    ext = _extrapolate_domain(mult, s)
     out = {
         "mesh": {"n_theta": dom.spec.n_theta, "aspect": dom.spec.aspect, "r_min": dom.spec.r_min,
                  "ratio": dom.spec.ratio, "n_rings": dom.spec.n_rings, "n_dofs": int(dom.space.n),
                  "n_elements": int(dom.mesh.t.shape[1]),
                  "min_element_size": float(dom.space.elem_h.min())},
         "branch": [asdict(p) for p in pts],
-        "eps_c_branch": ec_b, "eps_c_branch_stderr": se_b, "h2_slope": float(1.0 / coef_b[1]),
-        "energy_depths": list(s.energy_depths), "eps_energy_zero": [float(x) for x in e_E],
-        "eps_c_energy": ec_e, "eps_c_energy_stderr": se_e,
+        "eps_c_branch": ec_b, "eps_c_branch_stderr": se_b, "eps_c_branch_small_h_fit": ec_b2, "h2_slope": float(1.0 / coef_b[1]),
+        "energy_depths": [float(x) for x in h], "eps_energy_zero": [float(x) for x in e_E],
+        "energy_slope_over_h2": [float(x) for x in k_E],
+        "eps_c_energy": ec_e, "eps_c_energy_stderr": se_e, "eps_c_energy_small_h_fit": ec_e2,
         "multipoles": mult,
-        "a": float(np.median([m["a"] for m in ref])), "b": float(np.median([m["b"] for m in ref])),
-        "a_spread": float(np.ptp([m["a"] for m in mult])), "b_spread": float(np.ptp([m["b"] for m in mult])),
+        **ext,
         "lsq_fit": {"a": lsq.a, "b": lsq.b, "annulus": list(lsq.annulus), "rel_residual": lsq.rel_residual},
         "lsq_fits": lsq_all,
-        "tip_pressure_log_coefficient": c, "tip_max_grad_u": gmax,
+        "tip_pressure_log_coefficient": c, "tip_pressure_log_coefficient_lower_half": c_lo,
+        "tip_pressure_log_coefficient_upper_half": c_hi,
+        "tip_max_grad_u": gmax,
         "max_penetration_over_h": float(max(p.max_penetration / p.h for p in pts)),
         "seconds": time.time() - t0,
     }
@@ -136,12 +170,16 @@ def compute_inner_constants(settings: ComputeSettings = FULL) -> dict:
     prev = rows[-2] if len(rows) > 1 else fine
     unc = {
         "eps_c": float(max(abs(fine["eps_c_branch"] - prev["eps_c_branch"]), fine["eps_c_branch_stderr"],
-                           abs(fine["eps_c_branch"] - fine["eps_c_energy"]))),
-        "eps_c_energy": float(max(abs(fine["eps_c_energy"] - prev["eps_c_energy"]), fine["eps_c_energy_stderr"])),
-        "a": float(max(abs(fine["a"] - prev["a"]), fine["a_spread"])),
-        "b": float(max(abs(fine["b"] - prev["b"]), fine["b_spread"])),
-        "tip_pressure_log_coefficient": float(abs(fine["tip_pressure_log_coefficient"]
-                                                  - prev["tip_pressure_log_coefficient"])),
+                           abs(fine["eps_c_branch"] - fine["eps_c_energy"]),
+                           abs(fine["eps_c_branch"] - fine["eps_c_branch_small_h_fit"]))),
+        "eps_c_energy": float(max(abs(fine["eps_c_energy"] - prev["eps_c_energy"]), fine["eps_c_energy_stderr"],
+                                  abs(fine["eps_c_energy"] - fine["eps_c_energy_small_h_fit"]))),
+        "a": float(max(abs(fine["a"] - prev["a"]), fine["a_spread_annuli"], fine["a_extrapolation_step"])),
+        "b": float(max(abs(fine["b"] - prev["b"]), fine["b_spread_annuli"], fine["b_extrapolation_step"])),
+        "tip_pressure_log_coefficient": float(max(
+            abs(fine["tip_pressure_log_coefficient"] - prev["tip_pressure_log_coefficient"]),
+            abs(fine["tip_pressure_log_coefficient"] - fine["tip_pressure_log_coefficient_lower_half"]),
+            abs(fine["tip_pressure_log_coefficient"] - fine["tip_pressure_log_coefficient_upper_half"]))),
     }
     return {
         "eps_c": fine["eps_c_branch"],

@@ -36,7 +36,8 @@ from .sulcus import SulcusDomain, SulcusState
 
 __all__ = [
     "BranchPoint", "nucleate", "transfer", "relax", "follow_branch", "pinned_solve",
-    "energy_zero_strain", "fit_eps_c", "surface_penetration",
+    "energy_zero_strain", "energy_strain_derivative", "energy_zero_estimate", "fit_eps_c",
+    "surface_penetration",
 ]
 
 log = logging.getLogger(__name__)
@@ -192,6 +193,28 @@ def energy_zero_strain(dom: SulcusDomain, st: SulcusState, h: float, deps: float
         e2 = e1 - f1 * (e1 - e0) / (f1 - f0)
         e0, f0, e1, cur = e1, f1, e2, s1
     raise ConvergenceError("energy-zero strain did not converge", hist)
+
+
+def energy_strain_derivative(dom: SulcusDomain, st: SulcusState) -> float:
+    """``d(dE)/d eps`` at fixed tip depth: far-field reaction work minus the flat state's.
+
+    Envelope theorem: with all constraints held, ``dPi/d eps = R(z) . d`` where ``d`` moves the
+    Dirichlet values with ``eps`` (free rows of ``R`` vanish; ``d`` is zero on the tip and on
+    active contact dofs), so no extra solve is needed.
+    """
+    d = dom.eps_direction(st.eps, st.active)
+    zf = dom.reference_field(st.eps)
+    d0 = dom.eps_direction(st.eps)
+    return float(dom.model.residual(st.z) @ d - dom.model.residual(zf) @ d0)
+
+
+def energy_zero_estimate(dom: SulcusDomain, st: SulcusState) -> float:
+    """Strain at which the crease of the branch state's depth has zero excess energy.
+
+    One Newton step in ``eps`` on ``dE(eps; h)`` from the branch point (error ``O(h^4)``):
+    ``eps_E = eps - dE / (d dE / d eps)``.
+    """
+    return float(st.eps - dom.energy_excess(st) / energy_strain_derivative(dom, st))
 
 
 def fit_eps_c(h: np.ndarray, eps: np.ndarray, degree: int = 1) -> tuple[float, float, np.ndarray]:

@@ -40,8 +40,12 @@ class SimulationSpec:
     eps_nucleate
         Strain at which the crease is nucleated (default 0.37, or 0.36 for a free slab).
     h_fit
-        Tip-depth range of the near-threshold fit (default: quick (0.012, 0.05), full
-        (0.006, 0.04)).
+        Tip-depth range of the near-threshold fit (default: quick (0.012, 0.1), full
+        (0.005, 0.1); the lower end keeps ``h >~ 100 r_min`` so that the tip is resolved).
+    fit_order
+        1: ``eps = eps_c + h**2/alpha``; 2 (default): with a ``c h**3`` correction (the O(h)
+        relative corrections of the matching expansion, e.g. the outer field's shift of the
+        surface at the tip, which is large for a free slab near flexural buckling).
     h_max
         Deepest point traced (for the bifurcation diagram).
     n_seg, r_min
@@ -56,6 +60,7 @@ class SimulationSpec:
     quick: bool = False
     eps_nucleate: float | None = None
     h_fit: tuple | None = None
+    fit_order: int = 2
     h_max: float = 0.25
     n_seg: int | None = None
     r_min: float | None = None
@@ -78,7 +83,7 @@ class SimulationSpec:
     def fit_range(self) -> tuple:
         if self.h_fit is not None:
             return tuple(self.h_fit)
-        return (0.012, 0.05) if self.quick else (0.006, 0.04)
+        return (0.012, 0.1) if self.quick else (0.005, 0.1)
 
     def fine_mesh(self) -> SlabMeshSpec:
         n_seg = self.n_seg or (6 if self.quick else 8)
@@ -202,7 +207,7 @@ def simulate(spec: SimulationSpec, progress=None) -> SimulationResult:
     pts = down_p[::-1] + up_p
     sts = down_s[::-1] + up_s
     on_grid = [p for p in pts if np.min(np.abs(np.log(grid / p.h))) < 1e-9]
-    fit = fit_alpha([p.h for p in on_grid], [p.eps for p in on_grid], *spec.fit_range)
+    fit = fit_alpha([p.h for p in on_grid], [p.eps for p in on_grid], *spec.fit_range, order=spec.fit_order)
     say(f"alpha_fe = {fit.alpha:.4f} +- {fit.alpha_stderr:.1e}, eps_c_fe = {fit.eps_c:.5f}")
     keep = {}
     for target in (spec.fit_range[1], 0.5 * (spec.fit_range[1] + spec.h_max), spec.h_max):

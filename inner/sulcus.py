@@ -71,7 +71,7 @@ class SulcusDomain:
         self._dir = dir_dofs
         self.contact_nodes = np.setdiff1d(surface, np.concatenate([mirror, far]))
         self.laplacian = self.model.laplacian()
-        self.solver = LinearSolver(rtol=1e-7)
+        self.solver = LinearSolver(rtol=1e-6)  # inexact Newton: 1e-6 keeps convergence fast
         assert np.allclose(X[:, 0], 0.0), "node 0 must be the origin"
 
     # ------------------------------------------------------------------ states
