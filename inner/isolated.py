@@ -177,7 +177,12 @@ def energy_zero_strain(dom: SulcusDomain, st: SulcusState, h: float, deps: float
     """Strain ``eps_E(h)`` at which a crease of depth ``h`` (tip held) has zero excess energy.
 
     Secant iteration on ``dE(eps)`` starting from the branch state ``st`` (bounded; raises
-    :class:`ConvergenceError` with the history if it does not converge to 1e-9 in eps).
+    :class:`ConvergenceError` with the history if it does not converge to 1e-8 in eps).
+
+    Warning: holding the tip by pinning one node is a weak (logarithmic) constraint in 2D, so
+    at fixed ``eps`` the tangent is nearly singular along the sulcus' scale mode and Newton
+    often fails on fine meshes. :func:`energy_zero_estimate` (no extra solve) is the robust
+    route and is what :mod:`inner.compute` uses.
     """
     e0, e1 = st.eps, st.eps - deps
     s0 = pinned_solve(dom, st, e0, h)
