@@ -15,6 +15,10 @@ from .theory import alpha_curve, select_wavelength
 __all__ = ["Alpha", "Wavelength", "Plot"]
 
 
+def _faces(faces: str) -> str:
+    return "one face" if faces == "one" else "both faces"
+
+
 def _constants_json(c) -> dict:
     return {"eps_c": c.eps_c, "a": c.a, "constants_source": c.source}
 
@@ -47,7 +51,7 @@ class Alpha:
             for row in rows:
                 w.writerow({k: repr(v) for k, v in row.items()})
         else:
-            print(f"{args.support} slab, sulci on {args.faces} face(s); eps_c = {c.eps_c:.6f},"
+            print(f"{args.support} slab, sulci on {_faces(args.faces)}; eps_c = {c.eps_c:.6f},"
                   f" a = {c.a:.6f}")
             print(f"{'L':>10} {'alpha':>14} {'reduced_energy':>16}  nature")
             for r in results:
@@ -77,7 +81,7 @@ class Wavelength:
             return 0
         nature = "supercritical" if w.alpha > 0 else "subcritical"
         edge = " (at the edge of the search range)" if w.at_boundary else ""
-        print(f"A {w.support} slab with sulci on {w.faces} face(s) creases at eps_c = "
+        print(f"A {w.support} slab with sulci on {_faces(w.faces)} creases at eps_c = "
               f"{c.eps_c:.4f} with period L = {w.L:.4f} thicknesses{edge} (Eulerian "
               f"{w.L_eulerian:.4f}); the onset is {nature}: h^2 = {w.alpha:.4f} (eps - eps_c),"
               f" reduced energy {w.reduced_energy:.4f} (a = {c.a:.4f}).")

@@ -18,7 +18,7 @@ def _arrays(results):
 
 def _title(results):
     p, c = results[0].pattern, results[0].constants
-    return (f"{p.support} slab, sulci on {p.faces} face(s); "
+    return (f"{p.support} slab, sulci on {'one face' if p.faces == 'one' else 'both faces'}; "
             f"$\\epsilon_c$ = {c.eps_c:.4f}, a = {c.a:.4f}")
 
 
