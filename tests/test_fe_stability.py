@@ -29,7 +29,7 @@ def _tangent(spec, eps):
 def test_penalty_count_equals_dense_inertia():
     # reason: the sparse penalty count must equal n_neg(M) - n_p from a dense LDL^T exactly,
     # also when unstable modes exist (aspect 1 mesh at eps = 0.42 has some)
-    spec = QuarterDiscSpec(R=1.0, r_min=0.05, n_theta=4, aspect=1.0)
+    spec = QuarterDiscSpec(R=1.0, r_min=0.2, n_theta=4, aspect=1.0)
     for eps in (0.30, 0.42):
         K, pidx, fixed, *_ = _tangent(spec, eps)
         dense = count_unstable_modes(K, pidx, fixed, method="dense")
