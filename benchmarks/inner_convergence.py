@@ -42,6 +42,15 @@ def table(data: dict) -> str:
     out.append("|---|" + "---|" * len(rows[0]["energy_depths"]))
     for r in rows:
         out.append(f"| {r['mesh']['n_theta']} | " + " | ".join(f"{e:.6f}" for e in r["eps_energy_zero"]) + " |")
+    from inner.multipole import dipole_from_energy_slope
+
+    out.append("\n## Dipole from the energy slope (reciprocity flux at the outer boundary |Y| = R/h)\n")
+    out.append("| n_theta | " + " | ".join(f"R/h={1/h:.0f}" for h in hs) + " |")
+    out.append("|---|" + "---|" * len(hs))
+    for r in rows:
+        if "energy_slope_over_h2" in r:
+            vals = [dipole_from_energy_slope(k, p["eps"]) for k, p in zip(r["energy_slope_over_h2"], r["branch"])]
+            out.append(f"| {r['mesh']['n_theta']} | " + " | ".join(f"{v:.4f}" for v in vals) + " |")
     out.append("\n## Dipole a and quadrupole b (reciprocity integrals) by domain size and annulus\n")
     out.append("| n_theta | R/h | annulus (inner units) | a | b |")
     out.append("|---|---|---|---|---|")

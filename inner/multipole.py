@@ -29,7 +29,10 @@ from outer.halfspace import homogeneous_solution
 
 from .sulcus import SulcusDomain, SulcusState
 
-__all__ = ["MultipoleFit", "fit_multipoles", "reciprocity_coefficients", "tip_pressure_log_coefficient"]
+__all__ = [
+    "MultipoleFit", "fit_multipoles", "reciprocity_coefficients", "tip_pressure_log_coefficient",
+    "dipole_flux_normalisation", "dipole_from_energy_slope",
+]
 
 
 @dataclass(frozen=True)
@@ -162,3 +165,33 @@ def _phi(space) -> np.ndarray:
     """Scalar Q2 shape-function values at quadrature points, (nel, 9, nq)."""
     b = space.basis
     return np.stack([b.basis[a][0].value for a in range(b.Nbfun)], axis=1)
+
+
+def dipole_flux_normalisation(eps: float, n: int = 64) -> float:
+    """Outward reciprocity flux ``Phi(F_-1, F_1)`` through the quarter circle ``|Y| = 1``.
+
+    Path independent (any radius); Gauss-Legendre in the polar angle on ``(-pi/2, 0)``.
+    """
+    t, wt = np.polynomial.legendre.leggauss(n)
+    th = -0.25 * np.pi * (1.0 - t)  # maps (-1, 1) -> (-pi/2, 0)
+    Y = np.stack([np.cos(th), np.sin(th)])
+    Fm = homogeneous_solution(-1, Y, eps)
+    Fp = homogeneous_solution(1, Y, eps)
+    J = np.einsum("ijk,ik->jk", _incremental_stress(Fm, eps), Fp.u) - np.einsum(
+        "ijk,ik->jk", _incremental_stress(Fp, eps), Fm.u)
+    return float(np.sum(np.einsum("jk,jk->k", J, Y) * wt) * 0.25 * np.pi)
+
+
+def dipole_from_energy_slope(k: float, eps: float) -> float:
+    """Dipole strength from the energy slope ``k = -(d dE/d eps) / h^2`` of a crease in a
+    displacement-controlled domain.
+
+    Notes
+    -----
+    ``dE/d eps`` is the work of the far-boundary reactions against ``dx_r/d eps = -F_1/lam^2``
+    (envelope theorem); on the Dirichlet boundary ``v = 0``, so it equals the reciprocity flux
+    ``-(h^2/lam^2) Phi(v_s, F_1)`` through ``|Y| = R/h``: ``a = k lam^2 / Phi(F_-1, F_1)``.
+    This measures the dipole at the outer boundary, the annulus integrals at ``|Y| ~ 3-50``.
+    """
+    lam = 1.0 - eps
+    return float(k * lam**2 / dipole_flux_normalisation(eps))

@@ -42,3 +42,17 @@ def test_quick_recompute_agrees_with_cache(tmp_path, data):
     for key in ("eps_c", "a", "b", "tip_pressure_log_coefficient"):
         tol = q["uncertainty"][key] + data["uncertainty"][key]
         assert abs(q[key] - data[key]) <= tol, (key, q[key], data[key], tol)
+
+
+def test_dipole_from_energy_slope_matches_reciprocity(data):
+    # reason: the energy slope d(dE)/d eps is the reciprocity flux through the outer (Dirichlet)
+    # boundary, the annulus integral the same flux at |Y| = 12-48; path independence => equal
+    # to within the observed annulus drift (~1%) for the largest domain (R/h = 200)
+    from inner.multipole import dipole_from_energy_slope
+
+    row = data["convergence"][-1]
+    i = min(range(len(row["branch"])), key=lambda j: row["branch"][j]["h"])
+    a_k = dipole_from_energy_slope(row["energy_slope_over_h2"][i], row["branch"][i]["eps"])
+    h = row["branch"][i]["h"]
+    a_ann = [m["a"] for m in row["multipoles"] if m["h"] == h and m["annulus"][0] >= 8]
+    assert all(abs(a_k - x) < 0.01 * abs(x) for x in a_ann), (a_k, a_ann)
