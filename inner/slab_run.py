@@ -203,7 +203,8 @@ def simulate(spec: SimulationSpec, progress=None) -> SimulationResult:
     i0 = int(np.argmin(np.abs(np.log(grid / h0))))
     st = fine.solve(transfer(st, coarse, fine), depth=h0, options=NewtonOptions(max_iter=40))
     down_p, down_s = _trace(fine, st, grid[i0:], spec.stability_every, say)
-    up_p, up_s = _trace(fine, down_s[0], grid[:i0][::-1], spec.stability_every, say, strict=False)
+    start = next(st for p, st in zip(down_p, down_s) if abs(p.h - grid[i0]) < 1e-12 * grid[i0])
+    up_p, up_s = _trace(fine, start, grid[:i0][::-1], spec.stability_every, say, strict=False)
     pts = down_p[::-1] + up_p
     sts = down_s[::-1] + up_s
     on_grid = [p for p in pts if np.min(np.abs(np.log(grid / p.h))) < 1e-9]

@@ -22,6 +22,7 @@ from dataclasses import asdict
 
 import numpy as np
 
+from inner.slab_branch import fit_alpha
 from outer.errors import ParameterError
 
 from .constants import InnerConstants
@@ -50,6 +51,8 @@ def compare(result, constants: InnerConstants, h_energy: float = 0.15) -> dict:
     m = (h >= fit.h_range[0]) & (h <= h_energy)
     d = eps[m] - fit.eps_c
     e_fe = float(np.sum(E[m] * d**2) / (spec.L * np.sum(d**4))) if m.sum() else float("nan")
+    on_grid = np.min(np.abs(np.log(h[:, None] / result.grid[None, :])), axis=1) < 1e-9
+    lin = fit_alpha(h[on_grid], eps[on_grid], fit.h_range[0], min(fit.h_range[1], 0.05), order=1)
     return {
         "support": spec.support, "L": spec.L, "faces": spec.faces, "quick": spec.quick,
         "alpha_fe": fit.alpha, "alpha_fe_stderr": fit.alpha_stderr, "alpha_theory": a_th,
@@ -57,7 +60,9 @@ def compare(result, constants: InnerConstants, h_energy: float = 0.15) -> dict:
         "eps_c_fe": fit.eps_c, "eps_c_fe_stderr": fit.eps_c_stderr,
         "eps_c": constants.eps_c, "a": constants.a, "constants_source": constants.source,
         "reduced_energy_fe": e_fe, "reduced_energy_theory": e_th, "theory_note": why,
-        "fit_h_range": list(fit.h_range), "fit_points": fit.n_points,
+        "fit_h_range": list(fit.h_range), "fit_points": fit.n_points, "fit_order": fit.order,
+        "alpha_fe_linear_fit": lin.alpha, "eps_c_fe_linear_fit": lin.eps_c,
+        "linear_fit_h_range": list(lin.h_range),
         "n_dofs": result.n_dofs, "smallest_element": result.tip_size,
         "mesh": asdict(result.cell.mesh), "seconds": result.seconds,
         "regularisation": "mesh only (no surface bending energy)",
