@@ -18,8 +18,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.linalg import null_space
-from scipy.optimize import brentq
 
 from .biot import eps_biot
 from .errors import ParameterError
@@ -60,6 +58,8 @@ def _family(k: float, eps: float, slab: Slab) -> str:
     if not (slab.top == slab.bottom and len(slab.layers) == 1):
         return "surface"
     lam = 1.0 - eps
+    from scipy.linalg import null_space  # lazy: scipy.linalg/optimize cost ~0.5 s to import
+
     v = null_space(bc_matrix(np.array([k]), lam, slab)[0], rcond=1e-8)
     if v.shape[1] != 1:
         return "degenerate"
@@ -115,6 +115,8 @@ def mode_thresholds(k: float, slab: Slab, eps_max: float | None = None) -> list[
         raise ParameterError(f"eps_max = {eps_max!r} must satisfy 0 < eps_max < 1")
     grid = np.concatenate([np.geomspace(1e-6, 0.02, 60), np.linspace(0.02, top, _GRID)[1:]])
     grid = np.unique(np.append(grid[grid < top - _RESOLUTION], top - _RESOLUTION))
+    from scipy.optimize import brentq  # lazy import (start-up time of the CLI)
+
     out = []
     for family, d in family_determinants(k, grid, slab).items():
         def f(e, family=family):

@@ -17,7 +17,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq, minimize_scalar
 
 from outer.errors import ParameterError
 from outer.thresholds import mode_thresholds
@@ -89,6 +88,8 @@ def longest_stable_period(support: str, eps: float) -> float:
     """
     if support != "free":
         return float("inf")
+    from scipy.optimize import brentq  # lazy: keeps `sulcasym alpha` start-up short
+
     slab = Pattern("free", 1.0).slab
 
     def excess(k):
@@ -126,6 +127,8 @@ def select_wavelength(support: str = "sliding", faces: str = "one",
     The default range is ``0.25 <= L <= 12`` (in thicknesses), cut below the longest stable
     period of an unsupported slab. ``at_boundary`` flags a minimum on the range's edge.
     """
+    from scipy.optimize import minimize_scalar  # lazy import (CLI start-up time)
+
     c = _constants(constants)
     lo, hi = L_range if L_range is not None else (0.25, 12.0)
     hi = min(hi, 0.999 * longest_stable_period(support, c.eps_c))
