@@ -10,7 +10,7 @@ from outer.modes import SUPPORTS
 
 from .patterns import FACES
 
-__all__ = ["period", "add_support", "add_faces", "emit_json"]
+__all__ = ["period", "add_support", "add_faces", "emit_json", "json_safe"]
 
 
 def period(text: str) -> float:
@@ -39,16 +39,17 @@ def add_faces(parser: argparse.ArgumentParser) -> None:
                              "bottom ones shifted by L/2)")
 
 
+def json_safe(v):
+    """``v`` with non-finite floats replaced by ``None`` (recursively), for strict JSON."""
+    if isinstance(v, float) and not math.isfinite(v):
+        return None
+    if isinstance(v, dict):
+        return {k: json_safe(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [json_safe(x) for x in v]
+    return v
+
+
 def emit_json(data: dict) -> None:
     """Print ``data`` as JSON (NaN/inf written as null)."""
-
-    def clean(v):
-        if isinstance(v, float) and not math.isfinite(v):
-            return None
-        if isinstance(v, dict):
-            return {k: clean(x) for k, x in v.items()}
-        if isinstance(v, (list, tuple)):
-            return [clean(x) for x in v]
-        return v
-
-    print(json.dumps(clean(data), indent=2))
+    print(json.dumps(json_safe(data), indent=2))

@@ -9,12 +9,11 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import pathlib
 import sys
 import time
 
-from .cli_common import add_faces, add_support, emit_json, period
+from .cli_common import add_faces, add_support, emit_json, json_safe, period
 
 
 def add_args(parser: argparse.ArgumentParser) -> None:
@@ -44,16 +43,6 @@ def _constants(args):
     return c
 
 
-def _clean(v):
-    if isinstance(v, float) and not math.isfinite(v):
-        return None
-    if isinstance(v, dict):
-        return {k: _clean(x) for k, x in v.items()}
-    if isinstance(v, (list, tuple)):
-        return [_clean(x) for x in v]
-    return v
-
-
 def run(args) -> int:
     from inner.slab_run import SimulationSpec
 
@@ -71,7 +60,7 @@ def run(args) -> int:
         print(f"[simulate {time.perf_counter() - t0:7.1f}s] {msg}", file=sys.stderr, flush=True)
 
     result, record = run_comparison(spec, constants, progress)
-    record = _clean(record)
+    record = json_safe(record)
     (out / "result.json").write_text(json.dumps(record, indent=2))
     sim_plots.write_branch_csv(record, out / "branch.csv")
     sim_plots.plot_bifurcation(record, out / "bifurcation.png")
