@@ -51,25 +51,50 @@ def table(data: dict) -> str:
         if "energy_slope_over_h2" in r:
             vals = [dipole_from_energy_slope(k, p["eps"]) for k, p in zip(r["energy_slope_over_h2"], r["branch"])]
             out.append(f"| {r['mesh']['n_theta']} | " + " | ".join(f"{v:.4f}" for v in vals) + " |")
+    if "a_energy_corrected" in rows[-1]:
+        out.append("\n## Image (finite-domain) correction of the dipole (`inner.domain_correction`)\n")
+        out.append("a_raw: energy-slope dipole (normalised by h^2); d0: translation of the image of F_-1 "
+                   "(unit disc); h_eff/h = 1 + a_raw d0 h/R; a_corrected = a_raw / (h_eff/h)^2; "
+                   "eps_local = eps - lam^2 a_raw d1 (h/R)^2 (strain seen by the crease).\n")
+        out.append("| n_theta | R/h | eps (branch) | a_raw | d0 | d1 | h_eff/h | a_corrected | eps_local |")
+        out.append("|---|---|---|---|---|---|---|---|---|")
+        for r in rows:
+            if "a_energy_corrected" not in r:
+                continue
+            for i, h in enumerate(r["energy_depths"]):
+                ratio = 1.0 + r["a_energy_raw"][i] * r["image_d0"][i] * h
+                out.append(f"| {r['mesh']['n_theta']} | {1/h:.0f} | {r['branch'][i]['eps']:.6f} | "
+                           f"{r['a_energy_raw'][i]:.4f} | {r['image_d0'][i]:.4f} | {r['image_d1'][i]:.3f} | "
+                           f"{ratio:.5f} | {r['a_energy_corrected'][i]:.4f} | {r['eps_local'][i]:.6f} |")
+    corr = "a_corrected" in rows[-1]["multipoles"][0]
     out.append("\n## Dipole a and quadrupole b (reciprocity integrals) by domain size and annulus\n")
-    out.append("| n_theta | R/h | annulus (inner units) | a | b |")
-    out.append("|---|---|---|---|---|")
+    out.append("| n_theta | R/h | annulus (inner units) | a | b |" + (" a corrected |" if corr else ""))
+    out.append("|---|---|---|---|---|" + ("---|" if corr else ""))
     for r in rows:
         for m in r["multipoles"]:
             out.append(f"| {r['mesh']['n_theta']} | {m['R_over_h']:.0f} | {m['annulus'][0]:g}-{m['annulus'][1]:g} | "
-                       f"{m['a']:.4f} | {m['b']:.3f} |")
+                       f"{m['a']:.4f} | {m['b']:.3f} |" + (f" {m['a_corrected']:.4f} |" if corr else ""))
+    lcorr = "d0_fit" in rows[-1].get("lsq_fits", [{}])[0]
     out.append("\n## Least-squares multipole fit (cross-check; degrees -3..3)\n")
-    out.append("| n_theta | R/h | annulus | a | b | rel. residual |")
-    out.append("|---|---|---|---|---|---|")
+    out.append("| n_theta | R/h | annulus | a | b | rel. residual |"
+               + (" degree-0 coefficient | image prediction a d0 h/R |" if lcorr else ""))
+    out.append("|---|---|---|---|---|---|" + ("---|---|" if lcorr else ""))
     for r in rows:
         for m in r.get("lsq_fits", []):
             out.append(f"| {r['mesh']['n_theta']} | {1/m['h']:.0f} | {m['annulus'][0]:g}-{m['annulus'][1]:g} | "
-                       f"{m['a']:.4f} | {m['b']:.3f} | {m['rel_residual']:.1e} |")
+                       f"{m['a']:.4f} | {m['b']:.3f} | {m['rel_residual']:.1e} |"
+                       + (f" {m['d0_fit']:.4f} | {m['d0_image']:.4f} |" if lcorr else ""))
     u = data["uncertainty"]
     out.append("\n## Result\n")
     out.append(f"- eps_c = {data['eps_c']:.5f} +- {u['eps_c']:.5f} (branch); "
                f"energy route {data['eps_c_energy']:.5f} +- {u['eps_c_energy']:.5f}")
     out.append(f"- a = {data['a']:.4f} +- {u['a']:.4f}, b = {data['b']:.3f} +- {u['b']:.3f}")
+    if "a_reciprocity_extrapolated" in rows[-1]:
+        f = rows[-1]
+        out.append(f"- a: image-corrected energy-slope dipole, h -> 0 intercept over h <= h_fit; corrected "
+                   f"spread over those depths {f['a_corrected_spread_depths']:.4f}, corrected reciprocity "
+                   f"(largest annulus, largest domain) {f['a_corrected_reciprocity_largest']:.4f}; "
+                   f"uncorrected reciprocity extrapolated linearly in h/R: {f['a_reciprocity_extrapolated']:.4f}")
     out.append(f"- c = {data['tip_pressure_log_coefficient']:.4f} +- {u['tip_pressure_log_coefficient']:.4f}")
     prov = data.get("provenance", {})
     out.append(f"- computed {prov.get('date')} in {prov.get('seconds', float('nan')):.0f} s ({prov.get('mode')} mode)")

@@ -13,12 +13,21 @@ Procedure (all bounded, all logged):
    excess energy over the flat state (paper Eq. inner_energy), from the branch point by one
    Newton step in ``eps`` with the exact envelope derivative
    (:func:`inner.isolated.energy_zero_estimate`), extrapolated linearly in ``h^2``;
-5. ``a``, ``b``: reciprocity integrals on several annuli and depths (domain sizes ``R/h``),
-   extrapolated to ``R/h -> inf`` (:func:`_extrapolate_domain`); least-squares fits as a
-   cross-check; ``c``: fit of the element pressures against ``ln |Y|`` near the tip.
+5. ``a``: the dipole from the energy slope (reciprocity flux through the outer boundary,
+   :func:`inner.multipole.dipole_from_energy_slope`) at every depth, corrected for the
+   image translation of the finite domain (:mod:`inner.domain_correction`: normalised by the
+   effective depth ``h_eff = h (1 + a d_0 h/R)`` instead of ``h``), which removes its ``O(h/R)``
+   drift; the value is the ``h -> 0`` intercept of a linear fit over the depths ``<= h_fit``.
+   Reciprocity integrals on several annuli and depths, raw, corrected and (as before)
+   extrapolated to ``R/h -> inf`` (:func:`_extrapolate_domain`, key
+   ``a_reciprocity_extrapolated``), and least-squares fits are cross-checks;
+   ``b``: reciprocity, extrapolated (:func:`_extrapolate_domain`; unchanged);
+   ``c``: fit of the element pressures against ``ln |Y|`` near the tip.
 
 Error estimates: the finest mesh gives the value; its uncertainty is the largest of (i) the
-change from the next-coarser mesh, (ii) the spread over annuli and depths (``a``, ``b``),
+change from the next-coarser mesh, (ii) the spread over annuli and depths (``b``; for ``a``: the spread of the corrected values
+over the depths ``<= h_fit``, the extrapolation step to ``h -> 0`` and the difference from the
+corrected reciprocity value of the largest annulus in the largest domain),
 (iii) the fit's standard error and the branch-vs-energy difference (``eps_c``).
 """
 
@@ -33,7 +42,8 @@ import numpy as np
 from outer.fe.mesh import QuarterDiscSpec
 
 from .isolated import energy_strain_derivative, energy_zero_estimate, fit_eps_c, follow_branch, nucleate, relax, transfer
-from .multipole import fit_multipoles, reciprocity_coefficients, tip_pressure_log_coefficient
+from .domain_correction import corrected_dipole, dirichlet_image_coefficients, local_strain
+from .multipole import dipole_from_energy_slope, fit_multipoles, reciprocity_coefficients, tip_pressure_log_coefficient
 from .sulcus import SulcusDomain
 
 __all__ = ["ComputeSettings", "QUICK", "FULL", "compute_inner_constants"]
@@ -97,6 +107,39 @@ def _extrapolate_domain(mult: list, s: ComputeSettings) -> dict:
     return out
 
 
+def _image_interpolant(dom: SulcusDomain, eps_values):
+    """``(d0, d1)`` of the image of ``F_-1`` as functions of ``eps`` (linear between the branch's
+    extreme strains; two linear solves on the mesh of the computation)."""
+    e_lo, e_hi = float(min(eps_values)), float(max(eps_values))
+    if e_hi - e_lo < 1e-6:
+        e_hi = e_lo + 1e-3
+    c_lo, c_hi = dirichlet_image_coefficients(dom, e_lo), dirichlet_image_coefficients(dom, e_hi)
+
+    def coef(e):
+        t = (e - e_lo) / (e_hi - e_lo)
+        return c_lo.d0 + t * (c_hi.d0 - c_lo.d0), c_lo.d1 + t * (c_hi.d1 - c_lo.d1)
+
+    return coef, [{"eps": c.eps, "d0": c.d0, "d1": c.d1} for c in (c_lo, c_hi)]
+
+
+def _corrected_dipole_summary(h, a_cor, mult, s: ComputeSettings) -> dict:
+    """Value and error terms of the image-corrected dipole (energy-slope route)."""
+    sel = h <= s.h_fit + 1e-12
+    slope, a0 = np.polyfit(h[sel], a_cor[sel], 1)
+    i_min = int(np.argmin(h))
+    h1 = min(m["h"] for m in mult)
+    r_big = max(m["annulus"][0] for m in mult)
+    a_rec = [m["a_corrected"] for m in mult if m["h"] == h1 and m["annulus"][0] == r_big][0]
+    return {
+        "a": float(a0),
+        "a_corrected_residual_slope": float(slope),
+        "a_corrected_spread_depths": float(np.ptp(a_cor[sel])),
+        "a_corrected_extrapolation_step": float(abs(a0 - a_cor[i_min])),
+        "a_corrected_reciprocity_largest": float(a_rec),
+        "a_corrected_annulus_difference": float(abs(a0 - a_rec)),
+    }
+
+
 def _per_mesh(dom: SulcusDomain, seed_state, seed_dom, s: ComputeSettings) -> dict:
     t0 = time.time()
     st = relax(dom, transfer(seed_state, seed_dom, dom))
@@ -112,23 +155,36 @@ def _per_mesh(dom: SulcusDomain, seed_state, seed_dom, s: ComputeSettings) -> di
     k_E = [-energy_strain_derivative(dom, stt) / p.h**2 for p, stt in zip(pts, states)]
     ec_e, se_e, coef_e = fit_eps_c(h[sel], np.array(e_E)[sel])
     ec_e2 = fit_eps_c(h[sel2], np.array(e_E)[sel2])[0] if sel2.sum() >= 3 else ec_e
+    image, image_table = _image_interpolant(dom, eps)
+    R = dom.spec.R
+    d0 = np.array([image(e)[0] for e in eps])
+    d1 = np.array([image(e)[1] for e in eps])
+    a_E = np.array([dipole_from_energy_slope(k, e) for k, e in zip(k_E, eps)])
+    a_E_cor = corrected_dipole(a_E, h / R, d0)
+    eps_loc = local_strain(eps, a_E, h / R, d1)
     mult = []
     for hh in s.multipole_depths:
         stt = by_h[hh]
         for r1, r2 in s.annuli:
             rc = reciprocity_coefficients(dom, stt, r1, r2)
-            mult.append({"h": hh, "R_over_h": 1.0 / hh, "annulus": [r1, r2], "a": rc["a"], "b": rc["b"]})
+            a_cor = float(corrected_dipole(rc["a"], hh / R, image(stt.eps)[0]))
+            mult.append({"h": hh, "R_over_h": R / hh, "annulus": [r1, r2], "a": rc["a"], "b": rc["b"],
+                         "a_corrected": a_cor})
     lsq = fit_multipoles(dom, by_h[s.multipole_reference_depth])
     lsq_all = []
     for hh in s.multipole_depths:
         for r_in in s.lsq_inner_radii:
             f = fit_multipoles(dom, by_h[hh], r_in=r_in)
-            lsq_all.append({"h": hh, "annulus": list(f.annulus), "a": f.a, "b": f.b, "rel_residual": f.rel_residual})
+            lsq_all.append({"h": hh, "annulus": list(f.annulus), "a": f.a, "b": f.b, "rel_residual": f.rel_residual,
+                            "d0_fit": f.coefficients[0],
+                            "d0_image": float(f.a * image(by_h[hh].eps)[0] * hh / R)})
     c, gmax = tip_pressure_log_coefficient(dom, by_h[s.multipole_reference_depth], s.tip_range)
     mid = float(np.sqrt(s.tip_range[0] * s.tip_range[1]))
     c_lo, _ = tip_pressure_log_coefficient(dom, by_h[s.multipole_reference_depth], (s.tip_range[0], mid))
     c_hi, _ = tip_pressure_log_coefficient(dom, by_h[s.multipole_reference_depth], (mid, s.tip_range[1]))
     ext = _extrapolate_domain(mult, s)
+    ext["a_reciprocity_extrapolated"] = ext.pop("a")
+    corr = _corrected_dipole_summary(h, a_E_cor, mult, s)
     out = {
         "mesh": {"n_theta": dom.spec.n_theta, "aspect": dom.spec.aspect, "r_min": dom.spec.r_min,
                  "ratio": dom.spec.ratio, "n_rings": dom.spec.n_rings, "n_dofs": int(dom.space.n),
@@ -141,6 +197,11 @@ def _per_mesh(dom: SulcusDomain, seed_state, seed_dom, s: ComputeSettings) -> di
         "eps_c_energy": ec_e, "eps_c_energy_stderr": se_e, "eps_c_energy_small_h_fit": ec_e2,
         "multipoles": mult,
         **ext,
+        **corr,
+        "image_coefficients": image_table,
+        "image_d0": [float(x) for x in d0], "image_d1": [float(x) for x in d1],
+        "a_energy_raw": [float(x) for x in a_E], "a_energy_corrected": [float(x) for x in a_E_cor],
+        "eps_local": [float(x) for x in eps_loc],
         "lsq_fit": {"a": lsq.a, "b": lsq.b, "annulus": list(lsq.annulus), "rel_residual": lsq.rel_residual},
         "lsq_fits": lsq_all,
         "tip_pressure_log_coefficient": c, "tip_pressure_log_coefficient_lower_half": c_lo,
@@ -174,7 +235,8 @@ def compute_inner_constants(settings: ComputeSettings = FULL) -> dict:
                            abs(fine["eps_c_branch"] - fine["eps_c_branch_small_h_fit"]))),
         "eps_c_energy": float(max(abs(fine["eps_c_energy"] - prev["eps_c_energy"]), fine["eps_c_energy_stderr"],
                                   abs(fine["eps_c_energy"] - fine["eps_c_energy_small_h_fit"]))),
-        "a": float(max(abs(fine["a"] - prev["a"]), fine["a_spread_annuli"], fine["a_extrapolation_step"])),
+        "a": float(max(abs(fine["a"] - prev["a"]), fine["a_corrected_spread_depths"],
+                       fine["a_corrected_extrapolation_step"], fine["a_corrected_annulus_difference"])),
         "b": float(max(abs(fine["b"] - prev["b"]), fine["b_spread_annuli"], fine["b_extrapolation_step"])),
         "tip_pressure_log_coefficient": float(max(
             abs(fine["tip_pressure_log_coefficient"] - prev["tip_pressure_log_coefficient"]),
