@@ -158,7 +158,7 @@ def surface_penetration(dom: SulcusDomain, st: SulcusState, n_sample: int = 7) -
 
     fb = FacetBasis(dom.mesh, ElementQuad2(), facets=dom.mesh.boundaries["surface"], intorder=n_sample)
     u1 = st.z[0 : dom.space.n_u : 2]
-    x1 = fb.interpolate(u1).value + fb.global_coordinates().value[0]
+    x1 = np.asarray(fb.interpolate(u1)) + np.asarray(fb.global_coordinates())[0]
     return float(max(0.0, -x1.min()))
 
 

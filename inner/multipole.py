@@ -164,7 +164,7 @@ def reciprocity_coefficients(dom: SulcusDomain, st: SulcusState, r1: float, r2: 
 def _phi(space) -> np.ndarray:
     """Scalar Q2 shape-function values at quadrature points, (nel, 9, nq)."""
     b = space.basis
-    return np.stack([b.basis[a][0].value for a in range(b.Nbfun)], axis=1)
+    return np.stack([np.asarray(b.basis[a][0]) for a in range(b.Nbfun)], axis=1)
 
 
 def dipole_flux_normalisation(eps: float, n: int = 64) -> float:

@@ -264,7 +264,7 @@ def _fine_quadrature(space: MixedSpace, elements: np.ndarray, intorder: int):
     """
     cb = CellBasis(space.mesh, ElementQuad2(), elements=elements, intorder=intorder)
     X = cb.mapping.F(cb.X, tind=elements)
-    phi = np.stack([cb.basis[a][0].value for a in range(9)], axis=1)
+    phi = np.stack([np.asarray(cb.basis[a][0]) for a in range(9)], axis=1)
     dphi = np.stack([cb.basis[a][0].grad for a in range(9)], axis=0).transpose(2, 0, 1, 3)
     cent = np.einsum("ieq,eq->ie", space.xq, space.dx)[:, elements] / space.elem_area[elements]
     h = space.elem_h[elements][:, None]
@@ -339,7 +339,7 @@ def _top_term(space: MixedSpace, eps: float, cutoff: Cutoff, facets: np.ndarray,
     """``int_top (M e2) . v ds`` on the displacement dofs (interleaved)."""
     C = incremental_moduli(eps)
     fb = FacetBasis(space.mesh, ElementQuad2(), facets=facets, intorder=intorder)
-    xs = fb.global_coordinates().value  # (2, nf, nq)
+    xs = np.asarray(fb.global_coordinates())  # (2, nf, nq)
     Me2 = np.zeros_like(xs)
     r = np.hypot(xs[0], xs[1])
     act = (r > cutoff.r0) & (r < cutoff.r1)
@@ -349,7 +349,7 @@ def _top_term(space: MixedSpace, eps: float, cutoff: Cutoff, facets: np.ndarray,
     out = np.zeros(space.n_u)
     dofs = fb.element_dofs  # (9, nf) scalar dofs
     for a in range(dofs.shape[0]):
-        val = fb.basis[a][0].value  # (nf, nq)
+        val = np.asarray(fb.basis[a][0])  # (nf, nq)
         for i in range(2):
             np.add.at(out, 2 * dofs[a] + i, np.sum(Me2[i] * val * fb.dx, axis=1))
     return out
