@@ -135,25 +135,59 @@ def newton(
     Returns a :class:`NewtonResult`; raises :class:`ConvergenceError` (with the iteration
     history) when the bounds of ``options`` are exhausted or the state inverts.
     """
+    cn = np.asarray(cons.contact_nodes, dtype=int)
+    cdofs = 2 * cn
+    if depth_dof is not None and cons.eps_direction is None and cons.direction_fn is None:
+        raise ParameterError("bordered solve needs cons.eps_direction")
+
+    def direction(eps, active):
+        dvec = cons.direction(eps).copy()
+        dvec[cdofs[active]] = 0.0
+        dvec[depth_dof] = 0.0
+        return dvec
+
+    core = _newton_core(
+        model, z0, eps, active0, options, dirichlet=cons.dirichlet, values=cons.values, load=cons.load,
+        contact_nodes=cn, sign=None, offset=None, direction=direction,
+        exact_values=False, depth_dof=depth_dof, depth_value=depth_value, eta=eta, z_prev=z_prev,
+        laplacian=laplacian, solver=solver, label="newton",
+    )
+    z, active = core[0], core[2]
+    r = model.residual(z) - (cons.load if cons.load is not None else 0.0)
+    return NewtonResult(*core, contact_force=np.where(active, r[cdofs], 0.0))
+
+
+def _newton_core(model, z0, eps, active0, options, *, dirichlet, values, load, contact_nodes, sign,
+                 offset, direction, exact_values, depth_dof, depth_value, eta, z_prev, laplacian,
+                 solver, label) -> tuple:
+    """Shared Newton loop of :func:`newton` and :func:`inner.slab_newton.cell_newton`.
+
+    Contact: node ``n`` of ``contact_nodes`` has gap ``sign_n (x1_n - offset(eps)_n) >= 0`` and
+    multiplier ``sign_n R_{u1,n}`` (``sign`` and ``offset`` None: the mirror plane ``x1 >= 0``).
+    ``direction(eps, active)`` gives the full direction ``d`` of the bordered solve.
+    ``exact_values`` (the slab cell) re-imposes the exact Dirichlet values and contact offsets
+    at every trial state of the line search, zeroes the fixed dofs of both bordered solutions
+    and measures the increment on the enforced states; otherwise (the isolated sulcus) the step
+    is taken as solved and, in bordered mode, only the Dirichlet values are re-imposed after
+    acceptance. Returns ``(z, eps, active, iterations, history, energy, max_penetration)``.
+    """
     sp_ = model.space
     solver = solver or LinearSolver()
     scale = sp_.dof_scale()
     X1 = sp_.node_x[0]
-    cn = np.asarray(cons.contact_nodes, dtype=int)
+    cn = contact_nodes
     cdofs = 2 * cn
     active = np.zeros(cn.size, dtype=bool) if active0 is None else np.asarray(active0, bool).copy()
     z = np.array(z0, dtype=float)
-    f = cons.load if cons.load is not None else 0.0
+    f = load if load is not None else 0.0
     bordered = depth_dof is not None
-    if bordered and cons.eps_direction is None and cons.direction_fn is None:
-        raise ParameterError("bordered solve needs cons.eps_direction")
     damp = eta > 0.0
     if damp and (laplacian is None or z_prev is None):
         raise ParameterError("damping needs laplacian and z_prev")
 
     def enforce(z, eps, active):
-        z[cons.dirichlet] = cons.values(eps)
-        z[cdofs[active]] = -X1[cn[active]]
+        z[dirichlet] = values(eps)
+        z[cdofs[active]] = -X1[cn[active]] if offset is None else offset(eps)[active] - X1[cn[active]]
         if bordered:
             z[depth_dof] = depth_value
         return z
@@ -165,10 +199,22 @@ def newton(
         return r
 
     def fixed_set(active):
-        fx = [cons.dirichlet, cdofs[active]]
+        fx = [dirichlet, cdofs[active]]
         if bordered:
             fx.append([depth_dof])
         return np.concatenate(fx).astype(int)
+
+    def measure(r, fixed):
+        rf = r.copy()
+        rf[fixed] = 0.0
+        extra = abs(r[depth_dof]) / scale[depth_dof] if bordered else 0.0
+        return rf, max(float(np.max(np.abs(rf) / scale)), extra), float(np.linalg.norm(rf / scale)) + extra
+
+    def gap_of(z, eps):
+        return X1[cn] + z[cdofs] if offset is None else sign * (X1[cn] + z[cdofs] - offset(eps))
+
+    def multiplier(r):
+        return r[cdofs] if sign is None else sign * r[cdofs]
 
     history = []
     changes = 0
@@ -178,9 +224,7 @@ def newton(
     for it in range(options.max_iter + 1):
         r = full_residual(z)
         # active-set update (primal-dual): release tensile, activate penetrating
-        gap = X1[cn] + z[cdofs]
-        lam = r[cdofs]
-        new_active = np.where(active, lam > 0.0, gap < 0.0)
+        new_active = np.where(active, multiplier(r) > 0.0, gap_of(z, eps) < 0.0)
         if np.any(new_active != active):
             changes += 1
             if changes > options.max_active_changes:
@@ -190,15 +234,11 @@ def newton(
             r = full_residual(z)
             last_inc = np.inf
         fixed = fixed_set(active)
-        rf = r.copy()
-        rf[fixed] = 0.0
-        extra = abs(r[depth_dof]) / scale[depth_dof] if bordered else 0.0
-        res = max(float(np.max(np.abs(rf) / scale)), extra)
-        merit = float(np.linalg.norm(rf / scale)) + extra
+        rf, res, merit = measure(r, fixed)
         history.append(
             {"iter": it, "res": res, "inc": last_inc, "eps": eps, "n_active": int(active.sum()), "alpha": alpha_last}
         )
-        log.debug("newton %d: res %.3e inc %.3e eps %.6f active %d", it, res, last_inc, eps, active.sum())
+        log.debug("%s %d: res %.3e inc %.3e eps %.6f active %d", label, it, res, last_inc, eps, active.sum())
         if not np.isfinite(res):
             raise ConvergenceError("non-finite residual", history)
         if res < options.tol_res and (last_inc < options.tol_inc or res < 1e-3 * options.tol_res):
@@ -208,55 +248,51 @@ def newton(
         K = model.tangent(z)
         if damp:  # same fixed pattern: add data (a sparse sum would drop explicit zeros)
             K.data += eta * laplacian.data
-        Kc = model.pattern.constrain(K, fixed)
-        solver.factorize(Kc)
-        if bordered:
-            dvec = cons.direction(eps).copy()
-            dvec[cdofs[active]] = 0.0
-            dvec[depth_dof] = 0.0
+        solver.factorize(model.pattern.constrain(K, fixed))
+        if bordered:  # block elimination: dz = a + (b + d) deps, one factorisation
+            dvec = direction(eps, active)
             Kd = K @ dvec
             Kdf = Kd.copy()
             Kdf[fixed] = 0.0
             ab = solver.solve(np.column_stack([-rf, -Kdf]))
             a, b = ab[:, 0], ab[:, 1]
+            if exact_values:
+                a[fixed] = 0.0
+                b[fixed] = 0.0
             kt = K[[depth_dof]].toarray().ravel()
             den = float(kt @ b + Kd[depth_dof])
             deps = -float(r[depth_dof] + kt @ a) / den
-            dz = a + b * deps + dvec * deps
+            dz = a + (b + dvec) * deps if exact_values else a + b * deps + dvec * deps
         else:
             dz, deps = solver.solve(-rf), 0.0
             dz[fixed] = 0.0
         # backtracking on the scaled residual; reject inverted states
         alpha = 1.0
         for _ in range(options.max_backtracks + 1):
-            zt = z + alpha * dz
             et = eps + alpha * deps
+            zt = enforce(z + alpha * dz, et, active) if exact_values else z + alpha * dz
             if model.min_det(zt) > options.min_det:
-                rt = full_residual(zt)
-                rt[fixed] = 0.0
-                if bordered:
-                    ext = abs(rt[depth_dof]) / scale[depth_dof]
-                else:
-                    ext = 0.0
-                rt_n = float(np.linalg.norm(rt / scale)) + ext
+                rt, _, rt_n = measure(full_residual(zt), fixed)
+                if not exact_values:  # the sulcus merit of a trial omits the (pinned) depth term
+                    rt_n = float(np.linalg.norm(rt / scale))
                 if rt_n < merit or alpha < 2.0 ** -options.max_backtracks * 1.5:
                     break
             alpha *= 0.5
         else:
-            raise ConvergenceError("line search failed (inversion)", history)
+            if not exact_values:
+                raise ConvergenceError("line search failed (inversion)", history)
         if model.min_det(zt) <= options.min_det:
             raise ConvergenceError("state inverts (det F too small)", history)
+        if exact_values:
+            du = np.abs(zt[: sp_.n_u] - z[: sp_.n_u])
+            last_inc = float((du.reshape(-1, 2).max(axis=1) / sp_.node_h).max())
         z, eps = zt, et
         alpha_last = alpha
-        if bordered:  # exact far values at the new eps (the step used their linearisation)
-            z[cons.dirichlet] = cons.values(eps)
-        u_inc = np.abs(alpha * dz[: sp_.n_u]).reshape(-1, 2).max(axis=1) / sp_.node_h
-        last_inc = float(u_inc.max())
-    r = model.residual(z) - f
-    gap = X1[cn] + z[cdofs]
-    energy = model.energy(z) - (float(np.dot(f, z)) if cons.load is not None else 0.0)
-    return NewtonResult(
-        z=z, eps=float(eps), active=active, iterations=it, history=history, energy=energy,
-        max_penetration=float(max(0.0, -gap.min())) if gap.size else 0.0,
-        contact_force=np.where(active, r[cdofs], 0.0),
-    )
+        if not exact_values:
+            if bordered:  # exact far values at the new eps (the step used their linearisation)
+                z[dirichlet] = values(eps)
+            u_inc = np.abs(alpha * dz[: sp_.n_u]).reshape(-1, 2).max(axis=1) / sp_.node_h
+            last_inc = float(u_inc.max())
+    gap = gap_of(z, eps)
+    energy = model.energy(z) - (float(np.dot(f, z)) if load is not None else 0.0)
+    return z, float(eps), active, it, history, energy, float(max(0.0, -gap.min())) if gap.size else 0.0
