@@ -40,7 +40,7 @@ import numpy as np
 from .errors import ParameterError
 from .lattice import lattice_sum, lattice_sum_regular, regular_lattice_sum
 from .modes import Slab, basis_exponents, bc_matrix, component_factors
-from .prestress import check_strain
+from .prestress import check_period, check_strain
 
 __all__ = [
     "Source",
@@ -115,14 +115,8 @@ class LayerField:
 def _check(slab: Slab, eps: float, L: float | None) -> tuple[float, float | None]:
     eps = check_strain(eps)
     if L is not None:
-        try:
-            L = float(L)
-        except (TypeError, ValueError):
-            raise ParameterError(f"L must be a number, got {L!r}") from None
-        if np.isinf(L):
-            L = None
-        elif not (L > 0):
-            raise ParameterError(f"L = {L!r} is invalid: the period must satisfy 0 < L (or inf)")
+        L = check_period(L, allow_inf=True)
+        L = None if np.isinf(L) else L
     return 1.0 - eps, L
 
 

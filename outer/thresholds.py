@@ -22,6 +22,7 @@ import numpy as np
 from .biot import eps_biot
 from .errors import ParameterError
 from .modes import Slab, basis_exponents, bc_matrix, component_factors
+from .prestress import check_period
 
 __all__ = ["mode_determinant", "family_determinants", "mode_thresholds", "Threshold", "buckling_strain",
            "check_flat_stable"]
@@ -137,12 +138,7 @@ def buckling_strain(slab: Slab, L: float, n_max: int = 8,
     ``None`` means: no nontrivial incremental solution of period ``L`` for ``0 < eps <
     eps_max`` (default Biot's threshold ``eps_B``) among the first ``n_max`` harmonics.
     """
-    try:
-        L = float(L)
-    except (TypeError, ValueError):
-        raise ParameterError(f"L must be a number, got {L!r}") from None
-    if not (np.isfinite(L) and L > 0):
-        raise ParameterError(f"L = {L!r} is invalid: the period must satisfy 0 < L < inf")
+    L = check_period(L)
     found = []
     for n in range(1, n_max + 1):
         found += mode_thresholds(2 * np.pi * n / L, slab, eps_max)[:1]

@@ -6,7 +6,9 @@ import argparse
 import json
 import math
 
+from outer.errors import ParameterError
 from outer.modes import SUPPORTS
+from outer.prestress import check_period
 
 from .patterns import FACES
 
@@ -14,15 +16,11 @@ __all__ = ["period", "add_support", "add_faces", "emit_json", "json_safe"]
 
 
 def period(text: str) -> float:
-    """argparse type for a period: a finite number ``0 < L``."""
+    """argparse type for a period: a finite number ``0 < L`` (:func:`outer.prestress.check_period`)."""
     try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"L must be a number, got {text!r}") from None
-    if math.isnan(value) or not (0.0 < value < math.inf):
-        raise argparse.ArgumentTypeError(
-            f"L = {text} is invalid: the period must satisfy 0 < L < inf")
-    return value
+        return check_period(text)
+    except ParameterError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
 
 
 def add_support(parser: argparse.ArgumentParser) -> None:

@@ -5,27 +5,16 @@ Scaling: lengths by the reference slab thickness; ``L`` is the reference (Lagran
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 from outer.errors import ParameterError
+from outer.prestress import check_period
 from outer.layer import Source
 from outer.modes import SUPPORTS, Slab
 
 __all__ = ["Pattern", "FACES"]
 
 FACES = ("one", "both")
-
-
-def check_period(L) -> float:
-    """Validate a period ``0 < L < inf`` and return it as float."""
-    try:
-        value = float(L)
-    except (TypeError, ValueError):
-        raise ParameterError(f"L must be a number, got {L!r}") from None
-    if math.isnan(value) or not (0.0 < value < math.inf):
-        raise ParameterError(f"L = {L!r} is invalid: the period must satisfy 0 < L < inf")
-    return value
 
 
 @dataclass(frozen=True)
