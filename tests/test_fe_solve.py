@@ -49,3 +49,37 @@ def test_fallback_when_pardiso_is_wrong(monkeypatch):
     x = ls.solve(b)
     assert ls.last["backend"] == "superlu" and ls.n_fallbacks == 1
     assert np.linalg.norm(A @ x - b) / np.linalg.norm(b) < 1e-8
+
+
+def test_unsymmetric_matrix_uses_the_general_mode():
+    # reason: symmetric mode only reads the upper triangle; an unsymmetric matrix must be solved
+    # in full (mtype 11) to the same 1e-8
+    if fesolve._pypardiso is None:
+        pytest.skip("pypardiso not available")
+    A, b = _saddle()
+    A = sp.csr_matrix(A + sp.diags(np.linspace(0, 1, A.shape[0] - 1), 1, shape=A.shape))
+    ls = LinearSolver()
+    ls.factorize(A)
+    x = ls.solve(b)
+    assert not ls._symmetric and ls.last["backend"] == "pardiso"
+    assert np.linalg.norm(A @ x - b) / np.linalg.norm(b) < 1e-8
+
+
+def test_both_faces_cell_tangent_is_solved_by_pardiso():
+    # reason: the constrained tangent of the both-faces cell (graded at two corners) defeated
+    # the unsymmetric PARDISO mode (residual ~50, SuperLU fallback at ~10x the cost); the
+    # symmetric indefinite mode must solve it to the 1e-8 acceptance without falling back
+    if fesolve._pypardiso is None:
+        pytest.skip("pypardiso not available")
+    from inner.slab import SlabCell
+    from inner.slab_mesh import SlabMeshSpec
+
+    cell = SlabCell("free", SlabMeshSpec(L=2.4, r_min=1e-4, r_min_bottom=1e-4, n_seg=6), "both")
+    K = cell.model.pattern.constrain(cell.model.tangent(cell.reference_field(0.35)), cell.dirichlet)
+    b = np.random.default_rng(0).standard_normal(cell.n_dofs)
+    b[cell.dirichlet] = 0.0
+    ls = LinearSolver()
+    ls.factorize(K)
+    x = ls.solve(b)
+    assert ls._symmetric and ls.n_fallbacks == 0 and ls.last["backend"] == "pardiso"
+    assert np.linalg.norm(K @ x - b) / np.linalg.norm(b) < 1e-8

@@ -5,7 +5,11 @@ Graded meshes make the raw saddle-point matrices badly scaled (condition ~1e13);
 scaling ``S A S`` with ``S = diag(1 / sqrt(max_j |A_ij|))`` removes most of it (the pressure
 rows have a zero diagonal, hence row maxima rather than diagonals). PARDISO's symbolic analysis
 (phase 11) is redone only when the CSR pattern changes; numeric factorisation (22) and solve
-(33) are done per matrix. If PARDISO is missing, raises, or returns a solution whose scaled
+(33) are done per matrix. Symmetric matrices (the constrained tangents of the mixed problems)
+use PARDISO's symmetric indefinite mode (``mtype = -2``, Bunch-Kaufman pivoting, upper
+triangle): on the graded Q2/P1disc meshes the unsymmetric mode (``mtype = 11``) perturbed about
+10 pivots that no refinement repaired (residual ~50 on the both-faces slab cell), while the
+symmetric mode reaches 1e-11 after one or two refinement sweeps and factorises 2-3x faster. If PARDISO is missing, raises, or returns a solution whose scaled
 residual exceeds ``rtol``, SuperLU is used instead; the choice is recorded in ``last``.
 """
 
@@ -35,6 +39,12 @@ def symmetric_scaling(A: sp.csr_matrix) -> np.ndarray:
     m = abs(A).max(axis=1).toarray().ravel()
     m[m == 0] = 1.0
     return 1.0 / np.sqrt(m)
+
+
+def _is_symmetric(A: sp.csr_matrix, rtol: float = 1e-12) -> bool:
+    """``max |A - A^T| <= rtol max |A|``."""
+    d = abs(A - A.T)
+    return d.nnz == 0 or float(d.max()) <= rtol * float(abs(A).max())
 
 
 def _pattern_key(A: sp.csr_matrix) -> str:
@@ -67,6 +77,7 @@ class LinearSolver:
         self.rtol = rtol
         self._ps = None
         self._key = None
+        self._Ap = None
         self._As = None
         self._s = None
         self._lu = None
@@ -91,24 +102,39 @@ class LinearSolver:
                 if self._ps is None or key != self._key:
                     if self._ps is not None:
                         self._ps.free_memory(everything=True)
-                    self._ps = _pypardiso.PyPardisoSolver(mtype=11)
+                    self._symmetric = _is_symmetric(As)
+                    self._ps = _pypardiso.PyPardisoSolver(mtype=-2 if self._symmetric else 11)
+                    self._Ap = self._pardiso_matrix(As)
                     self._ps.set_phase(11)
-                    self._ps._call_pardiso(As, np.zeros((As.shape[0], 1)))
+                    self._ps._call_pardiso(self._Ap, np.zeros((As.shape[0], 1)))
                     self._key = key
                     self.n_analyses += 1
+                elif self._symmetric and not _is_symmetric(As):
+                    raise ValueError("matrix lost its symmetry under an unchanged pattern")
+                self._Ap = self._pardiso_matrix(As)
                 self._ps.set_phase(22)
-                self._ps._call_pardiso(As, np.zeros((As.shape[0], 1)))
+                self._ps._call_pardiso(self._Ap, np.zeros((As.shape[0], 1)))
                 return
             except Exception as exc:  # noqa: BLE001
                 log.warning("PARDISO factorisation failed (%s); using SuperLU", exc)
                 self._ps, self._key = None, None
         self._lu = spla.splu(sp.csc_matrix(As))
 
+    def _pardiso_matrix(self, As: sp.csr_matrix) -> sp.csr_matrix:
+        """What PARDISO sees: the upper triangle (pattern kept) in symmetric mode."""
+        if not self._symmetric:
+            return As
+        coo = As.tocoo()
+        keep = coo.row <= coo.col
+        Ap = sp.csr_matrix((coo.data[keep], (coo.row[keep], coo.col[keep])), shape=As.shape)
+        Ap.sort_indices()
+        return Ap
+
     def _pardiso_solve(self, bs: np.ndarray) -> np.ndarray:
         # one right-hand side per call (mixing nrhs between calls corrupted MKL's memory here)
         self._ps.set_phase(33)
         B = bs.reshape(bs.shape[0], -1)
-        cols = [self._ps._call_pardiso(self._As, np.ascontiguousarray(B[:, k])) for k in range(B.shape[1])]
+        cols = [self._ps._call_pardiso(self._Ap, np.ascontiguousarray(B[:, k])) for k in range(B.shape[1])]
         return np.column_stack(cols).reshape(bs.shape)
 
     def _superlu(self, bs: np.ndarray) -> np.ndarray:
