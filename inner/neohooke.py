@@ -18,6 +18,9 @@ in ``F``: ``(cof G)_ij = e_ik e_jl G_kl`` with ``e = [[0, 1], [-1, 0]]``, so the
 
 independent of ``F`` in the ``uu`` block. All kernels are vectorised over elements and
 quadrature points (einsum), then scattered into a fixed pattern.
+
+An optional :class:`inner.bending.SurfaceBending` adds its quadratic surface energy to
+``Pi``, the residual and the tangent (its constant matrix joins the fixed pattern).
 """
 
 from __future__ import annotations
@@ -29,6 +32,8 @@ import scipy.sparse as sp
 
 from outer.fe.assembly import FixedPattern
 from outer.fe.space import MixedSpace
+
+from .bending import SurfaceBending
 
 __all__ = ["NeoHookeMixed", "cof2", "det2"]
 
@@ -53,11 +58,12 @@ class NeoHookeMixed:
     """
 
     space: MixedSpace
+    bending: SurfaceBending | None = None
     pattern: FixedPattern = field(init=False, repr=False)
 
     def __post_init__(self):
         s = self.space
-        self.pattern = FixedPattern(s.dofs, s.n)
+        self.pattern = FixedPattern(s.dofs, s.n, None if self.bending is None else self.bending.matrix)
         self._D = np.einsum("eajq,ebjq,eq->eab", s.dphi, s.dphi, s.dx)
         self._cross = (
             np.einsum("eaq,ebq->eabq", s.dphi[:, :, 0], s.dphi[:, :, 1])
@@ -78,8 +84,12 @@ class NeoHookeMixed:
         return 0.5 * (np.einsum("ijeq,ijeq->eq", F, F) - 2.0) - p * (det2(F) - 1.0)
 
     def energy(self, z: np.ndarray) -> float:
-        """Mixed energy ``Pi(u, p)``."""
-        return float(np.sum(self.energy_density(z) * self.space.dx))
+        """Mixed energy ``Pi(u, p)`` (with the surface bending energy, if any)."""
+        return float(np.sum(self.energy_density(z) * self.space.dx)) + self.bending_energy(z)
+
+    def bending_energy(self, z: np.ndarray) -> float:
+        """The surface bending energy (0 without a :class:`SurfaceBending`)."""
+        return 0.0 if self.bending is None else self.bending.energy(z)
 
     # ---------------------------------------------------------------- residual, tangent
     def residual(self, z: np.ndarray) -> np.ndarray:
@@ -89,7 +99,8 @@ class NeoHookeMixed:
         S = F - p * cof2(F)
         ru = np.einsum("ijeq,eajq,eq->eai", S, s.dphi, s.dx).reshape(-1, 18)
         rp = -np.einsum("eq,ekq,eq->ek", det2(F) - 1.0, s.psi, s.dx)
-        return self.pattern.assemble_vector(np.hstack([ru, rp]))
+        r = self.pattern.assemble_vector(np.hstack([ru, rp]))
+        return r if self.bending is None else r + self.bending.residual(z)
 
     def element_tangents(self, z: np.ndarray) -> np.ndarray:
         """Element tangent matrices (nel, 21, 21)."""
@@ -114,7 +125,7 @@ class NeoHookeMixed:
         nel = self._D.shape[0]
         ke = np.zeros((nel, 21, 21))
         ke[:, :18, :18] = np.einsum("ik,eab->eaibk", np.eye(2), self._D).reshape(nel, 18, 18)
-        return self.pattern.assemble(ke)
+        return self.pattern.assemble(ke, with_extra=False)
 
     def min_det(self, z: np.ndarray) -> float:
         """Smallest ``det F`` over quadrature points (inversion check)."""

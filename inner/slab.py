@@ -36,6 +36,7 @@ from outer.fe.linear import LinearSolver
 from outer.fe.space import MixedSpace
 from outer.modes import SUPPORTS
 
+from .bending import SurfaceBending
 from .neohooke import NeoHookeMixed
 from .slab_mesh import SlabMeshSpec, slab_cell_mesh
 from .slab_newton import CellConstraints, CellNewtonResult, ContactSet, cell_newton
@@ -71,12 +72,16 @@ class SlabCell:
         Mesh parameters (its ``L`` is the period).
     contact_reach
         Fraction of the face (from the crease) whose nodes carry the contact condition.
+    l_r
+        Surface bending regularisation length (:mod:`inner.bending`) on the traction-free faces
+        (the top, and the bottom of a free slab); 0 for none (the mesh alone regularises).
     """
 
     support: str
     mesh: SlabMeshSpec
     faces: str = "one"
     contact_reach: float = 0.5
+    l_r: float = 0.0
     space: MixedSpace = field(init=False, repr=False)
 
     def __post_init__(self):
@@ -88,12 +93,19 @@ class SlabCell:
         self.w = 0.5 * self.L
         self.fe_mesh = slab_cell_mesh(self.mesh)
         self.space = s = MixedSpace(self.fe_mesh)
-        self.model = NeoHookeMixed(s)
-        self.solver = LinearSolver()
-        self.laplacian = self.model.laplacian()
         X = s.node_x
         nodes = {k: s.boundary_nodes(k) for k in ("mirror0", "mirror1", "top", "bottom")}
         self.nodes = nodes
+        if not (np.isfinite(self.l_r) and self.l_r >= 0):
+            raise ParameterError(f"l_r = {self.l_r!r} must be a finite length >= 0")
+        bending = None
+        if self.l_r > 0:
+            free = ["top"] + (["bottom"] if self.support == "free" else [])
+            faces = tuple(nodes[k][np.argsort(X[0, nodes[k]])] for k in free)
+            bending = SurfaceBending(self.l_r, faces, X, s.n)
+        self.model = NeoHookeMixed(s, bending)
+        self.solver = LinearSolver()
+        self.laplacian = self.model.laplacian()
         tip = np.flatnonzero((np.abs(X[0]) < 1e-14) & (np.abs(X[1]) < 1e-14))
         self.tip = int(tip[0])
         self.depth_dof = 2 * self.tip + 1
@@ -213,8 +225,10 @@ class SlabCell:
         return m.energy_density(state.z) - m.energy_density(self.reference_field(state.eps))
 
     def energy_excess(self, state: CellState) -> float:
-        """``Delta E = Pi[z_s] - Pi[z_r]`` per cell (pointwise difference, no cancellation)."""
-        return float(np.sum(self.energy_density_excess(state) * self.space.dx))
+        """``Delta E = Pi[z_s] - Pi[z_r]`` per cell (pointwise bulk difference, no cancellation,
+        plus the surface bending energy, which vanishes on ``z_r``)."""
+        bulk = float(np.sum(self.energy_density_excess(state) * self.space.dx))
+        return bulk + self.model.bending_energy(state.z)
 
     # ------------------------------------------------------------------ solves
     def solve(self, state: CellState, eps: float | None = None, depth: float | None = None,

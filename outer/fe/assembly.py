@@ -25,9 +25,12 @@ class FixedPattern:
         (nel, nd) global dofs of each element.
     n
         Total number of dofs.
+    extra
+        Optional constant sparse matrix (e.g. a surface term coupling nodes of neighbouring
+        elements) whose entries join the pattern and are added by every :meth:`assemble`.
     """
 
-    def __init__(self, dofs: np.ndarray, n: int):
+    def __init__(self, dofs: np.ndarray, n: int, extra: sp.spmatrix | None = None):
         dofs = np.asarray(dofs)
         nel, nd = dofs.shape
         self.n, self.nd = n, nd
@@ -35,8 +38,9 @@ class FixedPattern:
         rows = np.repeat(dofs, nd, axis=1).ravel()
         cols = np.tile(dofs, (1, nd)).ravel()
         diag = np.arange(n)
-        r = np.concatenate([rows, diag])
-        c = np.concatenate([cols, diag])
+        ex = sp.coo_matrix((n, n)) if extra is None else sp.coo_matrix(extra)
+        r = np.concatenate([rows, diag, ex.row])
+        c = np.concatenate([cols, diag, ex.col])
         key = r.astype(np.int64) * n + c
         ukey, inv = np.unique(key, return_inverse=True)
         self.indices = (ukey % n).astype(np.int32)
@@ -45,11 +49,15 @@ class FixedPattern:
         self.rows = ur.astype(np.int32)
         self.nnz = ukey.size
         self._map = inv[: rows.size]
-        self.diag_pos = inv[rows.size :]
+        self.diag_pos = inv[rows.size : rows.size + n]
+        self._extra = np.bincount(inv[rows.size + n :], weights=ex.data, minlength=self.nnz)
 
-    def assemble(self, ke: np.ndarray) -> sp.csr_matrix:
-        """Sum element matrices ``ke`` (nel, nd, nd) into a CSR matrix with the fixed pattern."""
+    def assemble(self, ke: np.ndarray, with_extra: bool = True) -> sp.csr_matrix:
+        """Sum element matrices ``ke`` (nel, nd, nd) (and the constant ``extra`` matrix unless
+        ``with_extra`` is False) into a CSR matrix with the fixed pattern."""
         data = np.bincount(self._map, weights=np.asarray(ke).ravel(), minlength=self.nnz)
+        if with_extra:
+            data += self._extra
         return sp.csr_matrix((data, self.indices.copy(), self.indptr.copy()), shape=(self.n, self.n))
 
     def assemble_vector(self, fe: np.ndarray) -> np.ndarray:
