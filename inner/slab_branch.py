@@ -23,6 +23,7 @@ points with ``h_lo <= h <= h_hi``.
 from __future__ import annotations
 
 import logging
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -32,7 +33,7 @@ from outer.errors import ConvergenceError
 from .slab import CellState, SlabCell
 from .solver import NewtonOptions
 
-__all__ = ["SlabBranchPoint", "nucleate", "transfer", "branch_point", "fit_alpha", "AlphaFit"]
+__all__ = ["SlabBranchPoint", "nucleate", "transfer", "branch_point", "trace_depths", "fit_alpha", "AlphaFit"]
 
 log = logging.getLogger(__name__)
 
@@ -152,6 +153,61 @@ def branch_point(cell: SlabCell, st: CellState, seconds: float = 0.0, stability:
         n_active=int(st.active.sum()), max_penetration=r.max_penetration if r else 0.0,
         iterations=r.iterations if r else 0,
         unstable_modes=cell.unstable_modes(st) if stability else -1, seconds=seconds)
+
+
+def trace_depths(cell: SlabCell, st: CellState, depths, stab_every: int = 0, progress=None,
+                 max_halvings: int = 5, strict: bool = True, stop=None):
+    """Tip-depth continuation through ``depths`` from the converged state ``st``.
+
+    Secant predictor, step halving on failure (at most ``max_halvings`` in a row; then raise,
+    or with ``strict=False`` stop and report). ``stop(point, state)`` returning True ends the
+    trace after that point. Returns ``(points, states)``.
+    """
+    out_p, out_s = [], []
+    prev = None
+    targets = list(depths)
+    opt = NewtonOptions(max_iter=25)
+    k = halvings = 0
+    while targets:
+        h = float(targets[0])
+        t0 = time.perf_counter()
+        guess = st
+        hc = cell.h(st)
+        if prev is not None and abs(hc - cell.h(prev)) > 0:
+            t = (h - hc) / (hc - cell.h(prev))
+            guess = CellState(st.z + t * (st.z - prev.z), st.eps + t * (st.eps - prev.eps), st.active)
+        elif hc > 0:  # no secant yet: scale the perturbation (pinning the tip alone inverts tiny elements)
+            zr = cell.reference_field(st.eps)
+            guess = CellState(zr + (h / hc) * (st.z - zr), st.eps, st.active)
+        try:
+            try:
+                new = cell.solve(guess, depth=h, options=opt)
+            except ConvergenceError:
+                new = cell.solve(st, depth=h, options=opt)
+        except ConvergenceError:
+            if halvings >= max_halvings:
+                if strict:
+                    raise
+                log.warning("branch stopped at h = %.4f (no convergence towards %.4f)", hc, h)
+                if progress is not None:
+                    progress(f"branch stopped at h = {hc:.4f}: no convergence towards {h:.4f}")
+                break
+            halvings += 1
+            targets.insert(0, 0.5 * (h + hc))
+            log.info("depth step to %.5f failed; inserting %.5f", h, targets[0])
+            continue
+        targets.pop(0)
+        halvings = 0
+        prev, st = st, new
+        p = branch_point(cell, st, time.perf_counter() - t0, stab_every > 0 and k % stab_every == 0)
+        k += 1
+        if progress is not None:
+            progress(f"h={p.h:.5f} eps={p.eps:.6f} dE={p.energy_excess:.3e} its={p.iterations} ({p.seconds:.1f}s)")
+        out_p.append(p)
+        out_s.append(st)
+        if stop is not None and stop(p, st):
+            break
+    return out_p, out_s
 
 
 @dataclass(frozen=True)

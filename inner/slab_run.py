@@ -18,7 +18,7 @@ import numpy as np
 from outer.errors import ConvergenceError, ParameterError
 
 from .slab import CellState, SlabCell
-from .slab_branch import AlphaFit, branch_point, fit_alpha, nucleate, transfer
+from .slab_branch import AlphaFit, fit_alpha, nucleate, trace_depths, transfer
 from .slab_mesh import SlabMeshSpec
 from .solver import NewtonOptions
 
@@ -52,6 +52,9 @@ class SimulationSpec:
         Fine-mesh resolution (defaults depend on ``quick``).
     stability_every
         Count the unstable modes at every k-th point (0: never).
+    l_r
+        Surface bending regularisation length (:mod:`inner.bending`; 0: none, the mesh alone
+        regularises the fold).
     """
 
     support: str = "sliding"
@@ -66,10 +69,13 @@ class SimulationSpec:
     r_min: float | None = None
     aspect: float = 1.0
     stability_every: int = 0
+    l_r: float = 0.0
 
     def __post_init__(self):
         if not (np.isfinite(self.L) and self.L > 0):
             raise ParameterError(f"L = {self.L!r} must be a finite positive period")
+        if not (np.isfinite(self.l_r) and self.l_r >= 0):
+            raise ParameterError(f"l_r = {self.l_r!r} must be a finite length >= 0")
         if self.faces == "both" and self.support != "free":
             raise ParameterError("sulci on both faces are simulated for the free (unsupported) slab only")
 
@@ -126,51 +132,6 @@ class SimulationResult:
         return np.array([2 * p.energy_excess / (L * (p.eps - eps_c) ** 2) for p in self.points])
 
 
-def _trace(cell: SlabCell, st: CellState, depths, stab_every: int, progress, max_halvings: int = 5,
-           strict: bool = True):
-    """Depth continuation with secant predictor and step halving; returns (points, states)."""
-    out_p, out_s = [], []
-    prev = None
-    targets = list(depths)
-    opt = NewtonOptions(max_iter=25)
-    k = halvings = 0
-    while targets:
-        h = float(targets[0])
-        t0 = time.perf_counter()
-        guess = st
-        hc = cell.h(st)
-        if prev is not None and abs(hc - cell.h(prev)) > 0:
-            t = (h - hc) / (hc - cell.h(prev))
-            guess = CellState(st.z + t * (st.z - prev.z), st.eps + t * (st.eps - prev.eps), st.active)
-        try:
-            try:
-                new = cell.solve(guess, depth=h, options=opt)
-            except ConvergenceError:
-                new = cell.solve(st, depth=h, options=opt)
-        except ConvergenceError:
-            if halvings >= max_halvings:
-                if strict:
-                    raise
-                log.warning("branch stopped at h = %.4f (no convergence towards %.4f)", hc, h)
-                if progress is not None:
-                    progress(f"branch stopped at h = {hc:.4f}: no convergence towards {h:.4f}")
-                break
-            halvings += 1
-            targets.insert(0, 0.5 * (h + hc))
-            log.info("depth step to %.5f failed; inserting %.5f", h, targets[0])
-            continue
-        targets.pop(0)
-        halvings = 0
-        prev, st = st, new
-        p = branch_point(cell, st, time.perf_counter() - t0, stab_every > 0 and k % stab_every == 0)
-        k += 1
-        if progress is not None:
-            progress(f"h={p.h:.5f} eps={p.eps:.6f} dE={p.energy_excess:.3e} its={p.iterations} ({p.seconds:.1f}s)")
-        out_p.append(p)
-        out_s.append(st)
-    return out_p, out_s
-
-
 def _settle(cell: SlabCell, st: CellState, rounds: int = 4, steps: int = 10, eta: float = 5.0) -> CellState:
     """Bordered (depth-controlled) solve of a freshly nucleated state; if it fails, relax with
     more damped steps at fixed ``eps`` and try again (a crease on the unstable part of a
@@ -191,20 +152,20 @@ def simulate(spec: SimulationSpec, progress=None) -> SimulationResult:
     """Run the branch of ``spec``; ``progress(message)`` is called after each stage/point."""
     t_start = time.perf_counter()
     say = progress or (lambda m: None)
-    coarse = SlabCell(spec.support, spec.nucleation_mesh(), spec.faces)
+    coarse = SlabCell(spec.support, spec.nucleation_mesh(), spec.faces, l_r=spec.l_r)
     say(f"nucleating on the coarse mesh ({coarse.n_dofs} dofs) at eps = {spec.eps_nuc}")
     st = nucleate(coarse, spec.eps_nuc, ell=0.08, n_push=10, n_hold=2, n_release=6, n_relax=4)
     st = _settle(coarse, st)
     h0 = coarse.h(st)
-    fine = SlabCell(spec.support, spec.fine_mesh(), spec.faces)
+    fine = SlabCell(spec.support, spec.fine_mesh(), spec.faces, l_r=spec.l_r)
     say(f"creased: h = {h0:.4f}, eps = {st.eps:.5f}; transfer to the fine mesh ({fine.n_dofs} dofs, "
         f"smallest element {fine.space.elem_h.min():.2e})")
     grid = spec.depth_grid()
     i0 = int(np.argmin(np.abs(np.log(grid / h0))))
     st = fine.solve(transfer(st, coarse, fine), depth=h0, options=NewtonOptions(max_iter=40))
-    down_p, down_s = _trace(fine, st, grid[i0:], spec.stability_every, say)
+    down_p, down_s = trace_depths(fine, st, grid[i0:], spec.stability_every, say)
     start = next(st for p, st in zip(down_p, down_s) if abs(p.h - grid[i0]) < 1e-12 * grid[i0])
-    up_p, up_s = _trace(fine, start, grid[:i0][::-1], spec.stability_every, say, strict=False)
+    up_p, up_s = trace_depths(fine, start, grid[:i0][::-1], spec.stability_every, say, strict=False)
     pts = down_p[::-1] + up_p
     sts = down_s[::-1] + up_s
     on_grid = [p for p in pts if np.min(np.abs(np.log(grid / p.h))) < 1e-9]

@@ -27,6 +27,8 @@ def add_args(parser: argparse.ArgumentParser) -> None:
                         help="inner eps_c to compare with (default: the package cache)")
     parser.add_argument("--a", type=float, default=None,
                         help="inner dipole strength a (default: the package cache)")
+    parser.add_argument("--l-r", type=float, default=0.0,
+                        help="surface bending regularisation length (default 0: the mesh alone)")
     parser.add_argument("--stability-every", type=int, default=0,
                         help="count unstable modes at every k-th branch point (slow; 0 = never)")
 
@@ -51,7 +53,7 @@ def run(args) -> int:
 
     constants = _constants(args)
     spec = SimulationSpec(support=args.support, L=args.L, faces=args.faces, quick=args.quick,
-                          stability_every=args.stability_every)
+                          stability_every=args.stability_every, l_r=args.l_r)
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()

@@ -65,7 +65,9 @@ def compare(result, constants: InnerConstants, h_energy: float = 0.15) -> dict:
         "linear_fit_h_range": list(lin.h_range),
         "n_dofs": result.n_dofs, "smallest_element": result.tip_size,
         "mesh": asdict(result.cell.mesh), "seconds": result.seconds,
-        "regularisation": "mesh only (no surface bending energy)",
+        "l_r": spec.l_r,
+        "regularisation": (f"surface bending energy, l_r = {spec.l_r:g}" if spec.l_r > 0
+                           else "mesh only (no surface bending energy)"),
         "continuation": "tip-depth control (bordered Newton in eps)",
         "branch": [asdict(p) | {"energy_per_period": 2.0 * p.energy_excess} for p in result.points],
     }
