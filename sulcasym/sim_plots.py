@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["plot_bifurcation", "plot_deformed", "write_vtu", "write_branch_csv"]
+__all__ = ["plot_bifurcation", "plot_deformed", "draw_deformed", "write_vtu", "write_branch_csv"]
 
 _CSV_FIELDS = ("h", "eps", "energy_excess", "energy_per_period", "h_bottom", "far_shift", "n_active",
                "max_penetration", "iterations", "unstable_modes", "seconds")
@@ -72,34 +72,42 @@ def _vertex_positions(cell, state) -> np.ndarray:
     return cell.fe_mesh.p + u[:, vd]
 
 
+def draw_deformed(ax, cell, state, zoom: float | None = None, lim: float | None = None):
+    """Draw one deformed cell, mirrored to a full period, coloured by ``W(F_s) - W(F_r)``
+    (symmetric colour limits ``lim``, default the 99 % quantile); returns the collection."""
+    from matplotlib.collections import PolyCollection
+
+    t = cell.fe_mesh.t
+    x = _vertex_positions(cell, state)
+    c = _element_excess(cell, state)
+    lim = lim or float(np.quantile(np.abs(c), 0.99)) or 1.0
+    for sgn in (1.0, -1.0):
+        verts = np.stack([sgn * x[0][t.T], x[1][t.T]], axis=-1)
+        pc = PolyCollection(verts, array=c, cmap="RdBu_r", edgecolors="none")
+        pc.set_clim(-lim, lim)
+        ax.add_collection(pc)
+    if zoom:
+        ax.set_xlim(-zoom, zoom)
+        ax.set_ylim(-1.5 * zoom, 0.5 * zoom)
+    else:
+        ax.set_xlim(x[0].max() * -1.02, x[0].max() * 1.02)
+        ax.set_ylim(x[1].min() - 0.02, x[1].max() + 0.02)
+    ax.set_aspect("equal")
+    return pc
+
+
 def plot_deformed(cell, states: dict, path, zoom: float | None = None) -> None:
-    """Deformed cells (mirrored to a full period) coloured by ``W(F_s) - W(F_r)``, one panel
-    per state (``states`` maps ``h`` to a state)."""
+    """Deformed cells (:func:`draw_deformed`), one panel per state (``states`` maps ``h`` to
+    a state), written to ``path``."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from matplotlib.collections import PolyCollection
 
     n = len(states)
     fig, axes = plt.subplots(1, n, figsize=(3.6 * n, 2.6), squeeze=False)
-    t = cell.fe_mesh.t
     for ax, (h, st) in zip(axes[0], sorted(states.items())):
-        x = _vertex_positions(cell, st)
-        c = _element_excess(cell, st)
-        lim = np.quantile(np.abs(c), 0.99) or 1.0
-        for sgn in (1.0, -1.0):
-            verts = np.stack([sgn * x[0][t.T], x[1][t.T]], axis=-1)
-            pc = PolyCollection(verts, array=c, cmap="RdBu_r", edgecolors="none")
-            pc.set_clim(-lim, lim)
-            ax.add_collection(pc)
-        if zoom:
-            ax.set_xlim(-zoom, zoom)
-            ax.set_ylim(-1.5 * zoom, 0.5 * zoom)
-        else:
-            ax.set_xlim(x[0].max() * -1.02, x[0].max() * 1.02)
-            ax.set_ylim(x[1].min() - 0.02, x[1].max() + 0.02)
-        ax.set_aspect("equal")
+        pc = draw_deformed(ax, cell, st, zoom)
         ax.set_title(f"h = {h:.3g}, eps = {st.eps:.4f}", fontsize=9)
         fig.colorbar(pc, ax=ax, shrink=0.7)
     fig.tight_layout()
