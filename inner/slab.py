@@ -233,14 +233,17 @@ class SlabCell:
     # ------------------------------------------------------------------ solves
     def solve(self, state: CellState, eps: float | None = None, depth: float | None = None,
               options: NewtonOptions = NewtonOptions(), load=None, eta: float = 0.0,
-              z_prev=None) -> CellState:
-        """Newton at fixed ``eps`` or (``depth`` given) at fixed tip depth with ``eps`` unknown."""
+              z_prev=None, arc: tuple | None = None) -> CellState:
+        """Newton at fixed ``eps``, or (``depth`` given) at fixed tip depth with ``eps`` unknown,
+        or (``arc = (t_h, t_eps, s)``) on the line ``t_h h + t_eps eps = s`` of the
+        ``(h, eps)`` plane with both unknown (pseudo-arclength)."""
         eps = state.eps if eps is None else float(eps)
+        monitored = depth is not None or arc is not None
         r = cell_newton(self.model, self.constraints(load), state.z, eps, state.active, options,
-                        depth_dof=self.depth_dof if depth is not None else None,
+                        depth_dof=self.depth_dof if monitored else None,
                         depth_value=-depth if depth is not None else 0.0,
                         eta=eta, z_prev=z_prev, laplacian=self.laplacian if eta > 0 else None,
-                        solver=self.solver)
+                        solver=self.solver, arc=arc)
         return CellState(r.z, r.eps, r.active, r)
 
     def unstable_modes(self, state: CellState) -> int:

@@ -12,8 +12,10 @@ with a normal surface pressure near the crease(s) pushed up, held, released and 
 interpolated to the fine mesh (:func:`transfer`) and relaxed by the tip-depth controlled
 Newton. *Continuation*: the tip depth ``h`` is prescribed and ``eps`` solved for (bordered
 Newton), which follows stable and unstable parts alike and passes turning points in ``eps``
-(the branches met here are monotone in ``h``). This replaces the paper's pseudo-arclength
-continuation in ``eps``.
+(the branches met here are monotone in ``h``); the fits use it because its depths can be
+placed on the mesh-commensurate grid. :func:`trace_arclength` is the paper's pseudo-arclength
+continuation (in the ``(h, eps)`` plane), which also passes turning points in ``h``; a test
+checks that both give the same discrete branch.
 
 *Fit*: near threshold ``h**2 = alpha (eps - eps_c)``; :func:`fit_alpha` fits
 ``eps = eps_c + h**2 / alpha + c h**3`` (``c = 0`` with ``order=1``) by least squares over the
@@ -33,7 +35,7 @@ from outer.errors import ConvergenceError
 from .slab import CellState, SlabCell
 from .solver import NewtonOptions
 
-__all__ = ["SlabBranchPoint", "nucleate", "transfer", "branch_point", "trace_depths", "fit_alpha", "AlphaFit"]
+__all__ = ["SlabBranchPoint", "nucleate", "transfer", "branch_point", "trace_depths", "trace_arclength", "fit_alpha", "AlphaFit"]
 
 log = logging.getLogger(__name__)
 
@@ -203,6 +205,58 @@ def trace_depths(cell: SlabCell, st: CellState, depths, stab_every: int = 0, pro
         k += 1
         if progress is not None:
             progress(f"h={p.h:.5f} eps={p.eps:.6f} dE={p.energy_excess:.3e} its={p.iterations} ({p.seconds:.1f}s)")
+        out_p.append(p)
+        out_s.append(st)
+        if stop is not None and stop(p, st):
+            break
+    return out_p, out_s
+
+
+def trace_arclength(cell: SlabCell, prev: CellState, st: CellState, n_steps: int, ds: float,
+                    progress=None, max_halvings: int = 4, stop=None):
+    """Pseudo-arclength continuation from two converged states ``prev``, ``st``.
+
+    The arclength is measured in the plane ``(h, eps / sigma)``, with ``sigma = |d eps / d h|``
+    of the initial secant so that both coordinates count alike. Each step predicts along the
+    secant of the last two points, and solves the cell equations with the line
+    ``t . ((h, eps / sigma) - P) = ds`` (``t`` the unit secant, ``P`` the last point) closing
+    the system (:meth:`SlabCell.solve` with ``arc``), so turning points in either ``h`` or
+    ``eps`` are passed. A failed step is retried with half the step (at most ``max_halvings``
+    in a row, then the trace stops and reports). ``stop(point, state)`` ends it early.
+    Returns ``(points, states)`` (excluding ``prev`` and ``st``).
+    """
+    h0, h1 = cell.h(prev), cell.h(st)
+    if h1 == h0:
+        raise ValueError("the two starting states must differ in tip depth")
+    sigma = abs(st.eps - prev.eps) / abs(h1 - h0) or 1.0
+    out_p, out_s = [], []
+    opt = NewtonOptions(max_iter=25)
+    step, halvings = float(ds), 0
+    while len(out_p) < n_steps:
+        hp, hc = cell.h(prev), cell.h(st)
+        th, te = hc - hp, (st.eps - prev.eps) / sigma
+        n = float(np.hypot(th, te))
+        th, te = th / n, te / n
+        s_target = th * hc + te * st.eps / sigma + step
+        f = step / n
+        guess = CellState(st.z + f * (st.z - prev.z), st.eps + f * (st.eps - prev.eps), st.active)
+        t0 = time.perf_counter()
+        try:
+            new = cell.solve(guess, arc=(th, te / sigma, s_target), options=opt)
+        except ConvergenceError:
+            if halvings >= max_halvings:
+                log.warning("arclength trace stopped at h = %.4f, eps = %.6f", hc, st.eps)
+                if progress is not None:
+                    progress(f"arclength trace stopped at h = {hc:.4f}: no convergence")
+                break
+            halvings += 1
+            step *= 0.5
+            continue
+        halvings = 0
+        prev, st = st, new
+        p = branch_point(cell, st, time.perf_counter() - t0)
+        if progress is not None:
+            progress(f"arc h={p.h:.5f} eps={p.eps:.6f} dE={p.energy_excess:.3e} its={p.iterations}")
         out_p.append(p)
         out_s.append(st)
         if stop is not None and stop(p, st):

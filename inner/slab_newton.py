@@ -18,7 +18,9 @@ pinned at ``depth_value`` and ``eps`` is an unknown fixed by ``R[depth_dof] = 0`
 ``d`` the direction of the state per unit ``eps`` (the homogeneous one on free dofs, the
 derivative of the imposed values on fixed dofs), block elimination gives
 ``dz = a + (b + d) deps`` with ``K_c a = -r_f``, ``K_c b = -(K d)_f`` (one factorisation)
-and ``deps = -(r_t + k_t . a) / (k_t . (b + d))``. Convergence: active set unchanged, scaled
+and ``deps = -(r_t + k_t . a) / (k_t . (b + d))``. With ``arc = (t_h, t_eps, s)`` the depth is
+free and ``t_h h + t_eps eps = s`` closes the system instead (pseudo-arclength in the
+``(h, eps)`` plane; see :func:`inner.slab_branch.trace_arclength`). Convergence: active set unchanged, scaled
 residual below ``tol_res`` and scaled increment below ``tol_inc``, as in :mod:`inner.solver`.
 """
 
@@ -80,7 +82,7 @@ def cell_newton(model: NeoHookeMixed, cons: CellConstraints, z0: np.ndarray, eps
                 active0: np.ndarray | None = None, options: NewtonOptions = NewtonOptions(), *,
                 depth_dof: int | None = None, depth_value: float = 0.0, eta: float = 0.0,
                 z_prev: np.ndarray | None = None, laplacian=None,
-                solver: LinearSolver | None = None) -> CellNewtonResult:
+                solver: LinearSolver | None = None, arc: tuple | None = None) -> CellNewtonResult:
     """Solve the constrained cell equations; raises :class:`ConvergenceError` with the history."""
     cs = cons.contact
     cn = np.asarray(cs.nodes, int)
@@ -90,11 +92,12 @@ def cell_newton(model: NeoHookeMixed, cons: CellConstraints, z0: np.ndarray, eps
         d = cons.direction(eps)
         d[cons.dirichlet] = cons.dvalues(eps)
         d[cd[active]] = cs.o1[active]
-        d[depth_dof] = 0.0
+        if arc is None:
+            d[depth_dof] = 0.0
         return d
 
     return CellNewtonResult(*_newton_core(
         model, z0, eps, active0, options, dirichlet=cons.dirichlet, values=cons.values, load=cons.load,
         contact_nodes=cn, sign=cs.sign, offset=cs.offset, direction=direction, exact_values=True,
         depth_dof=depth_dof, depth_value=depth_value, eta=eta, z_prev=z_prev, laplacian=laplacian,
-        solver=solver, label="cell newton"))
+        solver=solver, label="cell newton", arc=arc))

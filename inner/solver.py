@@ -159,7 +159,7 @@ def newton(
 
 def _newton_core(model, z0, eps, active0, options, *, dirichlet, values, load, contact_nodes, sign,
                  offset, direction, exact_values, depth_dof, depth_value, eta, z_prev, laplacian,
-                 solver, label) -> tuple:
+                 solver, label, arc=None) -> tuple:
     """Shared Newton loop of :func:`newton` and :func:`inner.slab_newton.cell_newton`.
 
     Contact: node ``n`` of ``contact_nodes`` has gap ``sign_n (x1_n - offset(eps)_n) >= 0`` and
@@ -169,7 +169,10 @@ def _newton_core(model, z0, eps, active0, options, *, dirichlet, values, load, c
     at every trial state of the line search, zeroes the fixed dofs of both bordered solutions
     and measures the increment on the enforced states; otherwise (the isolated sulcus) the step
     is taken as solved and, in bordered mode, only the Dirichlet values are re-imposed after
-    acceptance. Returns ``(z, eps, active, iterations, history, energy, max_penetration)``.
+    acceptance. ``arc = (t_h, t_eps, s)`` (slab cell only) replaces the pinned depth by the
+    pseudo-arclength condition ``g = t_h h + t_eps eps - s = 0`` with ``h = -z[depth_dof]``:
+    the depth dof is then free and ``deps = -(g - t_h a_t) / (t_eps - t_h (b_t + d_t))``.
+    Returns ``(z, eps, active, iterations, history, energy, max_penetration)``.
     """
     sp_ = model.space
     solver = solver or LinearSolver()
@@ -181,6 +184,9 @@ def _newton_core(model, z0, eps, active0, options, *, dirichlet, values, load, c
     z = np.array(z0, dtype=float)
     f = load if load is not None else 0.0
     bordered = depth_dof is not None
+    pinned = bordered and arc is None
+    if arc is not None and not (bordered and exact_values):
+        raise ParameterError("pseudo-arclength needs the monitored depth dof and exact Dirichlet values")
     damp = eta > 0.0
     if damp and (laplacian is None or z_prev is None):
         raise ParameterError("damping needs laplacian and z_prev")
@@ -188,9 +194,12 @@ def _newton_core(model, z0, eps, active0, options, *, dirichlet, values, load, c
     def enforce(z, eps, active):
         z[dirichlet] = values(eps)
         z[cdofs[active]] = -X1[cn[active]] if offset is None else offset(eps)[active] - X1[cn[active]]
-        if bordered:
+        if pinned:
             z[depth_dof] = depth_value
         return z
+
+    def arc_gap(z, eps):
+        return arc[0] * -z[depth_dof] + arc[1] * eps - arc[2]
 
     def full_residual(z):
         r = model.residual(z) - f
@@ -200,14 +209,16 @@ def _newton_core(model, z0, eps, active0, options, *, dirichlet, values, load, c
 
     def fixed_set(active):
         fx = [dirichlet, cdofs[active]]
-        if bordered:
+        if pinned:
             fx.append([depth_dof])
         return np.concatenate(fx).astype(int)
 
-    def measure(r, fixed):
+    def measure(r, fixed, z=None, eps=None):
         rf = r.copy()
         rf[fixed] = 0.0
-        extra = abs(r[depth_dof]) / scale[depth_dof] if bordered else 0.0
+        extra = abs(r[depth_dof]) / scale[depth_dof] if pinned else 0.0
+        if arc is not None:
+            extra = abs(arc_gap(z, eps)) / scale[depth_dof]
         return rf, max(float(np.max(np.abs(rf) / scale)), extra), float(np.linalg.norm(rf / scale)) + extra
 
     def gap_of(z, eps):
@@ -234,7 +245,7 @@ def _newton_core(model, z0, eps, active0, options, *, dirichlet, values, load, c
             r = full_residual(z)
             last_inc = np.inf
         fixed = fixed_set(active)
-        rf, res, merit = measure(r, fixed)
+        rf, res, merit = measure(r, fixed, z, eps)
         history.append(
             {"iter": it, "res": res, "inc": last_inc, "eps": eps, "n_active": int(active.sum()), "alpha": alpha_last}
         )
@@ -259,9 +270,13 @@ def _newton_core(model, z0, eps, active0, options, *, dirichlet, values, load, c
             if exact_values:
                 a[fixed] = 0.0
                 b[fixed] = 0.0
-            kt = K[[depth_dof]].toarray().ravel()
-            den = float(kt @ b + Kd[depth_dof])
-            deps = -float(r[depth_dof] + kt @ a) / den
+            if arc is None:
+                kt = K[[depth_dof]].toarray().ravel()
+                den = float(kt @ b + Kd[depth_dof])
+                deps = -float(r[depth_dof] + kt @ a) / den
+            else:
+                t_h, t_e = arc[0], arc[1]
+                deps = -(arc_gap(z, eps) - t_h * a[depth_dof]) / (t_e - t_h * (b[depth_dof] + dvec[depth_dof]))
             dz = a + (b + dvec) * deps if exact_values else a + b * deps + dvec * deps
         else:
             dz, deps = solver.solve(-rf), 0.0
@@ -272,7 +287,7 @@ def _newton_core(model, z0, eps, active0, options, *, dirichlet, values, load, c
             et = eps + alpha * deps
             zt = enforce(z + alpha * dz, et, active) if exact_values else z + alpha * dz
             if model.min_det(zt) > options.min_det:
-                rt, _, rt_n = measure(full_residual(zt), fixed)
+                rt, _, rt_n = measure(full_residual(zt), fixed, zt, et)
                 if not exact_values:  # the sulcus merit of a trial omits the (pinned) depth term
                     rt_n = float(np.linalg.norm(rt / scale))
                 if rt_n < merit or alpha < 2.0 ** -options.max_backtracks * 1.5:
