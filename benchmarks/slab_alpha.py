@@ -9,6 +9,7 @@ Usage (one heavy job at a time; ~5-15 min per branch at full resolution on 2 cor
 
     python benchmarks/slab_alpha.py --support sliding --L 2
     python benchmarks/slab_alpha.py --support free --L 2.4 --faces both --eps-c 0.3525 --a -1.19
+    python benchmarks/slab_alpha.py --support sliding --L 2 --quick --l-r 0 1e-4 1e-3   # regularisation
 
 Without ``--eps-c/--a`` the package cache of inner constants is used. ``--out DIR`` writes one
 JSON per branch.
@@ -34,6 +35,7 @@ def main(argv=None) -> int:
     p.add_argument("--quick", action="store_true")
     p.add_argument("--n-seg", type=int, default=None)
     p.add_argument("--r-min", type=float, default=None)
+    p.add_argument("--l-r", type=float, nargs="+", default=[0.0], help="bending regularisation lengths")
     p.add_argument("--eps-c", type=float, default=None)
     p.add_argument("--a", type=float, default=None)
     p.add_argument("--out", default=None)
@@ -44,18 +46,20 @@ def main(argv=None) -> int:
     t0 = time.perf_counter()
     rows = []
     for L in a.L:
-        spec = SimulationSpec(a.support, L, a.faces, quick=a.quick, n_seg=a.n_seg, r_min=a.r_min)
-        _, rec = run_comparison(spec, c, lambda m: print(f"  [{time.perf_counter() - t0:7.1f}s] {m}",
-                                                          file=sys.stderr, flush=True))
-        rows.append(rec)
-        if a.out:
-            d = pathlib.Path(a.out)
-            d.mkdir(parents=True, exist_ok=True)
-            (d / f"slab_{a.support}_{a.faces}_L{L:g}.json").write_text(json.dumps(rec, indent=2, default=str))
-    print(f"{'L':>5} {'alpha_fe':>10} {'alpha_th':>10} {'ratio':>7} {'eps_c_fe':>9} {'eps_c':>8} "
+        for l_r in a.l_r:
+            spec = SimulationSpec(a.support, L, a.faces, quick=a.quick, n_seg=a.n_seg, r_min=a.r_min, l_r=l_r)
+            _, rec = run_comparison(spec, c, lambda m: print(f"  [{time.perf_counter() - t0:7.1f}s] {m}",
+                                                              file=sys.stderr, flush=True))
+            rows.append(rec)
+            if a.out:
+                d = pathlib.Path(a.out)
+                d.mkdir(parents=True, exist_ok=True)
+                name = f"slab_{a.support}_{a.faces}_L{L:g}_lr{l_r:g}.json"
+                (d / name).write_text(json.dumps(rec, indent=2, default=str))
+    print(f"{'L':>5} {'l_r':>7} {'alpha_fe':>10} {'alpha_th':>10} {'ratio':>7} {'eps_c_fe':>9} {'eps_c':>8} "
           f"{'E~_fe':>8} {'E~_th':>8} {'dofs':>7} {'s':>6}")
     for r in rows:
-        print(f"{r['L']:5.2f} {r['alpha_fe']:10.4f} {r['alpha_theory']:10.4f} "
+        print(f"{r['L']:5.2f} {r['l_r']:7.1e} {r['alpha_fe']:10.4f} {r['alpha_theory']:10.4f} "
               f"{r['alpha_fe'] / r['alpha_theory']:7.4f} {r['eps_c_fe']:9.5f} {r['eps_c']:8.5f} "
               f"{r['reduced_energy_fe']:8.4f} {r['reduced_energy_theory']:8.4f} {r['n_dofs']:7d} "
               f"{r['seconds']:6.0f}")

@@ -148,11 +148,28 @@ def _settle(cell: SlabCell, st: CellState, rounds: int = 4, steps: int = 10, eta
     raise AssertionError("unreachable")
 
 
+def _switch_on_bending(spec: SimulationSpec, st: CellState, h0: float, fine: SlabCell, say) -> CellState:
+    """Converge the transferred crease on the fine mesh; with ``l_r > 0`` first without the
+    bending energy, then with ``l_r`` raised geometrically (factor 2) from about three tip
+    elements to its value: the bending length sets the radius to which the fold rounds, so each
+    step reshapes only the next scale out (switching ``l_r = 1e-3`` on at once inverts the tip
+    elements)."""
+    opt = NewtonOptions(max_iter=40)
+    st = SlabCell(spec.support, spec.fine_mesh(), spec.faces).solve(st, depth=h0, options=opt) if spec.l_r else st
+    if spec.l_r == 0:
+        return fine.solve(st, depth=h0, options=opt)
+    n = max(0, int(np.floor(np.log2(spec.l_r / (3 * fine.space.elem_h.min())))))
+    for l_r in spec.l_r * 2.0 ** -np.arange(n, 0, -1):
+        st = SlabCell(spec.support, spec.fine_mesh(), spec.faces, l_r=float(l_r)).solve(st, depth=h0, options=opt)
+        say(f"bending switched on: l_r = {l_r:.2e}, eps = {st.eps:.6f}")
+    return fine.solve(st, depth=h0, options=opt)
+
+
 def simulate(spec: SimulationSpec, progress=None) -> SimulationResult:
     """Run the branch of ``spec``; ``progress(message)`` is called after each stage/point."""
     t_start = time.perf_counter()
     say = progress or (lambda m: None)
-    coarse = SlabCell(spec.support, spec.nucleation_mesh(), spec.faces, l_r=spec.l_r)
+    coarse = SlabCell(spec.support, spec.nucleation_mesh(), spec.faces)
     say(f"nucleating on the coarse mesh ({coarse.n_dofs} dofs) at eps = {spec.eps_nuc}")
     st = nucleate(coarse, spec.eps_nuc, ell=0.08, n_push=10, n_hold=2, n_release=6, n_relax=4)
     st = _settle(coarse, st)
@@ -162,7 +179,7 @@ def simulate(spec: SimulationSpec, progress=None) -> SimulationResult:
         f"smallest element {fine.space.elem_h.min():.2e})")
     grid = spec.depth_grid()
     i0 = int(np.argmin(np.abs(np.log(grid / h0))))
-    st = fine.solve(transfer(st, coarse, fine), depth=h0, options=NewtonOptions(max_iter=40))
+    st = _switch_on_bending(spec, transfer(st, coarse, fine), h0, fine, say)
     down_p, down_s = trace_depths(fine, st, grid[i0:], spec.stability_every, say)
     start = next(st for p, st in zip(down_p, down_s) if abs(p.h - grid[i0]) < 1e-12 * grid[i0])
     up_p, up_s = trace_depths(fine, start, grid[:i0][::-1], spec.stability_every, say, strict=False)
