@@ -34,6 +34,18 @@ def test_eps_c_two_ways_and_literature(data):
     assert abs(data["eps_c"] - 0.354) < 0.002
 
 
+def test_tip_pressure_coefficient_matches_the_local_solution(data):
+    # reason: the folded tip is locally the angle-doubling map (inner.tip_local), whose
+    # equilibrium forces p = c ln r with c = -3/2 exactly (derived there with sympy); the FE
+    # fit of the pressure over two decades must agree within twice its stated uncertainty
+    from inner.tip_local import tip_pressure_coefficient
+
+    c_local = tip_pressure_coefficient()
+    assert c_local == pytest.approx(-1.5, abs=1e-12)
+    c_fe, u = data["tip_pressure_log_coefficient"], data["uncertainty"]["tip_pressure_log_coefficient"]
+    assert abs(c_fe - c_local) < 2 * u, (c_fe, u)
+
+
 def test_quick_recompute_agrees_with_cache(tmp_path, data):
     # reason: the coarse (quick) pipeline must reproduce the committed full-mesh values within
     # the sum of both stated uncertainties (it takes about a minute on 2 cores)
