@@ -87,6 +87,21 @@ class NeoHookeMixed:
         """Mixed energy ``Pi(u, p)`` (with the surface bending energy, if any)."""
         return float(np.sum(self.energy_density(z) * self.space.dx)) + self.bending_energy(z)
 
+    def residual_scale(self) -> np.ndarray:
+        """Natural size of each residual entry (:meth:`MixedSpace.dof_scale`); on nodes where a
+        surface bending energy is stiffer than the bulk (element size ``h_n < l_r``) the force
+        scale is the bending one, larger by ``(l_r / h_n)**3`` (its round-off floor in the
+        residual grows by the same factor)."""
+        s = self.space.dof_scale()
+        if self.bending is not None:
+            nh = self.space.node_h
+            boost = np.maximum(1.0, (self.bending.l_r / nh) ** 3)
+            on = np.zeros(nh.size, bool)
+            for f in self.bending.faces:
+                on[np.asarray(f, int)] = True
+            s[: self.space.n_u] *= np.repeat(np.where(on, boost, 1.0), 2)
+        return s
+
     def bending_energy(self, z: np.ndarray) -> float:
         """The surface bending energy (0 without a :class:`SurfaceBending`)."""
         return 0.0 if self.bending is None else self.bending.energy(z)

@@ -17,7 +17,7 @@ field moves with ``eps``). Contact: each node ``n`` of ``contact_nodes`` has gap
 ``x1 = X1 + u1 >= 0`` and reaction ``lam_n = R_{u1,n} >= 0``; a primal-dual active set is
 updated inside the Newton loop (active if ``gap < 0`` or, when already active, ``lam > 0``)
 and active nodes are pinned to ``x1 = 0``. Convergence: active set unchanged, scaled residual
-``max |R_i| / s_i`` (``s`` = :meth:`MixedSpace.dof_scale`) below ``tol_res`` and scaled
+``max |R_i| / s_i`` (``s`` = :meth:`NeoHookeMixed.residual_scale`) below ``tol_res`` and scaled
 increment ``max |du| / h_node`` below ``tol_inc``.
 
 Bordered mode (``depth_dof`` given): the dof ``depth_dof`` is pinned to ``depth_value`` and
@@ -176,7 +176,7 @@ def _newton_core(model, z0, eps, active0, options, *, dirichlet, values, load, c
     """
     sp_ = model.space
     solver = solver or LinearSolver()
-    scale = sp_.dof_scale()
+    scale = model.residual_scale()
     X1 = sp_.node_x[0]
     cn = contact_nodes
     cdofs = 2 * cn
