@@ -201,15 +201,20 @@ def trace_depths(cell: SlabCell, st: CellState, depths, stab_every: int = 0, pro
         targets.pop(0)
         halvings = 0
         prev, st = st, new
-        p = branch_point(cell, st, time.perf_counter() - t0, stab_every > 0 and k % stab_every == 0)
         k += 1
-        if progress is not None:
-            progress(f"h={p.h:.5f} eps={p.eps:.6f} dE={p.energy_excess:.3e} its={p.iterations} ({p.seconds:.1f}s)")
-        out_p.append(p)
-        out_s.append(st)
-        if stop is not None and stop(p, st):
+        if _record(cell, st, t0, stab_every > 0 and (k - 1) % stab_every == 0, progress, "", out_p, out_s, stop):
             break
     return out_p, out_s
+
+
+def _record(cell, st, t0, stability, progress, tag, out_p, out_s, stop) -> bool:
+    """Append the branch point of ``st``, report it; True if ``stop`` says the trace ends."""
+    p = branch_point(cell, st, time.perf_counter() - t0, stability)
+    if progress is not None:
+        progress(f"{tag}h={p.h:.5f} eps={p.eps:.6f} dE={p.energy_excess:.3e} its={p.iterations} ({p.seconds:.1f}s)")
+    out_p.append(p)
+    out_s.append(st)
+    return stop is not None and bool(stop(p, st))
 
 
 def trace_arclength(cell: SlabCell, prev: CellState, st: CellState, n_steps: int, ds: float,
@@ -254,12 +259,7 @@ def trace_arclength(cell: SlabCell, prev: CellState, st: CellState, n_steps: int
             continue
         halvings = 0
         prev, st = st, new
-        p = branch_point(cell, st, time.perf_counter() - t0)
-        if progress is not None:
-            progress(f"arc h={p.h:.5f} eps={p.eps:.6f} dE={p.energy_excess:.3e} its={p.iterations}")
-        out_p.append(p)
-        out_s.append(st)
-        if stop is not None and stop(p, st):
+        if _record(cell, st, t0, False, progress, "arc ", out_p, out_s, stop):
             break
     return out_p, out_s
 
