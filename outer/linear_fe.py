@@ -42,25 +42,7 @@ because ``chi = 1`` at the origin, ``w1,1(0, 0)`` *is* the regular surface strai
 of the periodic row of dipoles minus the source's own isolated half-space field, the quantity
 :func:`outer.layer.regular_at_source` computes spectrally.
 
-**Extraction of the strain (Betti).** Reading ``w1,1`` off the corner element converges only
-like ``h**2`` with a large constant (``u11_point``). Instead, for ``D = {r < rho}``,
-``rho <= r0``, where ``w`` is source-free and traction-free on the top face, the reciprocity
-flux ``Pi_j = dS[w]_ij u_h,i - dS[u_h]_ij w_i`` is divergence-free (``C`` has the major symmetry
-and both fields are incompressible), vanishes on the top face (both tractions vanish) and on
-the mirror (``u1 = 0`` and zero shear for both). With a cutoff ``eta`` (1 near 0, 0 beyond
-``rho``) the divergence theorem on ``D`` minus a small quarter disc gives
-
-    int grad eta . Pi dX = -lim_{delta -> 0} int_{r = delta} Pi . e_r ds = K w1,1(0),
-
-because near the origin ``grad w(0) = a diag(1, -lam**-2)`` (symmetry, constraint), ``w1(0) =
-0``, the pressure follows from the free top (``s = -2 a/lam**3``), ``dS[w](0) = a (1 + 3
-lam**-4) e1 (x) e1`` and the half-space field contributes fixed angular integrals (its net
-vertical force on the arc is zero). The constant ``K`` is that of any such field; the degree-1
-field ``(lam**2 X1, -X2)`` with strain ``lam**2`` gives it in closed angular form
-(:func:`betti_constant`). The functional only sees ``w`` where ``grad eta`` lives and is
-bounded in the energy norm there; its dual solution is smooth, so on the FE solution the error
-is (primal energy error) x (dual energy error) ``~ h**4``, the usual superconvergence of
-extracted quantities. The tests check the identity on the exact spectral field (to 1e-9).
+**Extraction of the strain**: a Betti domain integral (:mod:`outer.betti`).
 
 **Smoothness and rates.** ``w`` is smooth in the closed cell: the mirror and sliding faces are
 reflection planes, and reflecting across a mirror turns each corner into a straight piece of
@@ -87,16 +69,17 @@ import logging
 import math
 import time
 from dataclasses import dataclass, replace
-from functools import lru_cache
 
 import numpy as np
 import scipy.sparse as sp
 from skfem import CellBasis, ElementQuad2, FacetBasis
 
+from .betti import betti_constant, betti_flux, extract_surface_strain
 from .cell_mesh import CellSpec, cell_mesh
+from .cutoff import Cutoff, default_cutoffs
 from .errors import ParameterError
 from .fe import FixedPattern, LinearSolver, MixedSpace
-from .halfspace import dipole_field, homogeneous_solution
+from .halfspace import dipole_field
 from .incremental import incremental_moduli, incremental_stress
 from .modes import Slab
 from .prestress import HomogeneousState
@@ -116,55 +99,6 @@ __all__ = [
 ]
 
 log = logging.getLogger(__name__)
-
-
-@dataclass(frozen=True)
-class Cutoff:
-    """Radial cutoff ``chi(r)``: 1 for ``r <= r0``, 0 for ``r >= r1``, C-infinity between.
-
-    ``chi = 1 - S(s)``, ``s = (r - r0)/(r1 - r0)``, ``S = a/(a + b)`` with ``a = exp(-1/s)``,
-    ``b = exp(-1/(1 - s))``. Smooth (not just C^k) so that Gauss quadrature of the load
-    converges fast on elements cut by the circles ``r = r0, r1``.
-    """
-
-    r0: float = 0.25
-    r1: float = 0.75
-
-    def __post_init__(self):
-        if not (0 < self.r0 < self.r1):
-            raise ParameterError(f"Cutoff needs 0 < r0 < r1, got r0={self.r0}, r1={self.r1}")
-
-    def radial(self, r: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """``chi, chi', chi''`` as functions of ``r``."""
-        d = self.r1 - self.r0
-        s = np.asarray((np.asarray(r, dtype=float) - self.r0) / d)
-        inside = (s > 0) & (s < 1)
-        S = np.where(s >= 1, 1.0, 0.0)
-        dS = np.zeros_like(s)
-        ddS = np.zeros_like(s)
-        t = s[inside]
-        # S = 1 / (1 + exp(1/t - 1/(1 - t))), written to avoid overflow
-        S_in = 1.0 / (1.0 + np.exp(np.clip(1.0 / t - 1.0 / (1.0 - t), -700.0, 700.0)))
-        g = 1.0 / t**2 + 1.0 / (1.0 - t) ** 2
-        dg = -2.0 / t**3 + 2.0 / (1.0 - t) ** 3
-        d1 = S_in * (1 - S_in) * g
-        S[inside] = S_in
-        dS[inside] = d1
-        ddS[inside] = d1 * (1 - 2 * S_in) * g + S_in * (1 - S_in) * dg
-        return 1.0 - S, -dS / d, -ddS / d**2
-
-    def gradient(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """``grad chi`` (2, ...) and ``Lap chi`` (...) at points ``X`` (2, ...)."""
-        r = np.hypot(X[0], X[1])
-        _, d1, d2 = self.radial(r)
-        rs = np.where(r > 0, r, 1.0)
-        return np.stack([d1 * X[0] / rs, d1 * X[1] / rs]), d2 + d1 / rs
-
-
-def default_cutoffs(L: float) -> tuple[Cutoff, Cutoff]:
-    """``chi`` on ``(0.3 a, 0.9 a)`` and ``eta`` on ``(0.05 a, 0.3 a)``, ``a = min(1, L/2)``."""
-    a = min(1.0, 0.5 * L)
-    return Cutoff(0.3 * a, 0.9 * a), Cutoff(0.05 * a, 0.3 * a)
 
 
 @dataclass(frozen=True)
@@ -374,52 +308,6 @@ def _gradient_at_origin(space: MixedSpace, z: np.ndarray) -> tuple[np.ndarray, f
     A = np.column_stack([np.ones(space.xq.shape[2]), space.xq[0, elem], space.xq[1, elem]])
     coef = np.linalg.lstsq(A, psi0.T, rcond=None)[0]  # (3 monomials, 3 basis fns)
     return grad, float(pe @ coef[0])
-
-
-# ----------------------------------------------------------------------------- extraction
-def betti_flux(X: np.ndarray, grad: np.ndarray, q: np.ndarray, u: np.ndarray, eps: float,
-               eta: Cutoff) -> np.ndarray:
-    """``grad eta . Pi`` at points, ``Pi_j = dS[v]_ij u_h,i - dS[u_h]_ij v_i`` (module notes).
-
-    ``(u, grad, q)`` is the field ``v`` at the points ``X`` (2, N); ``u_h`` the dipole field.
-    """
-    h = dipole_field(X, eps)
-    Pi = np.einsum("ijn,in->jn", incremental_stress(grad, q, eps), h.u) - np.einsum(
-        "ijn,in->jn", incremental_stress(h.grad, h.q, eps), u)
-    g, _ = eta.gradient(X)
-    return np.einsum("jn,jn->n", g, Pi)
-
-
-@lru_cache(maxsize=64)
-def betti_constant(eps: float, n_theta: int = 64) -> float:
-    """``K(eps) = int grad eta . Pi[v1] dX`` for the degree-1 field ``v1`` (any ``eta``).
-
-    ``v1 = (lam**2 X1, -X2)``, ``q = -2/lam`` has surface strain ``lam**2``; ``e_r . Pi`` is
-    homogeneous of degree -1, so the integral is ``-int_{-pi/2}^0 (r e_r . Pi)(theta)``
-    (Gauss-Legendre in ``theta`` on the unit circle).
-    """
-    t, wt = np.polynomial.legendre.leggauss(n_theta)
-    theta = -0.25 * np.pi * (1 - t)
-    X = np.stack([np.cos(theta), np.sin(theta)])
-    v = homogeneous_solution(1, X, eps)
-    h = dipole_field(X, eps)
-    Pi = np.einsum("ijn,in->jn", incremental_stress(v.grad, v.q, eps), h.u) - np.einsum(
-        "ijn,in->jn", incremental_stress(h.grad, h.q, eps), v.u)
-    return float(-0.25 * np.pi * np.sum(wt * np.einsum("jn,jn->n", X, Pi)))
-
-
-def extract_surface_strain(X: np.ndarray, weights: np.ndarray, u: np.ndarray, grad: np.ndarray,
-                           q: np.ndarray, eps: float, eta: Cutoff) -> float:
-    """Surface strain ``v1,1(0, 0)`` of a regular field from the Betti domain integral.
-
-    ``X`` (2, N) and ``weights`` (N,) are a quadrature of the quarter annulus where ``grad eta``
-    lives; the field ``v`` (here the FE solution ``w, s``) enters only there. Exact for every
-    mirror-symmetric solution of the homogeneous equations in ``r < eta.r1`` that is
-    traction-free on the top face (module notes); superconvergent for the FE solution.
-    """
-    lam = HomogeneousState(eps).lam
-    J = float(np.sum(weights * betti_flux(X, grad, q, u, eps, eta)))
-    return lam**2 * J / betti_constant(float(eps))
 
 
 # ----------------------------------------------------------------------------- solver
