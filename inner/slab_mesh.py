@@ -5,18 +5,22 @@ bottom ``X2 = -1``; ``L`` is the reference period, the cell is ``0 <= X1 <= L/2`
 
 Notes
 -----
-The diagonal from ``(0, -1)`` to ``(L/2, 0)`` cuts the cell into two right triangles, one with
-its right angle at the top crease point ``P = (0, 0)`` and one at ``P' = (L/2, -1)`` (where the
-bottom sulcus of the both-faces pattern sits). Each triangle is meshed as a self-similar fan
-about its corner: "rings" are the segments parallel to the diagonal at fractions
+Each crease point, ``P = (0, 0)`` at the top and ``P' = (L/2, -1)`` at the bottom (where the
+bottom sulcus of the both-faces pattern sits), is the right-angle corner of a right triangle:
+for ``1 <= L/2 <= 1.5`` the two halves of the cell cut by its diagonal, otherwise isosceles
+with legs ``s = min(L/2, 1)``; each triangle is meshed as a self-similar fan about its
+corner: "rings" are the segments parallel to its hypotenuse (the "diagonal") at fractions
 ``r_k = q**(k - n)`` of it, each split into ``n_seg`` equal pieces, with the ring ratio ``q``
 chosen so that the cells between rings are near-square; the corner triangle ``r < r_min`` is a
-fan of ``n_seg`` triangles. Every cell is cut into four triangles by its centre and every
-triangle into three quads (:func:`outer.fe.mesh.split_triangles`), the construction of the
-isolated-sulcus mesh, so the element size is proportional to the distance from the corner,
-down to ``~(q - 1) r_min``. Both fans put ``n_seg`` equal pieces on the shared diagonal, so the
-two halves conform. Meshes with the same ``n_seg`` but a smaller ``r_min`` coincide with
-coarser ones outside the coarser ``r_min`` (rings are geometric from the diagonal inward).
+fan of ``n_seg`` triangles. Between two isosceles fans lies a parallelogram, meshed as a
+structured grid with the same ``n_seg`` pieces along the diagonals, so the fans see the same
+angular resolution at every period (a single diagonal cut of a wide cell leaves few pieces near
+the vertical below the top crease: ``alpha_fe`` came out 21-30 % low at ``L = 4.29, 8``).
+Every cell is cut into four triangles by its centre and every triangle into three quads
+(:func:`outer.fe.mesh.split_triangles`), the construction of the isolated-sulcus mesh, so the
+element size is proportional to the distance from the corner, down to ``~(q - 1) r_min s``.
+Meshes with the same ``n_seg`` but a smaller ``r_min`` coincide with coarser ones outside the
+coarser ``r_min`` (rings are geometric from the diagonal inward).
 """
 
 from __future__ import annotations
@@ -31,6 +35,9 @@ from outer.errors import ParameterError
 from outer.fe.mesh import split_triangles
 
 __all__ = ["SlabMeshSpec", "slab_cell_mesh"]
+
+WIDE = 1.5  # cells wider than this (L/2) get isosceles fans and a parallelogram between them
+STRETCH = 4.0  # length / height of the parallelogram's cells
 
 
 @dataclass(frozen=True)
@@ -71,13 +78,19 @@ class SlabMeshSpec:
             raise ParameterError("SlabMeshSpec.aspect must be positive")
 
     @property
+    def legs(self) -> tuple[float, float]:
+        """Horizontal and vertical legs of the fan triangles: ``(L/2, 1)`` (one diagonal cut)
+        for ``1 <= L/2 <= 1.5``, else isosceles ``s = min(L/2, 1)`` with a parallelogram
+        between the fans (see the module notes)."""
+        w = 0.5 * self.L
+        return (w, 1.0) if 1.0 <= w <= WIDE else (min(w, 1.0), min(w, 1.0))
+
+    @property
     def ratio(self) -> float:
         """Ring ratio ``q``: radial step ``(q - 1) r d`` equals ``aspect`` times the piece
         ``r |diag| / n_seg`` (``d`` the corner-to-diagonal distance)."""
-        w = 0.5 * self.L
-        diag = math.hypot(w, 1.0)
-        d = w / diag
-        return math.exp(self.aspect * diag / (self.n_seg * d))
+        a, b = self.legs
+        return math.exp(self.aspect * (a * a + b * b) / (a * b * self.n_seg))
 
     def radii(self, r_min: float) -> np.ndarray:
         """Ring fractions from ``q**-n <= r_min`` to 1."""
@@ -110,6 +123,26 @@ def _fan(P, A, B, radii, n_seg):
     return pts, np.vstack([fan] + tris)
 
 
+def _parallelogram(A, B, v, n_seg, s):
+    """Triangles of the parallelogram ``A + t (B - A) + sigma v`` (``0 <= t, sigma <= 1``):
+    ``n_seg`` pieces along ``A -> B`` (matching the fans' diagonals) and cells ``STRETCH``
+    times longer along ``v`` than the pieces' height ``s / n_seg``, each cut into four
+    triangles by its centre. (Near-square skewed cells on the free top face gave spurious
+    unstable surface modes of Q2/P1disc from eps ~0.37 at L = 4.29 and 8; cells 4 times wider
+    than tall had none up to 0.385, as for the linear cell mesh of :mod:`outer.cell_mesh`.)"""
+    A, B, v = (np.asarray(x, float) for x in (A, B, v))
+    m = max(1, int(math.ceil(np.linalg.norm(v) * n_seg / (STRETCH * s))))
+    t, sig = np.meshgrid(np.arange(n_seg + 1) / n_seg, np.arange(m + 1) / m, indexing="ij")
+    pts = A + t.ravel()[:, None] * (B - A) + sig.ravel()[:, None] * v
+    nid = lambda i, j: i * (m + 1) + j  # noqa: E731
+    i, j = np.meshgrid(np.arange(n_seg), np.arange(m), indexing="ij")
+    i, j = i.ravel(), j.ravel()
+    c = np.column_stack([nid(i, j), nid(i + 1, j), nid(i + 1, j + 1), nid(i, j + 1)])
+    centre = pts.shape[0] + np.arange(c.shape[0])
+    pts = np.vstack([pts, pts[c].mean(axis=1)])
+    return pts, np.vstack([np.column_stack([c[:, k], c[:, (k + 1) % 4], centre]) for k in range(4)])
+
+
 def slab_cell_mesh(spec: SlabMeshSpec) -> MeshQuad:
     """Graded quad mesh of the mirror cell with boundaries ``mirror0`` (``X1 = 0``),
     ``mirror1`` (``X1 = L/2``), ``top`` (``X2 = 0``) and ``bottom`` (``X2 = -1``).
@@ -121,10 +154,16 @@ def slab_cell_mesh(spec: SlabMeshSpec) -> MeshQuad:
     ['bottom', 'mirror0', 'mirror1', 'top']
     """
     w = 0.5 * spec.L
-    p1, t1 = _fan((0.0, 0.0), (0.0, -1.0), (w, 0.0), spec.radii(spec.r_min), spec.n_seg)
-    p2, t2 = _fan((w, -1.0), (w, 0.0), (0.0, -1.0), spec.radii(spec.r_min_bottom), spec.n_seg)
-    pts = np.vstack([p1, p2])
-    tri = np.vstack([t1, t2 + p1.shape[0]])
+    a, b = spec.legs
+    p1, t1 = _fan((0.0, 0.0), (0.0, -b), (a, 0.0), spec.radii(spec.r_min), spec.n_seg)
+    p2, t2 = _fan((w, -1.0), (w, -1.0 + b), (w - a, -1.0), spec.radii(spec.r_min_bottom), spec.n_seg)
+    parts = [(p1, t1), (p2, t2)]
+    v = np.array([w - a, b - 1.0])  # from the top fan's diagonal to the bottom fan's
+    if np.linalg.norm(v) > 1e-12:
+        parts.append(_parallelogram((0.0, -b), (a, 0.0), v, spec.n_seg, a))
+    pts = np.vstack([p for p, _ in parts])
+    offs = np.cumsum([0] + [p.shape[0] for p, _ in parts[:-1]])
+    tri = np.vstack([t + o for (_, t), o in zip(parts, offs)])
     # merge the coincident diagonal nodes
     key = np.round(pts / 1e-12).astype(np.int64)
     _, first, inv = np.unique(key, axis=0, return_index=True, return_inverse=True)
