@@ -132,13 +132,15 @@ class SimulationResult:
         return np.array([2 * p.energy_excess / (L * (p.eps - eps_c) ** 2) for p in self.points])
 
 
-def _settle(cell: SlabCell, st: CellState, rounds: int = 4, steps: int = 10, eta: float = 5.0) -> CellState:
-    """Bordered (depth-controlled) solve of a freshly nucleated state; if it fails, relax with
-    more damped steps at fixed ``eps`` and try again (a crease on the unstable part of a
-    subcritical branch drifts slowly after the release)."""
+def _settle(cell: SlabCell, st: CellState, rounds: int = 4, steps: int = 10, eta: float = 5.0,
+            depth: float | None = None) -> CellState:
+    """Bordered (depth-controlled, at ``depth`` or the state's own) solve of a freshly
+    nucleated or re-regularised state; if it fails, relax with more damped steps at fixed
+    ``eps`` and try again (a crease on the unstable part of a subcritical branch drifts slowly
+    after the release)."""
     for k in range(rounds):
         try:
-            return cell.solve(st, depth=cell.h(st))
+            return cell.solve(st, depth=cell.h(st) if depth is None else depth, options=NewtonOptions(max_iter=40))
         except ConvergenceError:
             if k == rounds - 1:
                 raise
@@ -160,9 +162,9 @@ def _switch_on_bending(spec: SimulationSpec, st: CellState, h0: float, fine: Sla
         return fine.solve(st, depth=h0, options=opt)
     n = max(0, int(np.floor(np.log2(spec.l_r / (3 * fine.space.elem_h.min())))))
     for l_r in spec.l_r * 2.0 ** -np.arange(n, 0, -1):
-        st = SlabCell(spec.support, spec.fine_mesh(), spec.faces, l_r=float(l_r)).solve(st, depth=h0, options=opt)
+        st = _settle(SlabCell(spec.support, spec.fine_mesh(), spec.faces, l_r=float(l_r)), st, depth=h0)
         say(f"bending switched on: l_r = {l_r:.2e}, eps = {st.eps:.6f}")
-    return fine.solve(st, depth=h0, options=opt)
+    return _settle(fine, st, depth=h0)
 
 
 def simulate(spec: SimulationSpec, progress=None) -> SimulationResult:
