@@ -28,7 +28,7 @@ from outer.errors import ParameterError
 from .constants import InnerConstants
 from .theory import alpha as theory_alpha
 
-__all__ = ["compare", "run_comparison"]
+__all__ = ["compare", "run_comparison", "window_spread"]
 
 log = logging.getLogger(__name__)
 
@@ -39,6 +39,21 @@ def _theory(spec, constants: InnerConstants):
         return r.alpha, r.reduced_energy, None
     except ParameterError as exc:  # e.g. a free slab already buckled at eps_c
         return float("nan"), float("nan"), str(exc)
+
+
+def window_spread(h, eps, fit_range) -> list:
+    """``[min, max]`` of ``alpha_fe`` over the fits a reader might equally choose: the cubic
+    model on ``[lo, hi]`` with ``lo`` the default or doubled and ``hi`` = 0.1, 0.07 or 0.05,
+    and the linear model on ``[lo, 0.05]`` (windows with too few points are skipped). It is
+    the honest size of the fit-model uncertainty of ``alpha_fe`` (see docs/slab_simulations.md)."""
+    lo = fit_range[0]
+    fits = [(l, hi, 2) for l in (lo, 2 * lo) for hi in (fit_range[1], 0.07, 0.05)] + [(lo, 0.05, 1)]
+    vals = []
+    for l, hi, order in fits:
+        m = (h >= l) & (h <= hi)
+        if m.sum() >= order + 3:
+            vals.append(fit_alpha(h, eps, l, hi, order=order).alpha)
+    return [float(min(vals)), float(max(vals))] if vals else [float("nan"), float("nan")]
 
 
 def compare(result, constants: InnerConstants, h_energy: float = 0.15) -> dict:
@@ -53,6 +68,7 @@ def compare(result, constants: InnerConstants, h_energy: float = 0.15) -> dict:
     e_fe = float(np.sum(E[m] * d**2) / (spec.L * np.sum(d**4))) if m.sum() else float("nan")
     on_grid = np.min(np.abs(np.log(h[:, None] / result.grid[None, :])), axis=1) < 1e-9
     lin = fit_alpha(h[on_grid], eps[on_grid], fit.h_range[0], min(fit.h_range[1], 0.05), order=1)
+    spread = window_spread(h[on_grid], eps[on_grid], spec.fit_range)
     return {
         "support": spec.support, "L": spec.L, "faces": spec.faces, "quick": spec.quick,
         "alpha_fe": fit.alpha, "alpha_fe_stderr": fit.alpha_stderr, "alpha_theory": a_th,
@@ -62,6 +78,7 @@ def compare(result, constants: InnerConstants, h_energy: float = 0.15) -> dict:
         "reduced_energy_fe": e_fe, "reduced_energy_theory": e_th, "theory_note": why,
         "fit_h_range": list(fit.h_range), "fit_points": fit.n_points, "fit_order": fit.order,
         "alpha_fe_linear_fit": lin.alpha, "eps_c_fe_linear_fit": lin.eps_c,
+        "alpha_fe_window_spread": spread,
         "linear_fit_h_range": list(lin.h_range),
         "n_dofs": result.n_dofs, "smallest_element": result.tip_size,
         "mesh": asdict(result.cell.mesh), "seconds": result.seconds,

@@ -76,6 +76,18 @@ def test_fit_alpha_recovers_synthetic_branch():
     assert f2.alpha == pytest.approx(2.0, rel=0.02)
 
 
+def test_window_spread_is_zero_on_an_exact_parabola_and_sees_curvature():
+    # reason: on eps = eps_c + h^2/alpha every window gives alpha (spread < 1e-9 relative); a
+    # cubic term makes the linear-model window deviate, by about 3 c alpha h_hi / 2 ~ 7 % here
+    from sulcasym.simulation import window_spread
+
+    h = np.geomspace(0.005, 0.1, 20)
+    lo, hi = window_spread(h, 0.35 + h**2 / 2.0, (0.005, 0.1))
+    assert lo == pytest.approx(2.0, rel=1e-9) and hi == pytest.approx(2.0, rel=1e-9)
+    lo, hi = window_spread(h, 0.35 + h**2 / 2.0 - 0.5 * h**3, (0.005, 0.1))
+    assert hi > 2.0 * 1.03 and lo == pytest.approx(2.0, rel=1e-6)
+
+
 @pytest.mark.parametrize("faces", ["one", "both"])
 def test_transfer_is_exact_for_quadratic_fields(faces):
     # reason: mesh transfer interpolates with the source's Q2 basis, so a quadratic
