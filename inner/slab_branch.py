@@ -161,13 +161,16 @@ def trace_depths(cell: SlabCell, st: CellState, depths, stab_every: int = 0, pro
                  max_halvings: int = 5, strict: bool = True, stop=None):
     """Tip-depth continuation through ``depths`` from the converged state ``st``.
 
-    Secant predictor, step halving on failure (at most ``max_halvings`` in a row; then raise,
-    or with ``strict=False`` stop and report). ``stop(point, state)`` returning True ends the
-    trace after that point. Returns ``(points, states)``.
+    Secant predictor, step halving on failure: at most ``max_halvings`` failures between two
+    consecutive entries of ``depths`` (the count is reset only when an entry of ``depths`` is
+    reached, so an approach to a limit point cannot go on forever); then raise, or with
+    ``strict=False`` stop and report. ``stop(point, state)`` returning True ends the trace
+    after that point. Returns ``(points, states)``.
     """
     out_p, out_s = [], []
     prev = None
     targets = list(depths)
+    n_grid = len(targets)
     opt = NewtonOptions(max_iter=25)
     k = halvings = 0
     while targets:
@@ -199,7 +202,9 @@ def trace_depths(cell: SlabCell, st: CellState, depths, stab_every: int = 0, pro
             log.info("depth step to %.5f failed; inserting %.5f", h, targets[0])
             continue
         targets.pop(0)
-        halvings = 0
+        if len(targets) < n_grid:  # an entry of depths was reached (not an inserted midpoint)
+            n_grid = len(targets)
+            halvings = 0
         prev, st = st, new
         k += 1
         if _record(cell, st, t0, stab_every > 0 and (k - 1) % stab_every == 0, progress, "", out_p, out_s, stop):

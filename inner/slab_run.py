@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from outer.biot import eps_biot
 from outer.errors import ConvergenceError, ParameterError
 
 from .slab import CellState, SlabCell
@@ -184,7 +185,9 @@ def simulate(spec: SimulationSpec, progress=None) -> SimulationResult:
     st = _switch_on_bending(spec, transfer(st, coarse, fine), h0, fine, say)
     down_p, down_s = trace_depths(fine, st, grid[i0:], spec.stability_every, say)
     start = next(st for p, st in zip(down_p, down_s) if abs(p.h - grid[i0]) < 1e-12 * grid[i0])
-    up_p, up_s = trace_depths(fine, start, grid[:i0][::-1], spec.stability_every, say, strict=False)
+    eps_max = eps_biot()  # beyond Biot's strain the flat reference itself is unstable
+    up_p, up_s = trace_depths(fine, start, grid[:i0][::-1], spec.stability_every, say, strict=False,
+                              stop=lambda p, st: p.eps >= eps_max)
     pts = down_p[::-1] + up_p
     sts = down_s[::-1] + up_s
     on_grid = [p for p in pts if np.min(np.abs(np.log(grid / p.h))) < 1e-9]
