@@ -74,6 +74,18 @@ def table(data: dict) -> str:
         for m in r["multipoles"]:
             out.append(f"| {r['mesh']['n_theta']} | {m['R_over_h']:.0f} | {m['annulus'][0]:g}-{m['annulus'][1]:g} | "
                        f"{m['a']:.4f} | {m['b']:.3f} |" + (f" {m['a_corrected']:.4f} |" if corr else ""))
+    if "quadrupole_extrapolation" in rows[-1]:
+        out.append("\n## Quadrupole b: reciprocity on annuli [rho, 4 rho], extrapolated in rho (`inner.quadrupole`)\n")
+        out.append("b_corrected = (b - a x dipole leak) / (h_eff/h)^3; b_inf = median of the fits "
+                   "b + C/rho (+ D/rho^2) over rho_min 4/6/8 (all annuli or the largest dropped).\n")
+        radii = sorted({a["rho"] for r in rows for q in r["quadrupole_extrapolation"] for a in q["annuli"]})
+        out.append("| n_theta | R/h | " + " | ".join(f"rho={x:g}" for x in radii) + " | b_inf | fit range |")
+        out.append("|---|---|" + "---|" * (len(radii) + 2))
+        for r in rows:
+            for q in r["quadrupole_extrapolation"]:
+                by = {a["rho"]: a["b_corrected"] for a in q["annuli"]}
+                cells = " | ".join(f"{by[x]:+.3f}" if x in by else "" for x in radii)
+                out.append(f"| {r['mesh']['n_theta']} | {q['R_over_h']:.0f} | {cells} | {q['b']:+.3f} | {q['b_fit_range']:.3f} |")
     lcorr = "d0_fit" in rows[-1].get("lsq_fits", [{}])[0]
     out.append("\n## Least-squares multipole fit (cross-check; degrees -3..3)\n")
     out.append("| n_theta | R/h | annulus | a | b | rel. residual |"

@@ -21,11 +21,14 @@ Procedure (all bounded, all logged):
    Reciprocity integrals on several annuli and depths, raw, corrected and (as before)
    extrapolated to ``R/h -> inf`` (:func:`_extrapolate_domain`, key
    ``a_reciprocity_extrapolated``), and least-squares fits are cross-checks;
-   ``b``: reciprocity, extrapolated (:func:`_extrapolate_domain`; unchanged);
+   ``b``: reciprocity on annuli ``[rho, 4 rho]`` in the domains ``R/h >= 500``, corrected
+   for the post-processing leak of the dipole and extrapolated in ``rho``
+   (:mod:`inner.quadrupole`; the fixed-annulus values are kept as ``b_fixed_annuli``);
    ``c``: fit of the element pressures against ``ln |Y|`` near the tip.
 
 Error estimates: the finest mesh gives the value; its uncertainty is the largest of (i) the
-change from the next-coarser mesh, (ii) the spread over annuli and depths (``b``; for ``a``: the spread of the corrected values
+change from the next-coarser mesh, (ii) the spread over fit choices and the change from the
+next-smaller domain (``b``; for ``a``: the spread of the corrected values
 over the depths ``<= h_fit``, the extrapolation step to ``h -> 0`` and the difference from the
 corrected reciprocity value of the largest annulus in the largest domain),
 (iii) the fit's standard error and the branch-vs-energy difference (``eps_c``).
@@ -42,8 +45,9 @@ import numpy as np
 from outer.fe.mesh import QuarterDiscSpec
 
 from .isolated import energy_strain_derivative, energy_zero_estimate, fit_eps_c, follow_branch, nucleate, relax, transfer
-from .domain_correction import corrected_dipole, dirichlet_image_coefficients, local_strain
+from .domain_correction import corrected_dipole, dirichlet_image_coefficients, effective_depth_ratio, local_strain
 from .multipole import dipole_from_energy_slope, fit_multipoles, reciprocity_coefficients, tip_pressure_log_coefficient
+from .quadrupole import extrapolate_quadrupole, quadrupole_by_annulus
 from .sulcus import SulcusDomain
 
 __all__ = ["ComputeSettings", "QUICK", "FULL", "compute_inner_constants"]
@@ -56,8 +60,10 @@ class ComputeSettings:
     """What :func:`compute_inner_constants` runs (meshes from coarse to fine)."""
 
     meshes: tuple = ((6, 1.5, 1e-5), (8, 1.5, 1e-5), (12, 1.5, 1e-5))  # (n_theta, aspect, r_min)
-    depths: tuple = (0.04, 0.03, 0.02, 0.015, 0.01, 0.007, 0.005)
+    depths: tuple = (0.04, 0.03, 0.02, 0.015, 0.01, 0.007, 0.005, 0.0035, 0.0025, 0.002, 0.0014, 0.001)
     h_fit: float = 0.02
+    h_min_fit: float = 0.005
+    quadrupole_depths: tuple = (0.002, 0.001)
     multipole_depths: tuple = (0.02, 0.01, 0.005)
     multipole_reference_depth: float = 0.01
     annuli: tuple = ((3.0, 12.0), (4.0, 16.0), (6.0, 24.0), (8.0, 32.0), (12.0, 48.0))
@@ -70,8 +76,10 @@ class ComputeSettings:
 FULL = ComputeSettings()
 QUICK = ComputeSettings(
     meshes=((4, 1.5, 1e-5), (6, 1.5, 1e-5)),
-    depths=(0.04, 0.03, 0.02, 0.015, 0.01),
+    depths=(0.04, 0.03, 0.02, 0.015, 0.01, 0.007, 0.005, 0.0035, 0.002),
+    h_min_fit=0.01,
     multipole_depths=(0.02, 0.01),
+    quadrupole_depths=(0.002,),
 )
 
 
@@ -140,6 +148,22 @@ def _corrected_dipole_summary(h, a_cor, mult, s: ComputeSettings) -> dict:
     }
 
 
+def _quadrupole_summary(dom: SulcusDomain, by_h: dict, a_energy: dict, image, s: ComputeSettings) -> dict:
+    """``b`` extrapolated in the annulus radius (:mod:`inner.quadrupole`) in the largest
+    domain, with the fit range and the change from the next-smaller domain."""
+    R = dom.spec.R
+    per = []
+    for hh in sorted(s.quadrupole_depths):
+        st = by_h[hh]
+        ratio = float(effective_depth_ratio(a_energy[hh], hh / R, image(st.eps)[0]))
+        rows = quadrupole_by_annulus(dom, st, ratio)
+        per.append({"h": hh, "R_over_h": R / hh, "annuli": rows, **extrapolate_quadrupole(rows)})
+    big = per[0]
+    step = abs(big["b"] - per[1]["b"]) if len(per) > 1 else 0.0
+    return {"b": big["b"], "b_fit_range": big["b_fit_range"], "b_domain_step": float(step),
+            "quadrupole_extrapolation": per}
+
+
 def _per_mesh(dom: SulcusDomain, seed_state, seed_dom, s: ComputeSettings) -> dict:
     t0 = time.time()
     st = relax(dom, transfer(seed_state, seed_dom, dom))
@@ -147,9 +171,9 @@ def _per_mesh(dom: SulcusDomain, seed_state, seed_dom, s: ComputeSettings) -> di
     by_h = dict(zip([p.h for p in pts], states))
     h = np.array([p.h for p in pts])
     eps = np.array([p.eps for p in pts])
-    sel = h <= s.h_fit + 1e-12
+    sel = (h <= s.h_fit + 1e-12) & (h >= s.h_min_fit - 1e-12)
     ec_b, se_b, coef_b = fit_eps_c(h[sel], eps[sel])
-    sel2 = h <= s.h_fit / 1.5 + 1e-12
+    sel2 = (h <= s.h_fit / 1.5 + 1e-12) & (h >= s.h_min_fit - 1e-12)
     ec_b2 = fit_eps_c(h[sel2], eps[sel2])[0] if sel2.sum() >= 3 else ec_b
     e_E = [energy_zero_estimate(dom, stt) for stt in states]
     k_E = [-energy_strain_derivative(dom, stt) / p.h**2 for p, stt in zip(pts, states)]
@@ -184,7 +208,9 @@ def _per_mesh(dom: SulcusDomain, seed_state, seed_dom, s: ComputeSettings) -> di
     c_hi, _ = tip_pressure_log_coefficient(dom, by_h[s.multipole_reference_depth], (mid, s.tip_range[1]))
     ext = _extrapolate_domain(mult, s)
     ext["a_reciprocity_extrapolated"] = ext.pop("a")
-    corr = _corrected_dipole_summary(h, a_E_cor, mult, s)
+    ext["b_fixed_annuli"] = ext.pop("b")
+    quad = _quadrupole_summary(dom, by_h, dict(zip(h, a_E)), image, s)
+    corr = _corrected_dipole_summary(h[h >= s.h_min_fit - 1e-12], a_E_cor[h >= s.h_min_fit - 1e-12], mult, s)
     out = {
         "mesh": {"n_theta": dom.spec.n_theta, "aspect": dom.spec.aspect, "r_min": dom.spec.r_min,
                  "ratio": dom.spec.ratio, "n_rings": dom.spec.n_rings, "n_dofs": int(dom.space.n),
@@ -197,6 +223,7 @@ def _per_mesh(dom: SulcusDomain, seed_state, seed_dom, s: ComputeSettings) -> di
         "eps_c_energy": ec_e, "eps_c_energy_stderr": se_e, "eps_c_energy_small_h_fit": ec_e2,
         "multipoles": mult,
         **ext,
+        **quad,
         **corr,
         "image_coefficients": image_table,
         "image_d0": [float(x) for x in d0], "image_d1": [float(x) for x in d1],
@@ -237,7 +264,7 @@ def compute_inner_constants(settings: ComputeSettings = FULL) -> dict:
                                   abs(fine["eps_c_energy"] - fine["eps_c_energy_small_h_fit"]))),
         "a": float(max(abs(fine["a"] - prev["a"]), fine["a_corrected_spread_depths"],
                        fine["a_corrected_extrapolation_step"], fine["a_corrected_annulus_difference"])),
-        "b": float(max(abs(fine["b"] - prev["b"]), fine["b_spread_annuli"], fine["b_extrapolation_step"])),
+        "b": float(max(abs(fine["b"] - prev["b"]), fine["b_fit_range"], fine["b_domain_step"])),
         "tip_pressure_log_coefficient": float(max(
             abs(fine["tip_pressure_log_coefficient"] - prev["tip_pressure_log_coefficient"]),
             abs(fine["tip_pressure_log_coefficient"] - fine["tip_pressure_log_coefficient_lower_half"]),
