@@ -23,7 +23,7 @@
 # * **(c)** `alpha(L)`: theory curve and FE points.
 #
 # Lengths are in slab thicknesses. The inner constants (`eps_c`, `a`) come from the package
-# cache (`sulcasym inner`). Runtime: full resolution about 5-10 minutes per period on 2 cores;
+# cache (`sulcasym inner`). Runtime: full resolution about 5-15 minutes per period on 2 cores;
 # `QUICK = True` (set by the test that executes this notebook) uses coarse meshes and two
 # periods, about 2-3 minutes in all.
 #

@@ -18,9 +18,10 @@
 # linear theory, deformed cells at labelled points, and (inset) the energy `Delta E(eps)` per
 # period of each branch.
 #
-# Lengths are in slab thicknesses; `eps_c` and `a` come from the package cache. Runtime: full
-# resolution about 15 minutes on 2 cores; `QUICK = True` (set by the test that executes this
-# notebook) uses coarse meshes and short branches, about 2-3 minutes.
+# Lengths are in slab thicknesses; `eps_c` and `a` come from the package cache. Runtime: the
+# full-resolution notebook was not timed as a whole (one branch takes about 7-15 minutes on
+# 2 cores, so about half an hour); `QUICK = True` (set by the test that executes this
+# notebook) uses coarse meshes and short branches, about 2-5 minutes.
 
 # %%
 import pathlib
