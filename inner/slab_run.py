@@ -158,9 +158,9 @@ def _switch_on_bending(spec: SimulationSpec, st: CellState, h0: float, fine: Sla
     step reshapes only the next scale out (switching ``l_r = 1e-3`` on at once inverts the tip
     elements)."""
     opt = NewtonOptions(max_iter=40)
-    st = SlabCell(spec.support, spec.fine_mesh(), spec.faces).solve(st, depth=h0, options=opt) if spec.l_r else st
     if spec.l_r == 0:
         return fine.solve(st, depth=h0, options=opt)
+    st = SlabCell(spec.support, spec.fine_mesh(), spec.faces).solve(st, depth=h0, options=opt)
     n = max(0, int(np.floor(np.log2(spec.l_r / (3 * fine.space.elem_h.min())))))
     for l_r in spec.l_r * 2.0 ** -np.arange(n, 0, -1):
         st = _settle(SlabCell(spec.support, spec.fine_mesh(), spec.faces, l_r=float(l_r)), st, depth=h0)

@@ -109,9 +109,10 @@ class LinearSolver:
                     self._ps._call_pardiso(self._Ap, np.zeros((As.shape[0], 1)))
                     self._key = key
                     self.n_analyses += 1
-                elif self._symmetric and not _is_symmetric(As):
-                    raise ValueError("matrix lost its symmetry under an unchanged pattern")
-                self._Ap = self._pardiso_matrix(As)
+                else:
+                    if self._symmetric and not _is_symmetric(As):
+                        raise ValueError("matrix lost its symmetry under an unchanged pattern")
+                    self._Ap = self._pardiso_matrix(As)
                 self._ps.set_phase(22)
                 self._ps._call_pardiso(self._Ap, np.zeros((As.shape[0], 1)))
                 return
