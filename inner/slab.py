@@ -193,6 +193,26 @@ class SlabCell:
         for a free slab it includes the flexural response, which shifts the reference of ``h``)."""
         return float(state.z[2 * self.far_top + 1] - self.reference_field(state.eps)[2 * self.far_top + 1])
 
+    def energy_strain_derivative(self, state: CellState) -> float:
+        """``d(Delta E)/d eps`` of an equilibrium: the reactions' work, creased minus flat.
+
+        Envelope theorem: at equilibrium only the constrained rows of the residual are nonzero,
+        so ``dPi/d eps = R(z) . d`` with ``d`` the ``eps``-derivative of the prescribed values
+        (Dirichlet dofs, and ``x1`` of active contact nodes on planes moving with ``eps``); no
+        extra solve. Along a branch of equilibria it is also ``d(Delta E)/d eps`` at fixed ``h``.
+        """
+        c = self.constraints()
+        dd = c.dirichlet
+        d = np.zeros(self.space.n)
+        d[dd] = c.dvalues(state.eps)
+        cs = c.contact
+        on = cs.nodes[state.active]
+        d[2 * on] = cs.o1[state.active]
+        zr = self.reference_field(state.eps)
+        dr = np.zeros(self.space.n)
+        dr[dd] = d[dd]
+        return float(self.model.residual(state.z) @ d - self.model.residual(zr) @ dr)
+
     def h_bottom(self, state: CellState) -> float:
         """Height of the bottom crease tip above the compressed bottom face (both faces)."""
         if self.bottom_tip is None:

@@ -20,13 +20,24 @@ checks that both give the same discrete branch.
 *Fit*: near threshold ``h**2 = alpha (eps - eps_c)``; :func:`fit_alpha` fits
 ``eps = eps_c + h**2 / alpha + c h**3`` (``c = 0`` with ``order=1``) by least squares over the
 points with ``h_lo <= h <= h_hi``.
+
+*Energy route* (:func:`fit_alpha_energy`): near threshold the energy of a crease of depth
+``h`` is ``Pi(h, eps) = h**2 (G' (eps - eps_c) + K h**2) + O(h**5)``. The branch is
+``dPi/dh = 0``, i.e. ``eps - eps_c = h**2 / alpha`` with ``alpha = -G' / (2 K)``; the strain at
+which the crease costs nothing, ``Pi = 0``, is ``eps_0 - eps_c = h**2 / (2 alpha)``. Each branch
+point gives ``eps_0 = eps - Delta E / (d Delta E / d eps)`` (one Newton step; the derivative
+is the reactions' work, :meth:`inner.slab.SlabCell.energy_strain_derivative`), so fitting
+``eps_0`` gives ``alpha`` a second way. The difference matters: a discretisation error of the
+crease that varies with ``h`` (``e(h)``, e.g. when the contact front gains a node) enters the
+branch strain as ``e + h e'/2`` but ``eps_0`` only as ``e``, as the inner solver found for
+``eps_c`` (:mod:`inner.compute`).
 """
 
 from __future__ import annotations
 
 import logging
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -35,7 +46,8 @@ from outer.errors import ConvergenceError
 from .slab import CellState, SlabCell
 from .solver import NewtonOptions
 
-__all__ = ["SlabBranchPoint", "nucleate", "transfer", "branch_point", "trace_depths", "trace_arclength", "fit_alpha", "AlphaFit"]
+__all__ = ["SlabBranchPoint", "nucleate", "transfer", "branch_point", "trace_depths", "trace_arclength", "fit_alpha",
+           "fit_alpha_energy", "AlphaFit"]
 
 log = logging.getLogger(__name__)
 
@@ -47,6 +59,8 @@ class SlabBranchPoint:
     h: float
     eps: float
     energy_excess: float
+    energy_slope: float
+    eps_energy_zero: float
     h_bottom: float
     far_shift: float
     n_active: int
@@ -150,8 +164,11 @@ def _pressure_at(cell: SlabCell, z: np.ndarray, pts: np.ndarray) -> np.ndarray:
 def branch_point(cell: SlabCell, st: CellState, seconds: float = 0.0, stability: bool = False) -> SlabBranchPoint:
     """Diagnostics of a converged branch state."""
     r = st.result
+    de = cell.energy_excess(st)
+    slope = cell.energy_strain_derivative(st)
     return SlabBranchPoint(
-        h=cell.h(st), eps=st.eps, energy_excess=cell.energy_excess(st), h_bottom=cell.h_bottom(st), far_shift=cell.far_surface_shift(st),
+        h=cell.h(st), eps=st.eps, energy_excess=de, energy_slope=slope,
+        eps_energy_zero=st.eps - de / slope, h_bottom=cell.h_bottom(st), far_shift=cell.far_surface_shift(st),
         n_active=int(st.active.sum()), max_penetration=r.max_penetration if r else 0.0,
         iterations=r.iterations if r else 0,
         unstable_modes=cell.unstable_modes(st) if stability else -1, seconds=seconds)
@@ -299,3 +316,10 @@ def fit_alpha(h, eps, h_lo: float = 0.0, h_hi: float = np.inf, order: int = 1) -
     return AlphaFit(alpha=float(a), eps_c=float(coef[0]), alpha_stderr=float(np.sqrt(cov[1, 1]) * a * a),
                     eps_c_stderr=float(np.sqrt(cov[0, 0])), h_range=(float(h.min()), float(h.max())),
                     n_points=int(len(h)), order=order)
+
+
+def fit_alpha_energy(h, eps_zero, h_lo: float = 0.0, h_hi: float = np.inf, order: int = 1) -> AlphaFit:
+    """``alpha`` from the energy-zero strains: ``eps_0 = eps_c + h**2 / (2 alpha) (+ c h**3)``
+    (see the module notes); ``eps_c`` is the energy threshold of the mesh."""
+    f = fit_alpha(h, eps_zero, h_lo, h_hi, order)
+    return replace(f, alpha=0.5 * f.alpha, alpha_stderr=0.5 * f.alpha_stderr)

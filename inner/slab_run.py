@@ -19,7 +19,7 @@ from outer.biot import eps_biot
 from outer.errors import ConvergenceError, ParameterError
 
 from .slab import CellState, SlabCell
-from .slab_branch import AlphaFit, fit_alpha, nucleate, trace_depths, transfer
+from .slab_branch import AlphaFit, fit_alpha, fit_alpha_energy, nucleate, trace_depths, transfer
 from .slab_mesh import SlabMeshSpec
 from .solver import NewtonOptions
 
@@ -120,6 +120,7 @@ class SimulationResult:
     spec: SimulationSpec
     points: list
     fit: AlphaFit
+    fit_energy: AlphaFit
     grid: np.ndarray
     cell: SlabCell = field(repr=False)
     states: dict = field(repr=False)
@@ -193,10 +194,13 @@ def simulate(spec: SimulationSpec, progress=None) -> SimulationResult:
     on_grid = [p for p in pts if np.min(np.abs(np.log(grid / p.h))) < 1e-9]
     fit = fit_alpha([p.h for p in on_grid], [p.eps for p in on_grid], *spec.fit_range, order=spec.fit_order)
     say(f"alpha_fe = {fit.alpha:.4f} +- {fit.alpha_stderr:.1e}, eps_c_fe = {fit.eps_c:.5f}")
+    fit_e = fit_alpha_energy([p.h for p in on_grid], [p.eps_energy_zero for p in on_grid], *spec.fit_range,
+                             order=spec.fit_order)
+    say(f"energy route: alpha_fe = {fit_e.alpha:.4f} +- {fit_e.alpha_stderr:.1e}, eps_c_fe = {fit_e.eps_c:.5f}")
     keep = {}
     for target in (spec.fit_range[1], 0.5 * (spec.fit_range[1] + spec.h_max), spec.h_max):
         i = int(np.argmin([abs(p.h - target) for p in pts]))
         keep[round(pts[i].h, 6)] = sts[i]
-    return SimulationResult(spec=spec, points=pts, fit=fit, grid=grid, cell=fine, states=keep,
+    return SimulationResult(spec=spec, points=pts, fit=fit, fit_energy=fit_e, grid=grid, cell=fine, states=keep,
                             seconds=time.perf_counter() - t_start, n_dofs=int(fine.n_dofs),
                             tip_size=float(fine.space.elem_h.min()))

@@ -76,6 +76,16 @@ def test_fit_alpha_recovers_synthetic_branch():
     assert f2.alpha == pytest.approx(2.0, rel=0.02)
 
 
+def test_fit_alpha_energy_recovers_synthetic_energy_zero_strains():
+    # reason: with Pi = h^2 (G' delta + K h^2) the energy-zero strain is eps_c + h^2/(2 alpha):
+    # the energy route must return that alpha and eps_c exactly (cubic model, exact data)
+    from inner.slab_branch import fit_alpha_energy
+
+    h = np.geomspace(0.005, 0.1, 12)
+    f = fit_alpha_energy(h, 0.35 + h**2 / (2 * 2.0) + 0.2 * h**3, 0.0, 0.1, order=2)
+    assert f.alpha == pytest.approx(2.0, rel=1e-9) and f.eps_c == pytest.approx(0.35, abs=1e-12)
+
+
 def test_window_spread_is_zero_on_an_exact_parabola_and_sees_curvature():
     # reason: on eps = eps_c + h^2/alpha every window gives alpha (spread < 1e-9 relative); a
     # cubic term makes the linear-model window deviate, by about 3 c alpha h_hi / 2 ~ 7 % here
