@@ -1,7 +1,9 @@
 """Benchmark: full-resolution slab branches against the matching theory (issue 5).
 
 Runs ``simulate`` for each period given and prints ``alpha_fe``, ``alpha(L)``, their ratio,
-``eps_c_fe`` against the inner ``eps_c``, and the reduced energy ratio. Targets: sliding slab
+``eps_c_fe`` against the inner ``eps_c``, and the reduced energy ratio; each for the direct fit
+of the branch and for the energy route (``alpha_fe_energy``, ``eps_c_fe_energy``, the slab's
+dipole ``a_fe_energy``; see :mod:`inner.slab_branch`). Targets: sliding slab
 ``L = 2``: ``alpha_fe`` within 3 % of the theory, ``eps_c_fe`` within 0.002; free slab
 ``L = 2.4``: ``alpha_fe < 0`` for one and both faces.
 
@@ -56,13 +58,21 @@ def main(argv=None) -> int:
                 d.mkdir(parents=True, exist_ok=True)
                 name = f"slab_{a.support}_{a.faces}_L{L:g}_lr{l_r:g}.json"
                 (d / name).write_text(json.dumps(rec, indent=2, default=str))
-    print(f"{'L':>5} {'l_r':>7} {'alpha_fe':>10} {'alpha_th':>10} {'ratio':>7} {'eps_c_fe':>9} {'eps_c':>8} "
-          f"{'E~_fe':>8} {'E~_th':>8} {'dofs':>7} {'s':>6}")
+    print(f"{'L':>5} {'l_r':>7} {'alpha_fe':>10} {'alpha_E':>10} {'alpha_th':>10} {'ratio':>7} {'ratio_E':>7} "
+          f"{'eps_c_fe':>9} {'eps_c_E':>9} {'eps_c':>8} {'a_fe_E':>8} {'a':>8} {'E~_fe':>8} {'E~_th':>8} "
+          f"{'dofs':>7} {'s':>6}")
     for r in rows:
-        print(f"{r['L']:5.2f} {r['l_r']:7.1e} {r['alpha_fe']:10.4f} {r['alpha_theory']:10.4f} "
-              f"{r['alpha_fe'] / r['alpha_theory']:7.4f} {r['eps_c_fe']:9.5f} {r['eps_c']:8.5f} "
+        print(f"{r['L']:5.2f} {r['l_r']:7.1e} {r['alpha_fe']:10.4f} {r['alpha_fe_energy']:10.4f} "
+              f"{r['alpha_theory']:10.4f} {r['alpha_fe'] / r['alpha_theory']:7.4f} "
+              f"{r['alpha_fe_energy'] / r['alpha_theory']:7.4f} {r['eps_c_fe']:9.6f} {r['eps_c_fe_energy']:9.6f} "
+              f"{r['eps_c']:8.5f} {r['a_fe_energy']:8.4f} {r['a']:8.4f} "
               f"{r['reduced_energy_fe']:8.4f} {r['reduced_energy_theory']:8.4f} {r['n_dofs']:7d} "
               f"{r['seconds']:6.0f}")
+        print(f"      window spread: alpha_fe {r['alpha_fe_window_spread']}, "
+              f"energy route {r['alpha_fe_energy_window_spread']}")
+        print(f"      reduced energy by h_max: {r['reduced_energy_fe_by_h_max']}")
+        if r["energy_route_note"]:
+            print(f"      note: {r['energy_route_note']}")
     return 0
 
 

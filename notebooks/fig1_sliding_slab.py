@@ -20,7 +20,9 @@
 #   theory `h^2 = alpha (eps - eps_c)`); inset: the reduced energy `Delta E~(L)` (theory curve,
 #   FE points).
 # * **(b)** bifurcation diagrams for several periods `L`, with linear near-threshold fits.
-# * **(c)** `alpha(L)`: theory curve and FE points.
+# * **(c)** `alpha(L)`: theory curve and FE points, two ways: the slope of the branch
+#   `h^2(eps)` and the energy route (the strains where each crease costs no energy; see
+#   `inner.slab_branch`), which is free of the contact front's strain steps.
 #
 # Lengths are in slab thicknesses. The inner constants (`eps_c`, `a`) come from the package
 # cache (`sulcasym inner`). Runtime: full resolution about 5-15 minutes per period on 2 cores;
@@ -61,8 +63,9 @@ for L in periods:
     res = simulate(SimulationSpec("sliding", L, **options))
     results[L], records[L] = res, compare(res, constants)
     r = records[L]
-    print(f"L = {L:5.2f}: alpha_fe = {r['alpha_fe']:.3f}  alpha_theory = {r['alpha_theory']:.3f}  "
-          f"({100 * r['alpha_rel_error']:+.1f} %), eps_c_fe = {r['eps_c_fe']:.5f}  ({res.seconds:.0f} s)")
+    print(f"L = {L:5.2f}: alpha_fe = {r['alpha_fe']:.3f} (energy route {r['alpha_fe_energy']:.3f})  "
+          f"alpha_theory = {r['alpha_theory']:.3f}  ({100 * r['alpha_rel_error']:+.1f} %, "
+          f"{100 * r['alpha_energy_rel_error']:+.1f} %), eps_c_fe = {r['eps_c_fe']:.5f}  ({res.seconds:.0f} s)")
 
 # %% [markdown]
 # ## (a) Deformations and the bifurcation diagram at `L = 2`
@@ -123,11 +126,14 @@ fig.savefig(OUT / "fig1b.png", dpi=130)
 fig, ax = plt.subplots(figsize=(5, 4))
 ax.plot(Lt, [theory.alpha(L, "sliding", constants=constants).alpha for L in Lt], color="tab:blue", label="theory")
 ax.errorbar(periods, [records[L]["alpha_fe"] for L in periods], [records[L]["alpha_fe_stderr"] for L in periods],
-            fmt="ko", label="simulation")
+            fmt="ko", label="simulation: slope of $h^2(\\epsilon)$")
+ax.errorbar(periods, [records[L]["alpha_fe_energy"] for L in periods],
+            [records[L]["alpha_fe_energy_stderr"] for L in periods], fmt="rs", mfc="none",
+            label="simulation: energy route")
 ax.set_xlabel("$L$")
 ax.set_ylabel(r"$\alpha$")
 ax.legend(fontsize=8)
 fig.tight_layout()
 fig.savefig(OUT / "fig1c.png", dpi=130)
-summary = {L: (records[L]["alpha_fe"], records[L]["alpha_theory"]) for L in periods}
+summary = {L: (records[L]["alpha_fe"], records[L]["alpha_fe_energy"], records[L]["alpha_theory"]) for L in periods}
 print(summary)

@@ -74,5 +74,8 @@ def run(args) -> int:
         emit_json(record)
     else:
         print(f"alpha_fe = {record['alpha_fe']:.4f}   alpha_theory = {record['alpha_theory']}\n"
+              f"alpha_fe (energy route) = {record['alpha_fe_energy']:.4f}\n"
               f"eps_c_fe = {record['eps_c_fe']:.5f}   eps_c = {record['eps_c']:.5f}")
+        if record["energy_route_note"]:
+            print(f"note: {record['energy_route_note']}")
     return 0

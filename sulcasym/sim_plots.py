@@ -10,8 +10,8 @@ import numpy as np
 
 __all__ = ["plot_bifurcation", "plot_deformed", "draw_deformed", "write_vtu", "write_branch_csv"]
 
-_CSV_FIELDS = ("h", "eps", "energy_excess", "energy_per_period", "h_bottom", "far_shift", "n_active",
-               "max_penetration", "iterations", "unstable_modes", "seconds")
+_CSV_FIELDS = ("h", "eps", "energy_excess", "energy_per_period", "energy_slope", "eps_energy_zero", "h_bottom",
+               "far_shift", "n_active", "max_penetration", "iterations", "unstable_modes", "seconds")
 
 
 def write_branch_csv(record: dict, path) -> None:
@@ -23,8 +23,8 @@ def write_branch_csv(record: dict, path) -> None:
 
 
 def plot_bifurcation(record: dict, path) -> None:
-    """``h`` against ``eps`` (FE points, theory ``h = sqrt(alpha (eps - eps_c))``) and the
-    energy per period against ``eps``."""
+    """``h`` against ``eps`` (FE points, theory ``h = sqrt(alpha (eps - eps_c))``, and the
+    energy-zero strains ``eps_0`` of the energy route) and the energy per period against ``eps``."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -42,6 +42,8 @@ def plot_bifurcation(record: dict, path) -> None:
         ax.plot(ec + hh**2 / a, hh, "k--", label=rf"theory $\alpha$={a:.3g}")
     ax.plot(record["eps_c_fe"] + np.linspace(0, h.max(), 100) ** 2 / record["alpha_fe"],
             np.linspace(0, h.max(), 100), "r:", label=rf"fit $\alpha_{{fe}}$={record['alpha_fe']:.3g}")
+    ax.plot([p["eps_energy_zero"] for p in br], h, "s", ms=2.5, mfc="none", color="C2",
+            label=rf"$\epsilon_0$ ($\Delta E=0$), $\alpha_{{fe}}^E$={record['alpha_fe_energy']:.3g}")
     ax.set_xlabel(r"$\epsilon$")
     ax.set_ylabel("$h$")
     ax.legend(fontsize=8)

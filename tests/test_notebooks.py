@@ -24,13 +24,16 @@ def _run(name, tmp_path):
 def test_fig1_notebook(tmp_path):
     # reason: Fig. 1 a-c must be produced from the package's runs; on the coarse quick meshes
     # (tip ring 1e-3, branch to h = 0.07) the fitted alpha of the sliding slab agrees with the
-    # theory within 12 % (measured -4 % at L = 2 on this mesh before; the full-resolution 3 %
-    # is a benchmark) and eps_c_fe within 0.002 of the inner eps_c (issue 5)
+    # theory within 12 % (measured 2026-12-14: -11.7 % at L = 2, -6.5 % at L = 3: the short
+    # branch's window sits on the contact front's strain step), the energy-route alpha within
+    # 8 % (measured -0.9 %, -5.9 %; the full-resolution 3 % is a benchmark) and eps_c_fe within
+    # 0.002 of the inner eps_c (issue 5)
     ns = _run("fig1_sliding_slab.py", tmp_path)
     for f in ("fig1a.png", "fig1b.png", "fig1c.png"):
         assert (tmp_path / f).stat().st_size > 10_000
     for L, rec in ns["records"].items():
         assert rec["alpha_fe"] == pytest.approx(rec["alpha_theory"], rel=0.12), L
+        assert rec["alpha_fe_energy"] == pytest.approx(rec["alpha_theory"], rel=0.08), L
         assert abs(rec["eps_c_fe"] - rec["eps_c"]) < 2e-3, L
 
 

@@ -47,11 +47,52 @@ def test_quick_branch_is_a_supercritical_parabola(quick_run):
 def test_quick_sliding_L2_within_10_percent(quick_run):
     # reason: issue 5: with --quick alpha_fe within 10 % of alpha(L = 2) and eps_c_fe within
     # 0.002 of the inner eps_c (measured -7.5 % and 1e-5 on 2026-12-13); the energy per period
-    # follows Delta E~ L delta^2 within 5 % (points up to h = 0.15, delta <~ 0.01)
+    # follows Delta E~ L delta^2 within 5 % (points up to h = 0.07, delta <~ 0.002; measured
+    # -2.4 % on 2026-12-14)
     rec, _ = quick_run
     assert abs(rec["alpha_fe"] / rec["alpha_theory"] - 1) < 0.10
     assert abs(rec["eps_c_fe"] - rec["eps_c"]) < 0.002
     assert abs(rec["reduced_energy_fe"] / rec["reduced_energy_theory"] - 1) < 0.05
+
+
+def test_energy_route_on_the_quick_branch(quick_run):
+    # reason: (1) envelope theorem: along a branch of equilibria d(Delta E)/d eps equals the
+    # reactions' work (energy_slope); where the strain steps (>= 1e-3) dwarf the FE's strain
+    # noise (~3e-5, docs/slab_simulations.md), h >= 0.1, finite differences of the recorded
+    # energies match the trapezoidal mean of the slopes within 2 % (measured 0.2-1.5 %).
+    # (2) The slab crease's dipole strength from that slope, extrapolated to h = 0, is the
+    # inner a (cache) within 1 % (measured -0.26 %): the same crease, seen from a periodic cell.
+    # (3) The energy-route alpha lies within 5 % of alpha(L = 2) (measured +0.9 %) and its
+    # threshold within 2e-5 of the inner eps_c (measured 3e-6).
+    rec, _ = quick_run
+    b = rec["branch"]
+    h = np.array([p["h"] for p in b])
+    eps = np.array([p["eps"] for p in b])
+    E = np.array([p["energy_excess"] for p in b])
+    S = np.array([p["energy_slope"] for p in b])
+    fd = np.diff(E) / np.diff(eps)
+    mean = 0.5 * (S[1:] + S[:-1])
+    big = h[:-1] >= 0.1
+    assert big.sum() >= 3
+    assert np.max(np.abs(fd[big] / mean[big] - 1)) < 0.02
+    assert abs(rec["a_fe_energy"] / rec["a"] - 1) < 0.01
+    assert abs(rec["alpha_fe_energy"] / rec["alpha_theory"] - 1) < 0.05
+    assert abs(rec["eps_c_fe_energy"] - rec["eps_c"]) < 2e-5
+
+
+@pytest.mark.slow
+def test_full_resolution_sliding_L2_within_3_percent():
+    # reason: issue 5: at full resolution alpha within 3 % of alpha(L = 2) and eps_c_fe within
+    # 0.002 of the inner eps_c. The energy route is the full-resolution estimate because the
+    # direct slope fit carries the contact front's strain steps (~3e-5, docs/slab_simulations.md):
+    # measured energy route +2.1 % (n_seg = 8) and see the docs for n_seg = 12; ~4-8 min
+    from sulcasym.constants import load_cached_constants
+    from sulcasym.simulation import run_comparison
+
+    _, rec = run_comparison(SimulationSpec("sliding", 2.0), load_cached_constants())
+    assert abs(rec["alpha_fe_energy"] / rec["alpha_theory"] - 1) < 0.03
+    assert abs(rec["eps_c_fe"] - rec["eps_c"]) < 0.002
+    assert abs(rec["eps_c_fe_energy"] - rec["eps_c"]) < 2e-5
 
 
 @pytest.mark.slow
@@ -74,7 +115,8 @@ def test_outputs_of_a_branch(quick_run):
     import meshio
 
     rec, out = quick_run
-    for key in ("alpha_fe", "alpha_theory", "eps_c_fe", "eps_c", "a", "branch", "l_r", "seconds"):
+    for key in ("alpha_fe", "alpha_theory", "eps_c_fe", "eps_c", "a", "branch", "l_r", "seconds",
+                "alpha_fe_energy", "eps_c_fe_energy", "a_fe_energy"):
         assert key in rec
     assert json.loads((out / "result.json").read_text())["alpha_fe"] == rec["alpha_fe"]
     assert len((out / "branch.csv").read_text().splitlines()) == len(rec["branch"]) + 1
