@@ -85,7 +85,8 @@ def test_full_resolution_sliding_L2_within_3_percent():
     # reason: issue 5: at full resolution alpha within 3 % of alpha(L = 2) and eps_c_fe within
     # 0.002 of the inner eps_c. The energy route is the full-resolution estimate because the
     # direct slope fit carries the contact front's strain steps (~3e-5, docs/slab_simulations.md):
-    # measured energy route +2.1 % (n_seg = 8) and see the docs for n_seg = 12; ~4-8 min
+    # measured 2026-12-14: energy route +2.1 % (this default mesh, n_seg = 8) and +1.3 %
+    # (n_seg = 12), thresholds within 5e-5 / 2e-6 of eps_c; 95 s single-threaded
     from sulcasym.constants import load_cached_constants
     from sulcasym.simulation import run_comparison
 
