@@ -121,7 +121,8 @@ def _energy_route_note(l_r: float) -> str:
         return ""
     return (f"l_r = {l_r:g} > 0: the fold's bending energy (about l_r**2, independent of h) is part of "
             "Delta E and moves eps_0 by about l_r**2 / h**2, so alpha_fe_energy is not an estimate of "
-            "alpha; run with l_r = 0 for the energy route (the direct fit alpha_fe sees only its h-derivative)")
+            "alpha; run with l_r = 0 for the energy route (the direct fit alpha_fe sees only its "
+            "h-derivative)")
 
 
 def _dipole_from_branch(h, slope, fit_range, eps_c, n_creases: int = 1) -> float:
