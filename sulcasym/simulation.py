@@ -10,11 +10,13 @@ h**2 / alpha_fe`` (:func:`inner.slab_branch.fit_alpha`) is compared with ``alpha
 theory (:func:`sulcasym.theory.alpha`) and ``eps_c_fe`` with the inner ``eps_c``. The energy
 ``Delta E`` per period is compared with ``Delta E~ L delta**2`` through the least-squares ratio
 ``E~_fe = sum(E delta**2) / (L sum(delta**4))`` over the points with ``h <= h_energy`` and
-``delta = eps - eps_c_fe`` (the FE's own threshold, so that the comparison tests the quadratic
-law and its coefficient rather than the threshold). The law is leading order, with relative
-corrections ``O(h)``; ``h_energy = 0.07`` by default, and ``reduced_energy_fe_by_h_max`` reports
-the ratio for ``h_energy`` = 0.05, 0.07, 0.1 and 0.15 (docs/slab_simulations.md: with 0.15 the
-wide cells come out ~17 % high).
+``delta = eps - eps_c`` with the FE's own threshold, so that the comparison tests the quadratic
+law and its coefficient rather than the threshold: the energy route's ``eps_c_fe_energy``
+(within a few 1e-6 of the inner ``eps_c`` on every mesh, where the direct fit's carries the
+contact front's ~5e-5), or with ``l_r > 0`` the direct ``eps_c_fe``. The law is leading order,
+with relative corrections ``O(h)``; ``h_energy = 0.07`` by default, and
+``reduced_energy_fe_by_h_max`` reports the ratio for ``h_energy`` = 0.05, 0.07, 0.1 and 0.15
+(docs/slab_simulations.md: the wide cells come out ~5 % high with 0.07, ~17 % with 0.15).
 
 The energy route (:func:`inner.slab_branch.fit_alpha_energy`) gives ``alpha`` a second way,
 from the strains at which each branch point's crease costs no energy; it is reported as
@@ -74,16 +76,17 @@ def compare(result, constants: InnerConstants, h_energy: float = 0.07) -> dict:
     h = np.array([p.h for p in result.points])
     eps = np.array([p.eps for p in result.points])
     E = 2.0 * np.array([p.energy_excess for p in result.points])
+    fe = result.fit_energy
+    eps_c_energy = fe.eps_c if spec.l_r == 0 else fit.eps_c
 
     def reduced_energy(h_max):
         m = (h >= fit.h_range[0]) & (h <= h_max)
-        d = eps[m] - fit.eps_c
+        d = eps[m] - eps_c_energy
         return float(np.sum(E[m] * d**2) / (spec.L * np.sum(d**4))) if m.sum() else float("nan")
 
     on_grid = np.min(np.abs(np.log(h[:, None] / result.grid[None, :])), axis=1) < 1e-9
     lin = fit_alpha(h[on_grid], eps[on_grid], fit.h_range[0], min(fit.h_range[1], 0.05), order=1)
     spread = window_spread(h[on_grid], eps[on_grid], spec.fit_range)
-    fe = result.fit_energy
     eps0 = np.array([p.eps_energy_zero for p in result.points])
     spread_e = window_spread(h[on_grid], eps0[on_grid], spec.fit_range, fit=fit_alpha_energy)
     a_fe = _dipole_from_branch(h[on_grid], np.array([p.energy_slope for p in result.points])[on_grid],
@@ -95,6 +98,7 @@ def compare(result, constants: InnerConstants, h_energy: float = 0.07) -> dict:
         "eps_c_fe": fit.eps_c, "eps_c_fe_stderr": fit.eps_c_stderr,
         "eps_c": constants.eps_c, "a": constants.a, "constants_source": constants.source,
         "reduced_energy_fe": reduced_energy(h_energy), "reduced_energy_h_max": h_energy,
+        "reduced_energy_eps_c": eps_c_energy,
         "reduced_energy_fe_by_h_max": {f"{x:g}": reduced_energy(x) for x in (0.05, 0.07, 0.1, 0.15)},
         "reduced_energy_theory": e_th, "theory_note": why,
         "fit_h_range": list(fit.h_range), "fit_points": fit.n_points, "fit_order": fit.order,

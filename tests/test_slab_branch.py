@@ -47,8 +47,8 @@ def test_quick_branch_is_a_supercritical_parabola(quick_run):
 def test_quick_sliding_L2_within_10_percent(quick_run):
     # reason: issue 5: with --quick alpha_fe within 10 % of alpha(L = 2) and eps_c_fe within
     # 0.002 of the inner eps_c (measured -7.5 % and 1e-5 on 2026-12-13); the energy per period
-    # follows Delta E~ L delta^2 within 5 % (points up to h = 0.07, delta <~ 0.002; measured
-    # -2.4 % on 2026-12-14)
+    # follows Delta E~ L delta^2 within 5 % (points up to h = 0.07, delta <~ 0.002 from the
+    # energy route's threshold; measured -0.7 % on 2026-12-14)
     rec, _ = quick_run
     assert abs(rec["alpha_fe"] / rec["alpha_theory"] - 1) < 0.10
     assert abs(rec["eps_c_fe"] - rec["eps_c"]) < 0.002
