@@ -77,7 +77,8 @@ def compare(result, constants: InnerConstants, h_energy: float = 0.07) -> dict:
     eps = np.array([p.eps for p in result.points])
     E = 2.0 * np.array([p.energy_excess for p in result.points])
     fe = result.fit_energy
-    eps_c_energy = fe.eps_c if spec.l_r == 0 else fit.eps_c
+    note = _energy_route_note(spec.l_r)
+    eps_c_energy = fit.eps_c if note else fe.eps_c
 
     def reduced_energy(h_max):
         m = (h >= fit.h_range[0]) & (h <= h_max)
@@ -107,7 +108,7 @@ def compare(result, constants: InnerConstants, h_energy: float = 0.07) -> dict:
         "alpha_fe_energy": fe.alpha, "alpha_fe_energy_stderr": fe.alpha_stderr,
         "alpha_energy_rel_error": (fe.alpha - a_th) / a_th if math.isfinite(a_th) else float("nan"),
         "eps_c_fe_energy": fe.eps_c, "alpha_fe_energy_window_spread": spread_e,
-        "a_fe_energy": a_fe, "energy_route_note": _energy_route_note(spec.l_r),
+        "a_fe_energy": a_fe, "energy_route_note": note,
         "linear_fit_h_range": list(lin.h_range),
         "n_dofs": result.n_dofs, "smallest_element": result.tip_size,
         "mesh": asdict(result.cell.mesh), "seconds": result.seconds,
