@@ -42,7 +42,7 @@ def table(data: dict) -> str:
     out.append("|---|" + "---|" * len(rows[0]["energy_depths"]))
     for r in rows:
         out.append(f"| {r['mesh']['n_theta']} | " + " | ".join(f"{e:.6f}" for e in r["eps_energy_zero"]) + " |")
-    from inner.multipole import dipole_from_energy_slope
+    from inner.sulcus.multipole import dipole_from_energy_slope
 
     out.append("\n## Dipole from the energy slope (reciprocity flux at the outer boundary |Y| = R/h)\n")
     out.append("| n_theta | " + " | ".join(f"R/h={1/h:.0f}" for h in hs) + " |")
@@ -52,7 +52,7 @@ def table(data: dict) -> str:
             vals = [dipole_from_energy_slope(k, p["eps"]) for k, p in zip(r["energy_slope_over_h2"], r["branch"])]
             out.append(f"| {r['mesh']['n_theta']} | " + " | ".join(f"{v:.4f}" for v in vals) + " |")
     if "a_energy_corrected" in rows[-1]:
-        out.append("\n## Image (finite-domain) correction of the dipole (`inner.domain_correction`)\n")
+        out.append("\n## Image (finite-domain) correction of the dipole (`inner.sulcus.domain_correction`)\n")
         out.append("a_raw: energy-slope dipole (normalised by h^2); d0: translation of the image of F_-1 "
                    "(unit disc); h_eff/h = 1 + a_raw d0 h/R; a_corrected = a_raw / (h_eff/h)^2; "
                    "eps_local = eps - lam^2 a_raw d1 (h/R)^2 (strain seen by the crease).\n")
@@ -75,7 +75,7 @@ def table(data: dict) -> str:
             out.append(f"| {r['mesh']['n_theta']} | {m['R_over_h']:.0f} | {m['annulus'][0]:g}-{m['annulus'][1]:g} | "
                        f"{m['a']:.4f} | {m['b']:.3f} |" + (f" {m['a_corrected']:.4f} |" if corr else ""))
     if "quadrupole_extrapolation" in rows[-1]:
-        out.append("\n## Quadrupole b: reciprocity on annuli [rho, 4 rho], extrapolated in rho (`inner.quadrupole`)\n")
+        out.append("\n## Quadrupole b: reciprocity on annuli [rho, 4 rho], extrapolated in rho (`inner.sulcus.quadrupole`)\n")
         out.append("b_corrected = (b - a x dipole leak) / (h_eff/h)^3; b_inf = median of the fits "
                    "b + C/rho (+ D/rho^2) over rho_min 4/6/8 (all annuli or the largest dropped).\n")
         radii = sorted({a["rho"] for r in rows for q in r["quadrupole_extrapolation"] for a in q["annuli"]})

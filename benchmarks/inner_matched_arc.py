@@ -10,11 +10,11 @@ correction of the dipole).
 import dataclasses, json, logging, sys, time
 import numpy as np
 logging.basicConfig(level=logging.WARNING)
-from inner.isolated import nucleate, relax, transfer, surface_penetration
-from inner.multipole import reciprocity_coefficients, fit_multipoles, dipole_from_energy_slope
-from inner.isolated import energy_strain_derivative
-from inner.sulcus import SulcusDomain
-from inner.domain_correction import dirichlet_image_coefficients, corrected_dipole
+from inner.sulcus.branch import nucleate, relax, transfer, surface_penetration
+from inner.sulcus.multipole import reciprocity_coefficients, fit_multipoles, dipole_from_energy_slope
+from inner.sulcus.branch import energy_strain_derivative
+from inner.sulcus.domain import SulcusDomain
+from inner.sulcus.domain_correction import dirichlet_image_coefficients, corrected_dipole
 from outer.fe.mesh import QuarterDiscSpec
 from outer.halfspace import homogeneous_solution
 

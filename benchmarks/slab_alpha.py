@@ -3,7 +3,7 @@
 Runs ``simulate`` for each period given and prints ``alpha_fe``, ``alpha(L)``, their ratio,
 ``eps_c_fe`` against the inner ``eps_c``, and the reduced energy ratio; each for the direct fit
 of the branch and for the energy route (``alpha_fe_energy``, ``eps_c_fe_energy``, the slab's
-dipole ``a_fe_energy``; see :mod:`inner.slab_branch`). Targets: sliding slab
+dipole ``a_fe_energy``; see :mod:`inner.slab.branch`). Targets: sliding slab
 ``L = 2``: ``alpha_fe`` within 3 % of the theory, ``eps_c_fe`` within 0.002; free slab
 ``L = 2.4``: ``alpha_fe < 0`` for one and both faces.
 
@@ -24,7 +24,7 @@ import pathlib
 import sys
 import time
 
-from inner.slab_run import SimulationSpec
+from inner.slab.simulation import SimulationSpec
 from sulcasym.constants import InnerConstants, load_cached_constants
 from sulcasym.simulation import run_comparison
 

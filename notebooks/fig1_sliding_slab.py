@@ -22,7 +22,7 @@
 # * **(b)** bifurcation diagrams for several periods `L`, with linear near-threshold fits.
 # * **(c)** `alpha(L)`: theory curve and FE points, two ways: the slope of the branch
 #   `h^2(eps)` and the energy route (the strains where each crease costs no energy; see
-#   `inner.slab_branch`), which is free of the contact front's strain steps.
+#   `inner.slab.branch`), which is free of the contact front's strain steps.
 #
 # Lengths are in slab thicknesses. The inner constants (`eps_c`, `a`) come from the package
 # cache (`sulcasym inner`). Runtime: full resolution about 5-15 minutes per period on 2 cores;
@@ -37,7 +37,7 @@ import pathlib
 import matplotlib.pyplot as plt
 import numpy as np
 
-from inner.slab_run import SimulationSpec, simulate
+from inner.slab.simulation import SimulationSpec, simulate
 from sulcasym import sim_plots, theory
 from sulcasym.constants import load_cached_constants
 from sulcasym.simulation import compare

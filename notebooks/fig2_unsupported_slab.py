@@ -29,8 +29,8 @@ import pathlib
 import matplotlib.pyplot as plt
 import numpy as np
 
-from inner.slab_buckled import BuckledSpec, buckled_branch
-from inner.slab_run import SimulationSpec, simulate
+from inner.slab.buckled import BuckledSpec, buckled_branch
+from inner.slab.simulation import SimulationSpec, simulate
 from outer.biot import eps_biot
 from sulcasym import sim_plots, theory
 from sulcasym.constants import load_cached_constants

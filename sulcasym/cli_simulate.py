@@ -46,7 +46,7 @@ def _constants(args):
 
 
 def run(args) -> int:
-    from inner.slab_run import SimulationSpec
+    from inner.slab.simulation import SimulationSpec
 
     from . import sim_plots
     from .simulation import run_comparison

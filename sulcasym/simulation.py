@@ -1,12 +1,12 @@
 """Nonlinear slab simulations compared with the matching theory.
 
 Scaling: lengths by the reference slab thickness; ``h`` the top tip depth; energies per period
-(the cell energies of :mod:`inner.slab` doubled) unless said otherwise.
+(the cell energies of :mod:`inner.slab.cell` doubled) unless said otherwise.
 
 Notes
 -----
-From a branch (:func:`inner.slab_run.simulate`) the near-threshold fit ``eps = eps_c_fe +
-h**2 / alpha_fe`` (:func:`inner.slab_branch.fit_alpha`) is compared with ``alpha(L)`` of the
+From a branch (:func:`inner.slab.simulation.simulate`) the near-threshold fit ``eps = eps_c_fe +
+h**2 / alpha_fe`` (:func:`inner.slab.branch.fit_alpha`) is compared with ``alpha(L)`` of the
 theory (:func:`sulcasym.theory.alpha`) and ``eps_c_fe`` with the inner ``eps_c``. The energy
 ``Delta E`` per period is compared with ``Delta E~ L delta**2`` through the least-squares ratio
 ``E~_fe = sum(E delta**2) / (L sum(delta**4))`` over the points with ``h <= h_energy`` and
@@ -18,7 +18,7 @@ with relative corrections ``O(h)``; ``h_energy = 0.07`` by default, and
 ``reduced_energy_fe_by_h_max`` reports the ratio for ``h_energy`` = 0.05, 0.07, 0.1 and 0.15
 (docs/slab_simulations.md: the wide cells come out ~5 % high with 0.07, ~17 % with 0.15).
 
-The energy route (:func:`inner.slab_branch.fit_alpha_energy`) gives ``alpha`` a second way,
+The energy route (:func:`inner.slab.branch.fit_alpha_energy`) gives ``alpha`` a second way,
 from the strains at which each branch point's crease costs no energy; it is reported as
 ``alpha_fe_energy`` with its own window spread, and ``a_fe_energy`` is the dipole strength of
 the slab's crease from the same energy slope (the inner ``a`` at leading order).
@@ -32,8 +32,8 @@ from dataclasses import asdict
 
 import numpy as np
 
-from inner.multipole import dipole_from_energy_slope
-from inner.slab_branch import fit_alpha, fit_alpha_energy
+from inner.sulcus.multipole import dipole_from_energy_slope
+from inner.slab.branch import fit_alpha, fit_alpha_energy
 from outer.errors import ParameterError
 
 from .constants import InnerConstants
@@ -134,7 +134,7 @@ def _dipole_from_branch(h, slope, fit_range, eps_c, n_creases: int = 1) -> float
     """The slab's own dipole strength: ``k = -(d Delta E / d eps) / (n_creases h**2)`` per half
     sulcus (the cell holds half of each crease, like the inner quarter disc), extrapolated
     linearly in ``h`` to 0 over the fit window, through
-    :func:`inner.multipole.dipole_from_energy_slope` (compare the inner ``a``)."""
+    :func:`inner.sulcus.multipole.dipole_from_energy_slope` (compare the inner ``a``)."""
     m = (h >= fit_range[0]) & (h <= fit_range[1])
     if m.sum() < 3:
         return float("nan")
@@ -144,7 +144,7 @@ def _dipole_from_branch(h, slope, fit_range, eps_c, n_creases: int = 1) -> float
 
 def run_comparison(spec, constants: InnerConstants, progress=None):
     """Simulate ``spec`` and compare; returns ``(result, record)``."""
-    from inner.slab_run import simulate
+    from inner.slab.simulation import simulate
 
     result = simulate(spec, progress=progress)
     return result, compare(result, constants)

@@ -1,11 +1,11 @@
-"""The surface bending regularisation (inner.bending): no prestress, exact derivatives, the
+"""The surface bending regularisation (inner.slab.bending): no prestress, exact derivatives, the
 continuum energy, and that a creased branch does not depend on it at small l_r."""
 
 import numpy as np
 import pytest
 
-from inner.slab import SlabCell
-from inner.slab_mesh import SlabMeshSpec
+from inner.slab.cell import SlabCell
+from inner.slab.mesh import SlabMeshSpec
 from outer.errors import ParameterError
 
 

@@ -4,8 +4,8 @@ linear flexural threshold) and pseudo-arclength against tip-depth control (same 
 import numpy as np
 import pytest
 
-from inner.slab_branch import trace_arclength
-from inner.slab_buckled import BuckledSpec, buckled_branch, trough_strain
+from inner.slab.branch import trace_arclength
+from inner.slab.buckled import BuckledSpec, buckled_branch, trough_strain
 from outer.errors import ParameterError
 
 

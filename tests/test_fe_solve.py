@@ -71,8 +71,8 @@ def test_both_faces_cell_tangent_is_solved_by_pardiso():
     # symmetric indefinite mode must solve it to the 1e-8 acceptance without falling back
     if fesolve._pypardiso is None:
         pytest.skip("pypardiso not available")
-    from inner.slab import SlabCell
-    from inner.slab_mesh import SlabMeshSpec
+    from inner.slab.cell import SlabCell
+    from inner.slab.mesh import SlabMeshSpec
 
     cell = SlabCell("free", SlabMeshSpec(L=2.4, r_min=1e-4, r_min_bottom=1e-4, n_seg=6), "both")
     K = cell.model.pattern.constrain(cell.model.tangent(cell.reference_field(0.35)), cell.dirichlet)

@@ -7,7 +7,7 @@ below Biot's threshold (0.456), so every unstable mode below it is a spurious di
 import numpy as np
 import pytest
 
-from inner.neohooke import NeoHookeMixed
+from inner.core.neohooke import NeoHookeMixed
 from outer.fe.mesh import QuarterDiscSpec, graded_quarter_disc
 from outer.fe.space import MixedSpace
 from outer.fe.stability import count_unstable_modes

@@ -35,10 +35,10 @@ def test_eps_c_two_ways_and_literature(data):
 
 
 def test_tip_pressure_coefficient_matches_the_local_solution(data):
-    # reason: the folded tip is locally the angle-doubling map (inner.tip_local), whose
+    # reason: the folded tip is locally the angle-doubling map (inner.sulcus.tip_local), whose
     # equilibrium forces p = c ln r with c = -3/2 exactly (derived there with sympy); the FE
     # fit of the pressure over two decades must agree within twice its stated uncertainty
-    from inner.tip_local import tip_pressure_coefficient
+    from inner.sulcus.tip_local import tip_pressure_coefficient
 
     c_local = tip_pressure_coefficient()
     assert c_local == pytest.approx(-1.5, abs=1e-12)
@@ -60,7 +60,7 @@ def test_dipole_from_energy_slope_matches_reciprocity(data):
     # reason: the energy slope d(dE)/d eps is the reciprocity flux through the outer (Dirichlet)
     # boundary, the annulus integral the same flux at |Y| = 12-48; path independence => equal
     # to within the observed annulus drift (~1%) for the largest domain (R/h = 200)
-    from inner.multipole import dipole_from_energy_slope
+    from inner.sulcus.multipole import dipole_from_energy_slope
 
     row = data["convergence"][-1]
     i = min(range(len(row["branch"])), key=lambda j: row["branch"][j]["h"])

@@ -1,4 +1,4 @@
-"""The finite-domain (image) correction of the dipole strength (:mod:`inner.domain_correction`).
+"""The finite-domain (image) correction of the dipole strength (:mod:`inner.sulcus.domain_correction`).
 
 Cheap: one linear solve on a coarse mesh (~1 s) plus the committed full-mode cache.
 """
@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 from inner import cache
-from inner.domain_correction import corrected_dipole, dirichlet_image, dirichlet_image_coefficients, local_strain
-from inner.multipole import dipole_from_energy_slope
-from inner.sulcus import SulcusDomain
+from inner.sulcus.domain_correction import corrected_dipole, dirichlet_image, dirichlet_image_coefficients, local_strain
+from inner.sulcus.multipole import dipole_from_energy_slope
+from inner.sulcus.domain import SulcusDomain
 from outer.fe.mesh import QuarterDiscSpec
 from outer.halfspace import homogeneous_solution
 
@@ -53,7 +53,7 @@ def _raw_and_corrected(row, dom):
     h = np.array(row["energy_depths"])
     eps = np.array([p["eps"] for p in row["branch"]])
     a_raw = np.array([dipole_from_energy_slope(k, e) for k, e in zip(row["energy_slope_over_h2"], eps)])
-    if "image_d0" in row:  # computed on the same mesh by inner.compute
+    if "image_d0" in row:  # computed on the same mesh by inner.sulcus.inner_constants
         d0, d1 = np.array(row["image_d0"]), np.array(row["image_d1"])
     else:  # coarse-mesh image (d0 1.2% off the fine-mesh value)
         c = dirichlet_image_coefficients(dom, float(np.mean(eps)))

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from inner.neohooke import NeoHookeMixed
+from inner.core.neohooke import NeoHookeMixed
 from outer.fe.mesh import QuarterDiscSpec, graded_quarter_disc
 from outer.fe.space import MixedSpace
 from outer.prestress import HomogeneousState

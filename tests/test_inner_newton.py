@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from inner.solver import NewtonOptions, newton
-from inner.sulcus import SulcusDomain
+from inner.core.newton import NewtonOptions, newton
+from inner.sulcus.domain import SulcusDomain
 from outer.errors import ConvergenceError
 from outer.fe.mesh import QuarterDiscSpec
 

@@ -1,12 +1,12 @@
-"""The quadrupole extraction (inner.quadrupole): the annulus extrapolation recovers b from
+"""The quadrupole extraction (inner.sulcus.quadrupole): the annulus extrapolation recovers b from
 b + C/rho + D/rho^2, and the reciprocity post-processing is exact on interpolated fields."""
 
 import numpy as np
 import pytest
 
-from inner.multipole import reciprocity_coefficients
-from inner.quadrupole import dipole_state, extrapolate_quadrupole, quadrupole_by_annulus
-from inner.sulcus import SulcusDomain
+from inner.sulcus.multipole import reciprocity_coefficients
+from inner.sulcus.quadrupole import dipole_state, extrapolate_quadrupole, quadrupole_by_annulus
+from inner.sulcus.domain import SulcusDomain
 from outer.fe.mesh import QuarterDiscSpec
 
 

@@ -6,9 +6,9 @@ One module-scoped nucleation (about 10-20 s) feeds all tests.
 import numpy as np
 import pytest
 
-from inner.isolated import fit_eps_c, follow_branch, nucleate, relax, surface_penetration, transfer
-from inner.multipole import tip_pressure_log_coefficient
-from inner.sulcus import SulcusDomain
+from inner.sulcus.branch import fit_eps_c, follow_branch, nucleate, relax, surface_penetration, transfer
+from inner.sulcus.multipole import tip_pressure_log_coefficient
+from inner.sulcus.domain import SulcusDomain
 from outer.fe.mesh import QuarterDiscSpec
 from outer.fe.stability import count_unstable_modes
 

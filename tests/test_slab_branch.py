@@ -4,7 +4,7 @@ through the CLI in its --quick CI setting; the theory uses the package's cached 
 import numpy as np
 import pytest
 
-from inner.slab_run import SimulationSpec, simulate
+from inner.slab.simulation import SimulationSpec, simulate
 
 LITERATURE_EPS_C = 0.354  # independent check of the FE threshold (Hohlfeld & Mahadevan 2011)
 

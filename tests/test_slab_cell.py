@@ -4,9 +4,9 @@ of the free slab seen by the nonlinear tangent, and the near-threshold fit."""
 import numpy as np
 import pytest
 
-from inner.slab import SlabCell
-from inner.slab_branch import fit_alpha
-from inner.slab_mesh import SlabMeshSpec, slab_cell_mesh
+from inner.slab.cell import SlabCell
+from inner.slab.branch import fit_alpha
+from inner.slab.mesh import SlabMeshSpec, slab_cell_mesh
 from outer.fe.space import MixedSpace
 from outer.modes import Slab
 from outer.thresholds import buckling_strain
@@ -79,7 +79,7 @@ def test_fit_alpha_recovers_synthetic_branch():
 def test_fit_alpha_energy_recovers_synthetic_energy_zero_strains():
     # reason: with Pi = h^2 (G' delta + K h^2) the energy-zero strain is eps_c + h^2/(2 alpha):
     # the energy route must return that alpha and eps_c exactly (cubic model, exact data)
-    from inner.slab_branch import fit_alpha_energy
+    from inner.slab.branch import fit_alpha_energy
 
     h = np.geomspace(0.005, 0.1, 12)
     f = fit_alpha_energy(h, 0.35 + h**2 / (2 * 2.0) + 0.2 * h**3, 0.0, 0.1, order=2)
@@ -103,7 +103,7 @@ def test_transfer_is_exact_for_quadratic_fields(faces):
     # reason: mesh transfer interpolates with the source's Q2 basis, so a quadratic
     # displacement perturbation must arrive exactly (round-off) on the finer mesh, including
     # the nodes at the bottom crease corner (probed relative to that corner)
-    from inner.slab_branch import transfer
+    from inner.slab.branch import transfer
 
     c = SlabCell("free", SlabMeshSpec(L=2.4, r_min=3e-3, r_min_bottom=3e-3 if faces == "both" else 0.05, n_seg=4), faces)
     f = SlabCell("free", SlabMeshSpec(L=2.4, r_min=1e-4, r_min_bottom=1e-4 if faces == "both" else 0.05, n_seg=6), faces)

@@ -27,7 +27,7 @@ import numpy as np
 
 from outer.halfspace import homogeneous_solution
 
-from .sulcus import SulcusDomain, SulcusState
+from .domain import SulcusDomain, SulcusState
 
 __all__ = [
     "MultipoleFit", "fit_multipoles", "reciprocity_coefficients", "tip_pressure_log_coefficient",
@@ -98,7 +98,7 @@ def tip_pressure_log_coefficient(dom: SulcusDomain, st: SulcusState, r_range=(1e
 
 def _incremental_stress(field, eps: float) -> np.ndarray:
     """``dS = G - p0 cof G - q cof A`` of a half-space field (2, 2, ...)."""
-    from .neohooke import cof2
+    from ..core.neohooke import cof2
 
     lam = 1.0 - eps
     G = field.grad
@@ -126,7 +126,7 @@ def reciprocity_coefficients(dom: SulcusDomain, st: SulcusState, r1: float, r2: 
     ``b = I(v_s, F_2) / I(F_-2, F_2)``. ``dS(v_s)`` is the full nonlinear stress difference
     ``S(F) - S(A)`` (its quadratic part decays fast enough not to matter in the annulus).
     """
-    from .neohooke import cof2
+    from ..core.neohooke import cof2
 
     s = dom.space
     h = st.h

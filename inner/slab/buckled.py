@@ -7,7 +7,7 @@ Notes
 -----
 The free slab of period ``L`` loses stability at the flexural strain ``eps_b`` of the linear
 theory (:func:`outer.thresholds.buckling_strain`); the cell (mirror sides, ``u2`` pinned at its
-centre, see :mod:`inner.slab`) keeps the flexural mode of period ``L``. The branch is traced by
+centre, see :mod:`inner.slab.cell`) keeps the flexural mode of period ``L``. The branch is traced by
 the same tip-depth control as the sulcus branches: ``h = -u2(0, 0)`` (the top surface at the
 mirror ``X1 = 0``, which is a trough of the mode) is prescribed and ``eps`` solved for. At the
 bifurcation the pinned tip removes the critical mode, so the bordered system is regular there
@@ -32,9 +32,9 @@ from outer.errors import ParameterError
 from outer.modes import Slab
 from outer.thresholds import buckling_strain
 
-from .slab import SlabCell
-from .slab_branch import trace_depths
-from .slab_mesh import SlabMeshSpec
+from .cell import SlabCell
+from .branch import trace_depths
+from .mesh import SlabMeshSpec
 
 __all__ = ["BuckledSpec", "BuckledResult", "buckled_branch", "trough_strain"]
 
@@ -50,7 +50,7 @@ class BuckledSpec:
     h_min, h_max, n_points
         Geometric grid of trough depths traced.
     n_seg, r_min
-        Mesh (:class:`inner.slab_mesh.SlabMeshSpec`); no tip needs resolving. The defaults keep
+        Mesh (:class:`inner.slab.mesh.SlabMeshSpec`); no tip needs resolving. The defaults keep
         the tangent free of spurious surface modes along the branch (one unstable mode, the
         buckling mode, up to a trough strain of 0.44 at ``L = 2.4``; ``n_seg = 6`` with
         ``r_min = 1e-2`` showed three from 0.43).

@@ -2,7 +2,7 @@
 
 Scaling: computational unit = domain radius ``R`` (default 1); tip depth ``h``; inner units
 ``Y = X / h``; multipole amplitudes in inner units, normalised by the tip depth as in
-:mod:`inner.multipole` (far field ``h v_s = a h^2 F_{-1}(X)`` in computational units).
+:mod:`inner.sulcus.multipole` (far field ``h v_s = a h^2 F_{-1}(X)`` in computational units).
 
 Notes
 -----
@@ -45,7 +45,7 @@ import numpy as np
 from outer.halfspace import homogeneous_solution
 from outer.prestress import HomogeneousState
 
-from .sulcus import SulcusDomain
+from .domain import SulcusDomain
 
 __all__ = [
     "ImageCoefficients", "dirichlet_image", "dirichlet_image_coefficients", "corrected_dipole",

@@ -31,8 +31,8 @@ import numpy as np
 
 from outer.errors import ConvergenceError
 
-from .solver import NewtonOptions, newton
-from .sulcus import SulcusDomain, SulcusState
+from ..core.newton import NewtonOptions, newton
+from .domain import SulcusDomain, SulcusState
 
 __all__ = [
     "BranchPoint", "nucleate", "transfer", "relax", "follow_branch", "pinned_solve",
@@ -182,7 +182,7 @@ def energy_zero_strain(dom: SulcusDomain, st: SulcusState, h: float, deps: float
     Warning: holding the tip by pinning one node is a weak (logarithmic) constraint in 2D, so
     at fixed ``eps`` the tangent is nearly singular along the sulcus' scale mode and Newton
     often fails on fine meshes. :func:`energy_zero_estimate` (no extra solve) is the robust
-    route and is what :mod:`inner.compute` uses.
+    route and is what :mod:`inner.sulcus.inner_constants` uses.
     """
     e0, e1 = st.eps, st.eps - deps
     s0 = pinned_solve(dom, st, e0, h)

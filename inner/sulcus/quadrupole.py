@@ -5,7 +5,7 @@ Scaling: inner units (lengths by the tip depth ``h``); computational unit = doma
 
 Notes
 -----
-The reciprocity integral with ``F_2`` (:func:`inner.multipole.reciprocity_coefficients`) picks
+The reciprocity integral with ``F_2`` (:func:`inner.sulcus.multipole.reciprocity_coefficients`) picks
 out the ``r^-2`` coefficient of a *linear* field exactly. The sulcus' far field is not linear:
 the dipole's own stress, quadratic in ``a``, acts as a body force ``~ a^2 r^-5`` whose pairing
 with ``F_2 ~ r^2`` contributes ``~ a^2 / rho`` to the integral over an annulus at radius
@@ -20,7 +20,7 @@ fitted over the annuli that fit well inside the domain (``4 rho <= 0.3 R/h``, so
 the quadrature leak of the dipole into the ``F_2`` integral on this mesh (measured by
 evaluating the integral on the exact ``F_-1`` field interpolated onto the mesh, no solve;
 it is a few 0.01 per unit ``a`` at ``rho >= 32`` and changes sign with the ring positions),
-and the effective-depth normalisation ``(h_eff / h)^-3`` of :mod:`inner.domain_correction`
+and the effective-depth normalisation ``(h_eff / h)^-3`` of :mod:`inner.sulcus.domain_correction`
 (0.3% at ``R/h >= 500``). The value is the median over fit choices (``rho_min`` 4, 6, 8; all
 annuli or the largest dropped; with and without ``D``), the uncertainty their range.
 A least-squares fit of the annulus (the paper's route, presumably) has no plateau: its ``b``
@@ -35,7 +35,7 @@ import numpy as np
 from outer.halfspace import homogeneous_solution
 
 from .multipole import reciprocity_coefficients
-from .sulcus import SulcusDomain, SulcusState
+from .domain import SulcusDomain, SulcusState
 
 __all__ = ["ANNULUS_RADII", "dipole_state", "quadrupole_by_annulus", "extrapolate_quadrupole"]
 

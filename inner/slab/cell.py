@@ -37,10 +37,10 @@ from outer.fe.space import MixedSpace
 from outer.modes import SUPPORTS
 
 from .bending import SurfaceBending
-from .neohooke import NeoHookeMixed
-from .slab_mesh import SlabMeshSpec, slab_cell_mesh
-from .slab_newton import CellConstraints, CellNewtonResult, ContactSet, cell_newton
-from .solver import NewtonOptions
+from ..core.neohooke import NeoHookeMixed
+from .mesh import SlabMeshSpec, slab_cell_mesh
+from ..core.cell_newton import CellConstraints, CellNewtonResult, ContactSet, cell_newton
+from ..core.newton import NewtonOptions
 
 __all__ = ["SlabCell", "CellState"]
 
@@ -73,7 +73,7 @@ class SlabCell:
     contact_reach
         Fraction of the face (from the crease) whose nodes carry the contact condition.
     l_r
-        Surface bending regularisation length (:mod:`inner.bending`) on the traction-free faces
+        Surface bending regularisation length (:mod:`inner.slab.bending`) on the traction-free faces
         (the top, and the bottom of a free slab); 0 for none (the mesh alone regularises).
     """
 

@@ -10,7 +10,7 @@ Unknowns: ``z = [u, p]`` (see :class:`outer.fe.MixedSpace`). The solved equation
 
     R(z) - f + eta L (u - u_prev) = 0   on free dofs,
 
-with ``Pi`` the mixed energy (:class:`inner.neohooke.NeoHookeMixed`), ``f`` a dead load,
+with ``Pi`` the mixed energy (:class:`inner.core.neohooke.NeoHookeMixed`), ``f`` a dead load,
 ``L`` the vector Laplacian and ``eta >= 0`` a pseudo-time damping that vanishes at steady
 state. Dirichlet dofs take values ``g0 + eps * g1`` (``g1`` the direction in which the far
 field moves with ``eps``). Contact: each node ``n`` of ``contact_nodes`` has gap
@@ -160,7 +160,7 @@ def newton(
 def _newton_core(model, z0, eps, active0, options, *, dirichlet, values, load, contact_nodes, sign,
                  offset, direction, exact_values, depth_dof, depth_value, eta, z_prev, laplacian,
                  solver, label, arc=None) -> tuple:
-    """Shared Newton loop of :func:`newton` and :func:`inner.slab_newton.cell_newton`.
+    """Shared Newton loop of :func:`newton` and :func:`inner.core.cell_newton.cell_newton`.
 
     Contact: node ``n`` of ``contact_nodes`` has gap ``sign_n (x1_n - offset(eps)_n) >= 0`` and
     multiplier ``sign_n R_{u1,n}`` (``sign`` and ``offset`` None: the mirror plane ``x1 >= 0``).

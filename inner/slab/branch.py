@@ -5,7 +5,7 @@ top tip depth, ``Delta E`` the energy excess per cell (half a period).
 
 Notes
 -----
-*Nucleation* follows :func:`inner.isolated.nucleate` (static Newton cannot cross the multiple
+*Nucleation* follows :func:`inner.sulcus.branch.nucleate` (static Newton cannot cross the multiple
 bifurcation of the flat path): damped pseudo-time steps ``R(z) - f(t) + eta L (u - u_prev) = 0``
 with a normal surface pressure near the crease(s) pushed up, held, released and relaxed
 (``eta`` raised when a step fails), on a mildly graded mesh; the creased state is then
@@ -26,11 +26,11 @@ points with ``h_lo <= h <= h_hi``.
 ``dPi/dh = 0``, i.e. ``eps - eps_c = h**2 / alpha`` with ``alpha = -G' / (2 K)``; the strain at
 which the crease costs nothing, ``Pi = 0``, is ``eps_0 - eps_c = h**2 / (2 alpha)``. Each branch
 point gives ``eps_0 = eps - Delta E / (d Delta E / d eps)`` (one Newton step; the derivative
-is the reactions' work, :meth:`inner.slab.SlabCell.energy_strain_derivative`), so fitting
+is the reactions' work, :meth:`inner.slab.cell.SlabCell.energy_strain_derivative`), so fitting
 ``eps_0`` gives ``alpha`` a second way. The difference matters: a discretisation error of the
 crease that varies with ``h`` (``e(h)``, e.g. when the contact front gains a node) enters the
 branch strain as ``e + h e'/2`` but ``eps_0`` only as ``e``, as the inner solver found for
-``eps_c`` (:mod:`inner.compute`).
+``eps_c`` (:mod:`inner.sulcus.inner_constants`).
 """
 
 from __future__ import annotations
@@ -43,8 +43,8 @@ import numpy as np
 
 from outer.errors import ConvergenceError
 
-from .slab import CellState, SlabCell
-from .solver import NewtonOptions
+from .cell import CellState, SlabCell
+from ..core.newton import NewtonOptions
 
 __all__ = ["SlabBranchPoint", "nucleate", "transfer", "branch_point", "trace_depths", "trace_arclength", "fit_alpha",
            "fit_alpha_energy", "AlphaFit"]

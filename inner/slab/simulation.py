@@ -18,10 +18,10 @@ import numpy as np
 from outer.biot import eps_biot
 from outer.errors import ConvergenceError, ParameterError
 
-from .slab import CellState, SlabCell
-from .slab_branch import AlphaFit, fit_alpha, fit_alpha_energy, nucleate, trace_depths, transfer
-from .slab_mesh import SlabMeshSpec
-from .solver import NewtonOptions
+from .cell import CellState, SlabCell
+from .branch import AlphaFit, fit_alpha, fit_alpha_energy, nucleate, trace_depths, transfer
+from .mesh import SlabMeshSpec
+from ..core.newton import NewtonOptions
 
 __all__ = ["SimulationSpec", "SimulationResult", "simulate"]
 
@@ -54,7 +54,7 @@ class SimulationSpec:
     stability_every
         Count the unstable modes at every k-th point (0: never).
     l_r
-        Surface bending regularisation length (:mod:`inner.bending`; 0: none, the mesh alone
+        Surface bending regularisation length (:mod:`inner.slab.bending`; 0: none, the mesh alone
         regularises the fold).
     """
 
@@ -106,7 +106,7 @@ class SimulationSpec:
         """Tip depths ``q**-k`` commensurate with the fine mesh (``q`` its ring ratio), from
         half the fit range's lower end to ``h_max``: the mesh seen from the tip is then the
         same at every point, so the discretisation error of the crease is a constant offset
-        of ``eps`` rather than noise in ``h`` (see :mod:`inner.slab_mesh`)."""
+        of ``eps`` rather than noise in ``h`` (see :mod:`inner.slab.mesh`)."""
         q = self.fine_mesh().ratio
         k_hi = int(np.floor(np.log(2.0 / self.fit_range[0]) / np.log(q)))
         k_lo = int(np.ceil(np.log(1.0 / self.h_max) / np.log(q)))

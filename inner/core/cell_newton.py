@@ -5,7 +5,7 @@ Scaling: shear modulus 1, reference coordinates, lengths by the slab thickness.
 
 Notes
 -----
-This generalises :func:`inner.solver.newton` (both run the loop ``inner.solver._newton_core``)
+This generalises :func:`inner.core.newton.newton` (both run the loop ``inner.core.newton._newton_core``)
 in the two ways the slab needs and which that function does not offer: a contact node ``n`` may be bounded
 from either side by a plane that moves with the strain,
 
@@ -20,8 +20,8 @@ derivative of the imposed values on fixed dofs), block elimination gives
 ``dz = a + (b + d) deps`` with ``K_c a = -r_f``, ``K_c b = -(K d)_f`` (one factorisation)
 and ``deps = -(r_t + k_t . a) / (k_t . (b + d))``. With ``arc = (t_h, t_eps, s)`` the depth is
 free and ``t_h h + t_eps eps = s`` closes the system instead (pseudo-arclength in the
-``(h, eps)`` plane; see :func:`inner.slab_branch.trace_arclength`). Convergence: active set unchanged, scaled
-residual below ``tol_res`` and scaled increment below ``tol_inc``, as in :mod:`inner.solver`.
+``(h, eps)`` plane; see :func:`inner.slab.branch.trace_arclength`). Convergence: active set unchanged, scaled
+residual below ``tol_res`` and scaled increment below ``tol_inc``, as in :mod:`inner.core.newton`.
 """
 
 from __future__ import annotations
@@ -34,7 +34,7 @@ import numpy as np
 from outer.fe.linear import LinearSolver
 
 from .neohooke import NeoHookeMixed
-from .solver import NewtonOptions, _newton_core
+from .newton import NewtonOptions, _newton_core
 
 __all__ = ["ContactSet", "CellConstraints", "CellNewtonResult", "cell_newton"]
 

@@ -20,8 +20,8 @@ from outer.fe.linear import LinearSolver
 from outer.fe.space import MixedSpace
 from outer.prestress import HomogeneousState
 
-from .neohooke import NeoHookeMixed
-from .solver import Constraints, NewtonOptions, NewtonResult, newton
+from ..core.neohooke import NeoHookeMixed
+from ..core.newton import Constraints, NewtonOptions, NewtonResult, newton
 
 __all__ = ["SulcusDomain", "SulcusState"]
 

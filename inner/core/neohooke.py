@@ -19,13 +19,15 @@ in ``F``: ``(cof G)_ij = e_ik e_jl G_kl`` with ``e = [[0, 1], [-1, 0]]``, so the
 independent of ``F`` in the ``uu`` block. All kernels are vectorised over elements and
 quadrature points (einsum), then scattered into a fixed pattern.
 
-An optional :class:`inner.bending.SurfaceBending` adds its quadratic surface energy to
-``Pi``, the residual and the tangent (its constant matrix joins the fixed pattern).
+An optional quadratic surface energy (a :class:`SurfaceEnergy`, e.g. the slab's
+:class:`inner.slab.bending.SurfaceBending`) adds to ``Pi``, the residual and the tangent (its
+constant matrix joins the fixed pattern).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Protocol
 
 import numpy as np
 import scipy.sparse as sp
@@ -33,9 +35,7 @@ import scipy.sparse as sp
 from outer.fe.assembly import FixedPattern
 from outer.fe.space import MixedSpace
 
-from .bending import SurfaceBending
-
-__all__ = ["NeoHookeMixed", "cof2", "det2"]
+__all__ = ["NeoHookeMixed", "SurfaceEnergy", "cof2", "det2"]
 
 _E = np.array([[0.0, 1.0], [-1.0, 0.0]])
 
@@ -50,6 +50,22 @@ def det2(F: np.ndarray) -> np.ndarray:
     return F[0, 0] * F[1, 1] - F[0, 1] * F[1, 0]
 
 
+class SurfaceEnergy(Protocol):
+    """A quadratic energy ``1/2 x^T B x`` of the deformed positions of some faces' nodes.
+
+    ``l_r`` is its length scale and ``faces`` the node arrays it acts on (they set the residual
+    scale of :meth:`NeoHookeMixed.residual_scale`); ``matrix`` is the constant ``B``.
+    """
+
+    l_r: float
+    faces: tuple
+    matrix: sp.csr_matrix
+
+    def energy(self, z: np.ndarray) -> float: ...
+
+    def residual(self, z: np.ndarray) -> np.ndarray: ...
+
+
 @dataclass
 class NeoHookeMixed:
     """Energy, residual and tangent of the mixed neo-Hookean problem on a :class:`MixedSpace`.
@@ -58,7 +74,7 @@ class NeoHookeMixed:
     """
 
     space: MixedSpace
-    bending: SurfaceBending | None = None
+    bending: SurfaceEnergy | None = None
     pattern: FixedPattern = field(init=False, repr=False)
 
     def __post_init__(self):
@@ -103,7 +119,7 @@ class NeoHookeMixed:
         return s
 
     def bending_energy(self, z: np.ndarray) -> float:
-        """The surface bending energy (0 without a :class:`SurfaceBending`)."""
+        """The surface energy (0 without one)."""
         return 0.0 if self.bending is None else self.bending.energy(z)
 
     # ---------------------------------------------------------------- residual, tangent
