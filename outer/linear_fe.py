@@ -79,6 +79,7 @@ from .cell_mesh import CellSpec, cell_mesh
 from .cutoff import Cutoff, default_cutoffs
 from .errors import ParameterError
 from .fe import FixedPattern, LinearSolver, MixedSpace
+from .fe.supports import support_dofs
 from .halfspace import dipole_field
 from .incremental import incremental_moduli, incremental_stress
 from .modes import Slab
@@ -161,19 +162,11 @@ def saddle_matrix(space: MixedSpace, pattern: FixedPattern, eps: float) -> sp.cs
 
 
 def dirichlet_dofs(space: MixedSpace, spec: CellSpec) -> np.ndarray:
-    """Mirror planes (``u1 = 0``) and the bottom support; a pinned ``u2`` for a free bottom."""
-    mirror = np.concatenate([space.boundary_nodes("mirror0"), space.boundary_nodes("mirror1")])
-    fixed = [2 * mirror]
-    bottom = space.boundary_nodes("bottom")
-    if spec.bottom == "sliding":
-        fixed.append(2 * bottom + 1)
-    elif spec.bottom == "bonded":
-        fixed += [2 * bottom, 2 * bottom + 1]
-    else:
-        x = space.node_x
-        corner = int(np.argmin(np.hypot(x[0] - 0.5 * spec.L, x[1] + 1.0)))
-        fixed.append(np.array([2 * corner + 1]))
-    return np.unique(np.concatenate(fixed))
+    """Mirror planes (``u1 = 0``) and the bottom support (:func:`outer.fe.supports.support_dofs`);
+    a free bottom has ``u2`` pinned at the corner ``(L/2, -1)``."""
+    x = space.node_x
+    corner = int(np.argmin(np.hypot(x[0] - 0.5 * spec.L, x[1] + 1.0)))
+    return support_dofs(space, spec.bottom, corner)
 
 
 def _annulus_fields(X: np.ndarray, eps: float, cutoff: Cutoff):

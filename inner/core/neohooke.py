@@ -34,15 +34,11 @@ import scipy.sparse as sp
 
 from outer.fe.assembly import FixedPattern
 from outer.fe.space import MixedSpace
+from outer.incremental import cofactor as cof2  # the 2D cofactor, linear in F
 
-__all__ = ["NeoHookeMixed", "SurfaceEnergy", "cof2", "det2"]
+__all__ = ["NeoHookeMixed", "SurfaceEnergy", "det2"]
 
 _E = np.array([[0.0, 1.0], [-1.0, 0.0]])
-
-
-def cof2(F: np.ndarray) -> np.ndarray:
-    """Cofactor of 2x2 tensors stored as (2, 2, ...)."""
-    return np.stack([np.stack([F[1, 1], -F[1, 0]]), np.stack([-F[0, 1], F[0, 0]])])
 
 
 def det2(F: np.ndarray) -> np.ndarray:

@@ -34,6 +34,7 @@ import numpy as np
 from outer.errors import ParameterError
 from outer.fe.linear import LinearSolver
 from outer.fe.space import MixedSpace
+from outer.fe.supports import support_dofs
 from outer.modes import SUPPORTS
 
 from .bending import SurfaceBending
@@ -109,20 +110,13 @@ class SlabCell:
         tip = np.flatnonzero((np.abs(X[0]) < 1e-14) & (np.abs(X[1]) < 1e-14))
         self.tip = int(tip[0])
         self.depth_dof = 2 * self.tip + 1
-        d1 = [2 * nodes["mirror0"], 2 * nodes["mirror1"]]
-        d2 = []
-        if self.support == "sliding":
-            d2.append(2 * nodes["bottom"] + 1)
-        elif self.support == "bonded":
-            d1.append(2 * nodes["bottom"])
-            d2.append(2 * nodes["bottom"] + 1)
-        else:
+        self.pin = None
+        if self.support == "free":
             c = np.flatnonzero((np.abs(X[0] - 0.5 * self.w) < 1e-12) & (np.abs(X[1] + 0.5) < 1e-12))
             if c.size != 1:
                 raise ParameterError("the mesh has no node at the cell centre (n_seg must be even)")
             self.pin = int(c[0])
-            d2.append(np.array([2 * self.pin + 1]))
-        self.dirichlet = np.unique(np.concatenate(d1 + d2))
+        self.dirichlet = support_dofs(s, self.support, self.pin)
         side = np.concatenate([nodes["mirror0"], nodes["mirror1"]])
         top = np.setdiff1d(nodes["top"], side)
         top = top[X[0, top] < self.contact_reach * self.w]

@@ -32,7 +32,7 @@ import numpy as np
 from skfem import MeshQuad, MeshTri
 
 from outer.errors import ParameterError
-from outer.fe.mesh import split_triangles
+from outer.fe.mesh import graded_fan, split_triangles
 
 __all__ = ["SlabMeshSpec", "slab_cell_mesh"]
 
@@ -104,23 +104,12 @@ class SlabMeshSpec:
 
 
 def _fan(P, A, B, radii, n_seg):
-    """Triangles of the graded fan about corner ``P`` with outer ring ``A -> B``."""
+    """Triangles of the graded fan about corner ``P`` with the straight outer ring ``A -> B``
+    in ``n_seg`` pieces (:func:`outer.fe.mesh.graded_fan`)."""
     P, A, B = (np.asarray(v, float) for v in (P, A, B))
     t = np.arange(n_seg + 1) / n_seg
     ring = (1 - t)[:, None] * (A - P) + t[:, None] * (B - P)  # (n_seg+1, 2) at r = 1
-    pts = [P[None, :]]
-    for r in radii:
-        pts.append(P + r * ring)
-    pts = np.vstack(pts)
-    nid = lambda k, j: 1 + k * (n_seg + 1) + j  # noqa: E731
-    k, j = np.meshgrid(np.arange(len(radii) - 1), np.arange(n_seg), indexing="ij")
-    k, j = k.ravel(), j.ravel()
-    c = np.column_stack([nid(k, j), nid(k + 1, j), nid(k + 1, j + 1), nid(k, j + 1)])
-    centre = pts.shape[0] + np.arange(c.shape[0])
-    pts = np.vstack([pts, pts[c].mean(axis=1)])
-    tris = [np.column_stack([c[:, i], c[:, (i + 1) % 4], centre]) for i in range(4)]
-    fan = np.column_stack([np.zeros(n_seg, int), nid(0, np.arange(n_seg)), nid(0, np.arange(n_seg) + 1)])
-    return pts, np.vstack([fan] + tris)
+    return graded_fan(P, ring, radii)
 
 
 def _parallelogram(A, B, v, n_seg, s):

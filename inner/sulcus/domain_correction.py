@@ -70,9 +70,10 @@ def dirichlet_image(dom: SulcusDomain, eps: float, degree: int = -1) -> np.ndarr
     on the mirror and ``u = -F_degree`` on the arc; returns the full increment vector.
     """
     from outer.fe.linear import LinearSolver
+    from outer.linear_fe import saddle_matrix
 
     s = dom.space
-    K = dom.model.tangent(dom.reference_field(eps)).tocsr()
+    K = saddle_matrix(s, dom.model.pattern, eps).tocsr()  # the tangent of the flat state A(eps)
     far = dom.far_nodes
     g = -homogeneous_solution(degree, s.node_x[:, far], eps).u
     du = np.zeros(s.n)

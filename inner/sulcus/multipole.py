@@ -25,13 +25,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from outer.betti import betti_constant
 from outer.halfspace import homogeneous_solution
+from outer.incremental import incremental_stress, nominal_stress
 
 from .domain import SulcusDomain, SulcusState
 
 __all__ = [
     "MultipoleFit", "fit_multipoles", "reciprocity_coefficients", "tip_pressure_log_coefficient",
-    "dipole_flux_normalisation", "dipole_from_energy_slope",
+    "dipole_from_energy_slope",
 ]
 
 
@@ -96,19 +98,6 @@ def tip_pressure_log_coefficient(dom: SulcusDomain, st: SulcusState, r_range=(1e
     return float(c), float(gn[rq < r_range[1]].max())
 
 
-def _incremental_stress(field, eps: float) -> np.ndarray:
-    """``dS = G - p0 cof G - q cof A`` of a half-space field (2, 2, ...)."""
-    from ..core.neohooke import cof2
-
-    lam = 1.0 - eps
-    G = field.grad
-    cofA = np.array([1.0 / lam, lam])
-    dS = G - lam**-2 * cof2(G)
-    dS[0, 0] -= field.q * cofA[0]
-    dS[1, 1] -= field.q * cofA[1]
-    return dS
-
-
 def reciprocity_coefficients(dom: SulcusDomain, st: SulcusState, r1: float, r2: float) -> dict:
     """Dipole and quadrupole strengths from the reciprocal (Betti) integral.
 
@@ -126,8 +115,6 @@ def reciprocity_coefficients(dom: SulcusDomain, st: SulcusState, r1: float, r2: 
     ``b = I(v_s, F_2) / I(F_-2, F_2)``. ``dS(v_s)`` is the full nonlinear stress difference
     ``S(F) - S(A)`` (its quadratic part decays fast enough not to matter in the annulus).
     """
-    from ..core.neohooke import cof2
-
     s = dom.space
     h = st.h
     eps = st.eps
@@ -137,7 +124,7 @@ def reciprocity_coefficients(dom: SulcusDomain, st: SulcusState, r1: float, r2: 
     dY = s.dx / h**2
     lam = 1.0 - eps
     F, p = dom.model.fields(st.z)
-    S = F - p * cof2(F)
+    S = nominal_stress(F, p)
     S[0, 0] -= lam - lam**-3  # S(A) = A - p0 cof A, p0 = lam^-2
     S[1, 1] -= 1.0 / lam - lam**-1
     zref = dom.reference_field(eps)
@@ -147,7 +134,7 @@ def reciprocity_coefficients(dom: SulcusDomain, st: SulcusState, r1: float, r2: 
     Sv, vv, w = S[:, :, sel], v[:, sel], dY[sel]
 
     def flux(Su, u, fld):
-        Sw = _incremental_stress(fld, eps)
+        Sw = incremental_stress(fld.grad, fld.q, eps)
         J = np.einsum("ijk,ik->jk", Su, fld.u) - np.einsum("ijk,ik->jk", Sw, u)
         return -float(np.sum(np.einsum("jk,jk->k", gq, J) * w))
 
@@ -156,7 +143,7 @@ def reciprocity_coefficients(dom: SulcusDomain, st: SulcusState, r1: float, r2: 
         Fp = homogeneous_solution(m, Ys, eps)
         Fm = homogeneous_solution(-m, Ys, eps)
         num = flux(Sv, vv, Fp)
-        den = flux(_incremental_stress(Fm, eps), Fm.u, Fp)
+        den = flux(incremental_stress(Fm.grad, Fm.q, eps), Fm.u, Fp)
         out[name] = num / den
     return out
 
@@ -167,21 +154,6 @@ def _phi(space) -> np.ndarray:
     return np.stack([np.asarray(b.basis[a][0]) for a in range(b.Nbfun)], axis=1)
 
 
-def dipole_flux_normalisation(eps: float, n: int = 64) -> float:
-    """Outward reciprocity flux ``Phi(F_-1, F_1)`` through the quarter circle ``|Y| = 1``.
-
-    Path independent (any radius); Gauss-Legendre in the polar angle on ``(-pi/2, 0)``.
-    """
-    t, wt = np.polynomial.legendre.leggauss(n)
-    th = -0.25 * np.pi * (1.0 - t)  # maps (-1, 1) -> (-pi/2, 0)
-    Y = np.stack([np.cos(th), np.sin(th)])
-    Fm = homogeneous_solution(-1, Y, eps)
-    Fp = homogeneous_solution(1, Y, eps)
-    J = np.einsum("ijk,ik->jk", _incremental_stress(Fm, eps), Fp.u) - np.einsum(
-        "ijk,ik->jk", _incremental_stress(Fp, eps), Fm.u)
-    return float(np.sum(np.einsum("jk,jk->k", J, Y) * wt) * 0.25 * np.pi)
-
-
 def dipole_from_energy_slope(k: float, eps: float) -> float:
     """Dipole strength from the energy slope ``k = -(d dE/d eps) / h^2`` of a crease in a
     displacement-controlled domain.
@@ -190,8 +162,10 @@ def dipole_from_energy_slope(k: float, eps: float) -> float:
     -----
     ``dE/d eps`` is the work of the far-boundary reactions against ``dx_r/d eps = -F_1/lam^2``
     (envelope theorem); on the Dirichlet boundary ``v = 0``, so it equals the reciprocity flux
-    ``-(h^2/lam^2) Phi(v_s, F_1)`` through ``|Y| = R/h``: ``a = k lam^2 / Phi(F_-1, F_1)``.
+    ``-(h^2/lam^2) Phi(v_s, F_1)`` through ``|Y| = R/h``: ``a = k lam^2 / Phi(F_-1, F_1)``, with
+    ``Phi(F_-1, F_1)`` the outward flux through any arc about the tip, the constant
+    :func:`outer.betti.betti_constant` of the linear theory.
     This measures the dipole at the outer boundary, the annulus integrals at ``|Y| ~ 3-50``.
     """
     lam = 1.0 - eps
-    return float(k * lam**2 / dipole_flux_normalisation(eps))
+    return float(k * lam**2 / betti_constant(eps))

@@ -25,7 +25,8 @@ from skfem import MeshQuad, MeshTri
 
 from ..errors import ParameterError
 
-__all__ = ["QuarterDiscSpec", "graded_quarter_disc", "graded_triangles", "split_triangles", "tag_quarter_disc"]
+__all__ = ["QuarterDiscSpec", "graded_fan", "graded_quarter_disc", "graded_triangles", "split_triangles",
+           "tag_quarter_disc"]
 
 
 @dataclass(frozen=True)
@@ -93,26 +94,48 @@ def _ccw(P: np.ndarray, Q: np.ndarray) -> np.ndarray:
     return Q
 
 
-def graded_triangles(spec: QuarterDiscSpec) -> MeshTri:
-    """Graded triangle mesh of the quarter disc: polar rings, each cell cut in 4 by its centre."""
-    nt = spec.n_theta
-    radii = spec.radii()
-    theta = -0.5 * math.pi + 0.5 * math.pi * np.arange(nt + 1) / nt
-    rr, tt = np.meshgrid(radii, theta, indexing="ij")
-    ring_pts = np.column_stack([(rr * np.cos(tt)).ravel(), (rr * np.sin(tt)).ravel()])
-    ring_pts[:, 0][np.isclose(np.tile(theta, len(radii)), -0.5 * math.pi)] = 0.0
-    ring_pts[:, 1][np.isclose(np.tile(theta, len(radii)), 0.0)] = 0.0
-    nid = lambda k, j: 1 + k * (nt + 1) + j  # noqa: E731
-    k, j = np.meshgrid(np.arange(len(radii) - 1), np.arange(nt), indexing="ij")
+def graded_fan(P, ring: np.ndarray, radii: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Points and triangles of a self-similar fan about the corner ``P``.
+
+    Parameters
+    ----------
+    P
+        The corner (2,).
+    ring
+        (n + 1, 2) offsets from ``P`` of the outer ring's points (at scale 1), in order.
+    radii
+        Increasing scale factors of the rings (the last usually 1).
+
+    Returns
+    -------
+    pts, tris
+        (n_pts, 2) points: ``P``, then ring ``k`` at ``P + radii[k] ring``, then the centres of
+        the cells between consecutive rings; (n_tri, 3) triangles: the ``n`` of the innermost
+        fan, then each cell cut into four by its centre (orientation not normalised).
+    """
+    P = np.asarray(P, float)
+    n = ring.shape[0] - 1
+    pts = np.vstack([P[None, :]] + [P + r * ring for r in radii])
+    nid = lambda k, j: 1 + k * (n + 1) + j  # noqa: E731
+    k, j = np.meshgrid(np.arange(len(radii) - 1), np.arange(n), indexing="ij")
     k, j = k.ravel(), j.ravel()
     c = np.column_stack([nid(k, j), nid(k + 1, j), nid(k + 1, j + 1), nid(k, j + 1)])
-    pts = np.vstack([np.zeros((1, 2)), ring_pts])
-    centre = 1 + ring_pts.shape[0] + np.arange(c.shape[0])
+    centre = pts.shape[0] + np.arange(c.shape[0])
     pts = np.vstack([pts, pts[c].mean(axis=1)])
     tris = [np.column_stack([c[:, i], c[:, (i + 1) % 4], centre]) for i in range(4)]
-    fan = np.column_stack([np.zeros(nt, dtype=int), nid(0, np.arange(nt)), nid(0, np.arange(nt) + 1)])
-    t = np.vstack([fan] + tris).T
-    return MeshTri(pts.T.copy(), _ccw(pts.T, t))
+    fan = np.column_stack([np.zeros(n, dtype=int), nid(0, np.arange(n)), nid(0, np.arange(n) + 1)])
+    return pts, np.vstack([fan] + tris)
+
+
+def graded_triangles(spec: QuarterDiscSpec) -> MeshTri:
+    """Graded triangle mesh of the quarter disc: polar rings (:func:`graded_fan` about the
+    origin), each cell cut in 4 by its centre."""
+    nt = spec.n_theta
+    theta = -0.5 * math.pi + 0.5 * math.pi * np.arange(nt + 1) / nt
+    ring = np.column_stack([np.cos(theta), np.sin(theta)])
+    ring[0, 0] = ring[-1, 1] = 0.0  # exactly on the mirror and on the surface
+    pts, t = graded_fan(np.zeros(2), ring, spec.radii())
+    return MeshTri(pts.T.copy(), _ccw(pts.T, t.T))
 
 
 def graded_quarter_disc(spec: QuarterDiscSpec) -> MeshQuad:
