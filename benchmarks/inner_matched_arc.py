@@ -30,12 +30,12 @@ class Matched(SulcusDomain):
         F = homogeneous_solution(-1, s.node_x[:, far], EREF).u
         e = np.zeros(s.n)
         e[2 * far], e[2 * far + 1] = F[0], F[1]
-        return e[self._dir]
-    def constraints(self, eps, active=None, load=None):
-        c = super().constraints(eps, active, load)
+        return e[self.dirichlet]
+    def constraints(self, load=None):
+        c = super().constraints(load)
         ex = self.amp * self._extra_cached
-        base = c.values_fn
-        return dataclasses.replace(c, g0=c.g0 + ex, values_fn=lambda e: base(e) + ex)
+        base = c.values
+        return dataclasses.replace(c, values=lambda e: base(e) + ex)
 
 t0 = time.time()
 seed = SulcusDomain(QuarterDiscSpec(R=1.0, r_min=1e-3, n_theta=4, aspect=1.5))

@@ -32,7 +32,7 @@ import numpy as np
 from skfem import MeshQuad
 
 from .errors import ParameterError
-from .modes import SUPPORTS
+from .pattern import check_support
 
 __all__ = ["CellSpec", "cell_mesh", "graded_grid"]
 
@@ -79,8 +79,7 @@ class CellSpec:
         if not (math.isfinite(L) and L > 0):
             raise ParameterError(f"CellSpec.L = {self.L!r} is invalid: need 0 < L < inf")
         object.__setattr__(self, "L", L)
-        if self.bottom not in SUPPORTS:
-            raise ParameterError(f"CellSpec.bottom = {self.bottom!r} is not one of {SUPPORTS}")
+        check_support(self.bottom, name="CellSpec.bottom")
         if isinstance(self.n, bool) or int(self.n) != self.n or self.n < 2:
             raise ParameterError(f"CellSpec.n = {self.n!r} must be an integer >= 2")
         object.__setattr__(self, "n", int(self.n))

@@ -37,10 +37,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import ParameterError
+from .pattern import SUPPORTS, check_support
 
 __all__ = ["Layer", "Slab", "SUPPORTS", "basis_exponents", "component_factors", "bc_matrix"]
 
-SUPPORTS = ("free", "sliding", "bonded")
 
 
 @dataclass(frozen=True)
@@ -77,11 +77,7 @@ class Slab:
 
     def __post_init__(self):
         for name in ("bottom", "top"):
-            value = getattr(self, name)
-            if value not in SUPPORTS:
-                raise ParameterError(
-                    f"support {name} = {value!r} is not one of {', '.join(SUPPORTS)}"
-                )
+            check_support(getattr(self, name), name=f"Slab.{name}")
         if not self.layers:
             raise ParameterError("Slab.layers must hold at least one Layer")
         object.__setattr__(self, "layers", tuple(self.layers))

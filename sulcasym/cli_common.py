@@ -7,10 +7,9 @@ import json
 import math
 
 from outer.errors import ParameterError
-from outer.modes import SUPPORTS
+from outer.pattern import FACES, SUPPORTS
 from outer.prestress import check_period
 
-from .patterns import FACES
 
 __all__ = ["period", "add_support", "add_faces", "emit_json", "json_safe"]
 

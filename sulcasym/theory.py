@@ -24,7 +24,7 @@ from outer.thresholds import mode_thresholds
 from .bifurcation import bifurcation_system
 from .constants import InnerConstants, load_cached_constants
 from .energy import reduced_energy_of
-from .patterns import Pattern
+from outer.pattern import Pattern
 
 __all__ = ["PatternResult", "WavelengthResult", "alpha", "reduced_energy", "alpha_curve",
            "longest_stable_period", "select_wavelength"]

@@ -19,7 +19,7 @@ def test_quadratic_convergence(dom):
     # log(r_{k+1}) / log(r_k) (residuals made relative to the first) to reach >= 1.8 on the
     # last pre-asymptotic step, and convergence to 1e-11 in a few iterations
     eps = 0.30
-    cons = dom.constraints(eps, load=dom.surface_load(0.1, 0.05))
+    cons = dom.constraints(load=dom.surface_load(0.1, 0.05))
     st = dom.homogeneous(eps)
     r = newton(dom.model, cons, st.z, eps, st.active, NewtonOptions(tol_res=1e-11, tol_inc=1e-12), solver=dom.solver)
     res = np.array([h["res"] for h in r.history])
@@ -32,7 +32,7 @@ def test_quadratic_convergence(dom):
 def test_failure_raises_with_history(dom):
     # reason: a bounded iteration that cannot converge must raise and carry its history
     eps = 0.30
-    cons = dom.constraints(eps, load=dom.surface_load(0.1, 0.05))
+    cons = dom.constraints(load=dom.surface_load(0.1, 0.05))
     st = dom.homogeneous(eps)
     with pytest.raises(ConvergenceError) as info:
         newton(dom.model, cons, st.z, eps, st.active, NewtonOptions(max_iter=1), solver=dom.solver)

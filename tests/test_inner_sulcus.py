@@ -60,7 +60,7 @@ def test_depth_controlled_state_is_stable(branch):
     dom, pts, states = branch
     st = states[2]
     K = dom.model.tangent(st.z)
-    fixed = np.concatenate([dom._dir, 2 * dom.contact_nodes[st.active], [1]])
+    fixed = np.concatenate([dom.dirichlet, 2 * dom.contact_nodes[st.active], [1]])
     assert count_unstable_modes(K, np.arange(dom.space.n_u, dom.space.n), fixed) == 0
 
 

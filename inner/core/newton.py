@@ -1,6 +1,6 @@
-"""Reusable nonlinear core: constrained mixed neo-Hookean problem, Newton with line search,
-frictionless unilateral contact with the mirror plane ``x1 = 0``, optional damping and an
-optional bordered unknown (the strain ``eps``, for tip-depth control).
+"""The one Newton solver of the nonlinear core: constrained mixed neo-Hookean equilibrium with
+frictionless unilateral contact, optional damping and an optional bordered unknown (the strain
+``eps``, for tip-depth or pseudo-arclength control).
 
 Scaling: shear modulus 1, reference coordinates, lengths in the mesh unit.
 
@@ -10,25 +10,39 @@ Unknowns: ``z = [u, p]`` (see :class:`outer.fe.MixedSpace`). The solved equation
 
     R(z) - f + eta L (u - u_prev) = 0   on free dofs,
 
-with ``Pi`` the mixed energy (:class:`inner.core.neohooke.NeoHookeMixed`), ``f`` a dead load,
-``L`` the vector Laplacian and ``eta >= 0`` a pseudo-time damping that vanishes at steady
-state. Dirichlet dofs take values ``g0 + eps * g1`` (``g1`` the direction in which the far
-field moves with ``eps``). Contact: each node ``n`` of ``contact_nodes`` has gap
-``x1 = X1 + u1 >= 0`` and reaction ``lam_n = R_{u1,n} >= 0``; a primal-dual active set is
-updated inside the Newton loop (active if ``gap < 0`` or, when already active, ``lam > 0``)
-and active nodes are pinned to ``x1 = 0``. Convergence: active set unchanged, scaled residual
-``max |R_i| / s_i`` (``s`` = :meth:`NeoHookeMixed.residual_scale`) below ``tol_res`` and scaled
-increment ``max |du| / h_node`` below ``tol_inc``.
+with ``R`` the gradient of the mixed energy (:class:`inner.core.neohooke.NeoHookeMixed`),
+``f`` a dead load, ``L`` the vector Laplacian and ``eta >= 0`` a pseudo-time damping that
+vanishes at steady state. What distinguishes the domains is data, a :class:`Constraints`:
 
-Bordered mode (``depth_dof`` given): the dof ``depth_dof`` is pinned to ``depth_value`` and
-``eps`` becomes an unknown determined by ``R[depth_dof] = 0`` (no force is needed to hold the
-tip). Each Newton step solves two right-hand sides with one factorisation (block elimination).
+- Dirichlet dofs with values ``g(eps)`` exact in ``eps`` (re-imposed at every trial state);
+- a :class:`ContactSet`: node ``n`` has the gap ``g_n = s_n (x1_n - o_n(eps)) >= 0`` with
+  ``o_n = o0_n + eps o1_n``, ``s_n = +-1``, and the multiplier ``s_n R_{u1,n} >= 0`` (the
+  isolated sulcus: ``x1 >= 0``; the slab cell also ``x1 <= lam L/2`` at a bottom crease). A
+  primal-dual active set is updated inside the loop (active if the gap is negative or, when
+  already active, the multiplier is positive); active nodes sit on their plane.
+
+Bordered mode (``depth_dof`` given): that dof is pinned at ``depth_value`` and ``eps`` is an
+unknown fixed by ``R[depth_dof] = 0``. With ``d`` the direction of the state per unit ``eps``
+(the homogeneous one on free dofs, ``g'(eps)`` on Dirichlet dofs, ``o1`` on active contact
+dofs), block elimination gives ``dz = a + (b + d) deps`` with ``K_c a = -r_f``,
+``K_c b = -(K d)_f`` (one factorisation) and ``deps = -(r_t + k_t . a) / (k_t . (b + d))``.
+With ``arc = (t_h, t_eps, s)`` the depth dof is free and the line ``t_h h + t_eps eps = s``
+(``h = -z[depth_dof]``) closes the system instead: ``deps = -(g - t_h a_t) / (t_eps - t_h
+(b_t + d_t))`` (pseudo-arclength in the ``(h, eps)`` plane).
+
+Line search (:func:`backtracking`): halve the step until the scaled residual norm decreases,
+rejecting states with ``det F <= min_det``; the smallest step is taken if none decreases it.
+Convergence: active set unchanged, scaled residual ``max |R_i| / s_i`` (``s`` =
+:meth:`NeoHookeMixed.residual_scale`; in bordered mode also the depth equation) below
+``tol_res`` and scaled increment ``max |du| / h_node`` below ``tol_inc`` (or the residual a
+thousand times below ``tol_res``).
 """
 
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 
@@ -37,7 +51,7 @@ from outer.fe.linear import LinearSolver
 
 from .neohooke import NeoHookeMixed
 
-__all__ = ["NewtonOptions", "Constraints", "NewtonResult", "newton"]
+__all__ = ["NewtonOptions", "ContactSet", "Constraints", "NewtonResult", "newton", "backtracking"]
 
 log = logging.getLogger(__name__)
 
@@ -60,7 +74,31 @@ class NewtonOptions:
             raise ParameterError("tolerances must be positive")
 
 
-@dataclass
+@dataclass(frozen=True)
+class ContactSet:
+    """Nodes with a unilateral bound on ``x1``: ``sign * (x1 - (o0 + eps o1)) >= 0``."""
+
+    nodes: np.ndarray
+    sign: np.ndarray
+    o0: np.ndarray
+    o1: np.ndarray
+
+    @classmethod
+    def mirror(cls, nodes: np.ndarray) -> "ContactSet":
+        """The fixed mirror plane ``x1 >= 0``."""
+        nodes = np.asarray(nodes, int)
+        return cls(nodes, np.ones(nodes.size), np.zeros(nodes.size), np.zeros(nodes.size))
+
+    def offset(self, eps: float) -> np.ndarray:
+        """Position ``o(eps)`` of each node's plane."""
+        return self.o0 + eps * self.o1
+
+    def gap(self, x1: np.ndarray, eps: float) -> np.ndarray:
+        """``sign (x1 - o(eps))`` for the deformed ``x1`` of the contact nodes."""
+        return self.sign * (x1 - self.offset(eps))
+
+
+@dataclass(frozen=True)
 class Constraints:
     """Boundary conditions and loads of a problem (inputs; never modified by the solver).
 
@@ -68,37 +106,23 @@ class Constraints:
     ----------
     dirichlet
         Fixed dofs (global indices into ``z``).
-    g0, g1
-        Fixed values are ``g0 + eps * g1`` (arrays of the same length as ``dirichlet``).
-    eps_direction
-        Full-length vector ``d``: the change of the state per unit ``eps`` used by the bordered
-        solve (it must equal ``g1`` on the Dirichlet dofs and vanish on contact and depth dofs).
-    contact_nodes
-        Scalar node indices subject to ``x1 >= 0``.
+    values, dvalues
+        ``values(eps)``: the exact fixed values; ``dvalues(eps)`` their ``eps``-derivative.
+    direction
+        ``direction(eps)``: a new full-length vector, the homogeneous state's change per unit
+        ``eps`` (used by the bordered solve on the free dofs).
+    contact
+        The unilateral contact set.
     load
         Dead load vector ``f`` (full length) or None.
-    values_fn, direction_fn
-        Optional exact ``eps``-dependence: ``values_fn(eps)`` gives the Dirichlet values and
-        ``direction_fn(eps)`` the full direction ``d`` (overriding ``g0 + eps g1`` and
-        ``eps_direction``), so the bordered solve needs no re-linearisation.
     """
 
     dirichlet: np.ndarray
-    g0: np.ndarray
-    g1: np.ndarray
-    eps_direction: np.ndarray | None = None
-    contact_nodes: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))
+    values: Callable[[float], np.ndarray]
+    dvalues: Callable[[float], np.ndarray]
+    direction: Callable[[float], np.ndarray]
+    contact: ContactSet
     load: np.ndarray | None = None
-    values_fn: object = None
-    direction_fn: object = None
-
-    def values(self, eps: float) -> np.ndarray:
-        """Dirichlet values at ``eps``."""
-        return self.values_fn(eps) if self.values_fn is not None else self.g0 + eps * self.g1
-
-    def direction(self, eps: float) -> np.ndarray:
-        """State change per unit ``eps`` at ``eps``."""
-        return self.direction_fn(eps) if self.direction_fn is not None else self.eps_direction
 
 
 @dataclass
@@ -115,85 +139,78 @@ class NewtonResult:
     contact_force: np.ndarray
 
 
-def newton(
-    model: NeoHookeMixed,
-    cons: Constraints,
-    z0: np.ndarray,
-    eps: float,
-    active0: np.ndarray | None = None,
-    options: NewtonOptions = NewtonOptions(),
-    *,
-    depth_dof: int | None = None,
-    depth_value: float = 0.0,
-    eta: float = 0.0,
-    z_prev: np.ndarray | None = None,
-    laplacian=None,
-    solver: LinearSolver | None = None,
-) -> NewtonResult:
-    """Solve the constrained equilibrium equations by Newton's method with backtracking.
+def backtracking(trial: Callable[[float], tuple], merit: float, options: NewtonOptions) -> tuple:
+    """The line search of :func:`newton`: halve ``alpha`` from 1 until ``trial(alpha)`` gives a
+    state with ``det F > min_det`` whose merit (scaled residual norm) is below ``merit``; the
+    smallest step (``2**-max_backtracks``) is accepted whatever its merit.
 
-    Returns a :class:`NewtonResult`; raises :class:`ConvergenceError` (with the iteration
-    history) when the bounds of ``options`` are exhausted or the state inverts.
+    ``trial(alpha)`` returns ``(state, eps, min_det, merit_or_None)``, computing the merit only
+    when asked through ``merit_or_None`` being a callable. Returns the accepted
+    ``(alpha, state, eps)``; raises :class:`ConvergenceError` (by the caller) when every trial
+    inverts.
     """
-    cn = np.asarray(cons.contact_nodes, dtype=int)
-    cdofs = 2 * cn
-    if depth_dof is not None and cons.eps_direction is None and cons.direction_fn is None:
-        raise ParameterError("bordered solve needs cons.eps_direction")
-
-    def direction(eps, active):
-        dvec = cons.direction(eps).copy()
-        dvec[cdofs[active]] = 0.0
-        dvec[depth_dof] = 0.0
-        return dvec
-
-    core = _newton_core(
-        model, z0, eps, active0, options, dirichlet=cons.dirichlet, values=cons.values, load=cons.load,
-        contact_nodes=cn, sign=None, offset=None, direction=direction,
-        exact_values=False, depth_dof=depth_dof, depth_value=depth_value, eta=eta, z_prev=z_prev,
-        laplacian=laplacian, solver=solver, label="newton",
-    )
-    z, active = core[0], core[2]
-    r = model.residual(z) - (cons.load if cons.load is not None else 0.0)
-    return NewtonResult(*core, contact_force=np.where(active, r[cdofs], 0.0))
+    alpha = 1.0
+    for _ in range(options.max_backtracks + 1):
+        zt, et, det, merit_of = trial(alpha)
+        if det > options.min_det:
+            if merit_of() < merit or alpha < 2.0 ** -options.max_backtracks * 1.5:
+                return alpha, zt, et, det
+        alpha *= 0.5
+    return alpha, zt, et, det
 
 
-def _newton_core(model, z0, eps, active0, options, *, dirichlet, values, load, contact_nodes, sign,
-                 offset, direction, exact_values, depth_dof, depth_value, eta, z_prev, laplacian,
-                 solver, label, arc=None) -> tuple:
-    """Shared Newton loop of :func:`newton` and :func:`inner.core.cell_newton.cell_newton`.
+def newton(model: NeoHookeMixed, cons: Constraints, z0: np.ndarray, eps: float,
+           active0: np.ndarray | None = None, options: NewtonOptions = NewtonOptions(), *,
+           depth_dof: int | None = None, depth_value: float = 0.0, eta: float = 0.0,
+           z_prev: np.ndarray | None = None, laplacian=None, solver: LinearSolver | None = None,
+           arc: tuple | None = None, label: str = "newton") -> NewtonResult:
+    """Solve the constrained equilibrium equations (see the module notes).
 
-    Contact: node ``n`` of ``contact_nodes`` has gap ``sign_n (x1_n - offset(eps)_n) >= 0`` and
-    multiplier ``sign_n R_{u1,n}`` (``sign`` and ``offset`` None: the mirror plane ``x1 >= 0``).
-    ``direction(eps, active)`` gives the full direction ``d`` of the bordered solve.
-    ``exact_values`` (the slab cell) re-imposes the exact Dirichlet values and contact offsets
-    at every trial state of the line search, zeroes the fixed dofs of both bordered solutions
-    and measures the increment on the enforced states; otherwise (the isolated sulcus) the step
-    is taken as solved and, in bordered mode, only the Dirichlet values are re-imposed after
-    acceptance. ``arc = (t_h, t_eps, s)`` (slab cell only) replaces the pinned depth by the
-    pseudo-arclength condition ``g = t_h h + t_eps eps - s = 0`` with ``h = -z[depth_dof]``:
-    the depth dof is then free and ``deps = -(g - t_h a_t) / (t_eps - t_h (b_t + d_t))``.
-    Returns ``(z, eps, active, iterations, history, energy, max_penetration)``.
+    Parameters
+    ----------
+    model, cons
+        The material on its space, and the problem's constraints and load.
+    z0, eps, active0
+        Starting state, strain (the start value when bordered) and active contact set.
+    options
+        Bounds and tolerances.
+    depth_dof, depth_value
+        Bordered mode: pin ``z[depth_dof] = depth_value`` and solve for ``eps``.
+    arc
+        ``(t_h, t_eps, s)``: pseudo-arclength instead of the pinned depth (needs ``depth_dof``).
+    eta, z_prev, laplacian
+        Pseudo-time damping ``eta L (u - u_prev)``.
+    solver
+        The linear solver (reused across calls to keep its analysis).
+
+    Returns
+    -------
+    NewtonResult
+        Raises :class:`ConvergenceError` (with the iteration history) when the bounds of
+        ``options`` are exhausted or the state inverts.
     """
     sp_ = model.space
     solver = solver or LinearSolver()
     scale = model.residual_scale()
     X1 = sp_.node_x[0]
-    cn = contact_nodes
+    cs = cons.contact
+    cn = np.asarray(cs.nodes, int)
     cdofs = 2 * cn
+    dirichlet = cons.dirichlet
     active = np.zeros(cn.size, dtype=bool) if active0 is None else np.asarray(active0, bool).copy()
     z = np.array(z0, dtype=float)
-    f = load if load is not None else 0.0
+    f = cons.load if cons.load is not None else 0.0
     bordered = depth_dof is not None
     pinned = bordered and arc is None
-    if arc is not None and not (bordered and exact_values):
-        raise ParameterError("pseudo-arclength needs the monitored depth dof and exact Dirichlet values")
+    if arc is not None and not bordered:
+        raise ParameterError("pseudo-arclength needs the monitored depth dof")
     damp = eta > 0.0
     if damp and (laplacian is None or z_prev is None):
         raise ParameterError("damping needs laplacian and z_prev")
 
     def enforce(z, eps, active):
-        z[dirichlet] = values(eps)
-        z[cdofs[active]] = -X1[cn[active]] if offset is None else offset(eps)[active] - X1[cn[active]]
+        z[dirichlet] = cons.values(eps)
+        z[cdofs[active]] = cs.offset(eps)[active] - X1[cn[active]]
         if pinned:
             z[depth_dof] = depth_value
         return z
@@ -213,7 +230,8 @@ def _newton_core(model, z0, eps, active0, options, *, dirichlet, values, load, c
             fx.append([depth_dof])
         return np.concatenate(fx).astype(int)
 
-    def measure(r, fixed, z=None, eps=None):
+    def measure(r, fixed, z, eps):
+        """Free residual, its scaled max (with the bordered equation) and the merit."""
         rf = r.copy()
         rf[fixed] = 0.0
         extra = abs(r[depth_dof]) / scale[depth_dof] if pinned else 0.0
@@ -221,11 +239,16 @@ def _newton_core(model, z0, eps, active0, options, *, dirichlet, values, load, c
             extra = abs(arc_gap(z, eps)) / scale[depth_dof]
         return rf, max(float(np.max(np.abs(rf) / scale)), extra), float(np.linalg.norm(rf / scale)) + extra
 
-    def gap_of(z, eps):
-        return X1[cn] + z[cdofs] if offset is None else sign * (X1[cn] + z[cdofs] - offset(eps))
+    def direction(eps, active):
+        d = cons.direction(eps)
+        d[dirichlet] = cons.dvalues(eps)
+        d[cdofs[active]] = cs.o1[active]
+        if arc is None:
+            d[depth_dof] = 0.0
+        return d
 
-    def multiplier(r):
-        return r[cdofs] if sign is None else sign * r[cdofs]
+    def gap_of(z, eps):
+        return cs.gap(X1[cn] + z[cdofs], eps)
 
     history = []
     changes = 0
@@ -235,7 +258,7 @@ def _newton_core(model, z0, eps, active0, options, *, dirichlet, values, load, c
     for it in range(options.max_iter + 1):
         r = full_residual(z)
         # active-set update (primal-dual): release tensile, activate penetrating
-        new_active = np.where(active, multiplier(r) > 0.0, gap_of(z, eps) < 0.0)
+        new_active = np.where(active, cs.sign * r[cdofs] > 0.0, gap_of(z, eps) < 0.0)
         if np.any(new_active != active):
             changes += 1
             if changes > options.max_active_changes:
@@ -267,9 +290,8 @@ def _newton_core(model, z0, eps, active0, options, *, dirichlet, values, load, c
             Kdf[fixed] = 0.0
             ab = solver.solve(np.column_stack([-rf, -Kdf]))
             a, b = ab[:, 0], ab[:, 1]
-            if exact_values:
-                a[fixed] = 0.0
-                b[fixed] = 0.0
+            a[fixed] = 0.0
+            b[fixed] = 0.0
             if arc is None:
                 kt = K[[depth_dof]].toarray().ravel()
                 den = float(kt @ b + Kd[depth_dof])
@@ -277,37 +299,27 @@ def _newton_core(model, z0, eps, active0, options, *, dirichlet, values, load, c
             else:
                 t_h, t_e = arc[0], arc[1]
                 deps = -(arc_gap(z, eps) - t_h * a[depth_dof]) / (t_e - t_h * (b[depth_dof] + dvec[depth_dof]))
-            dz = a + (b + dvec) * deps if exact_values else a + b * deps + dvec * deps
+            dz = a + (b + dvec) * deps
         else:
             dz, deps = solver.solve(-rf), 0.0
             dz[fixed] = 0.0
-        # backtracking on the scaled residual; reject inverted states
-        alpha = 1.0
-        for _ in range(options.max_backtracks + 1):
+
+        def trial(alpha, z=z, eps=eps, dz=dz, deps=deps, fixed=fixed, active=active):
             et = eps + alpha * deps
-            zt = enforce(z + alpha * dz, et, active) if exact_values else z + alpha * dz
-            if model.min_det(zt) > options.min_det:
-                rt, _, rt_n = measure(full_residual(zt), fixed, zt, et)
-                if not exact_values:  # the sulcus merit of a trial omits the (pinned) depth term
-                    rt_n = float(np.linalg.norm(rt / scale))
-                if rt_n < merit or alpha < 2.0 ** -options.max_backtracks * 1.5:
-                    break
-            alpha *= 0.5
-        else:
-            if not exact_values:
-                raise ConvergenceError("line search failed (inversion)", history)
-        if model.min_det(zt) <= options.min_det:
-            raise ConvergenceError("state inverts (det F too small)", history)
-        if exact_values:
-            du = np.abs(zt[: sp_.n_u] - z[: sp_.n_u])
-            last_inc = float((du.reshape(-1, 2).max(axis=1) / sp_.node_h).max())
+            zt = enforce(z + alpha * dz, et, active)
+            return zt, et, model.min_det(zt), lambda: measure(full_residual(zt), fixed, zt, et)[2]
+
+        alpha, zt, et, det = backtracking(trial, merit, options)
+        if det <= options.min_det:
+            raise ConvergenceError("state inverts (det F too small) for every step of the line search", history)
+        du = np.abs(zt[: sp_.n_u] - z[: sp_.n_u])
+        last_inc = float((du.reshape(-1, 2).max(axis=1) / sp_.node_h).max())
         z, eps = zt, et
         alpha_last = alpha
-        if not exact_values:
-            if bordered:  # exact far values at the new eps (the step used their linearisation)
-                z[dirichlet] = values(eps)
-            u_inc = np.abs(alpha * dz[: sp_.n_u]).reshape(-1, 2).max(axis=1) / sp_.node_h
-            last_inc = float(u_inc.max())
     gap = gap_of(z, eps)
-    energy = model.energy(z) - (float(np.dot(f, z)) if load is not None else 0.0)
-    return z, float(eps), active, it, history, energy, float(max(0.0, -gap.min())) if gap.size else 0.0
+    energy = model.energy(z) - (float(np.dot(f, z)) if cons.load is not None else 0.0)
+    if damp:  # the reactions of the undamped equations
+        r = model.residual(z) - f
+    return NewtonResult(z=z, eps=float(eps), active=active, iterations=it, history=history, energy=energy,
+                        max_penetration=float(max(0.0, -gap.min())) if gap.size else 0.0,
+                        contact_force=np.where(active, cs.sign * r[cdofs], 0.0))

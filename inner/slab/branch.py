@@ -5,10 +5,9 @@ top tip depth, ``Delta E`` the energy excess per cell (half a period).
 
 Notes
 -----
-*Nucleation* follows :func:`inner.sulcus.branch.nucleate` (static Newton cannot cross the multiple
-bifurcation of the flat path): damped pseudo-time steps ``R(z) - f(t) + eta L (u - u_prev) = 0``
-with a normal surface pressure near the crease(s) pushed up, held, released and relaxed
-(``eta`` raised when a step fails), on a mildly graded mesh; the creased state is then
+*Nucleation* (:func:`inner.core.continuation.nucleate`, shared with the isolated sulcus):
+damped pseudo-time steps with a normal surface pressure near the crease(s) pushed up, held,
+released and relaxed, on a mildly graded mesh; the creased state is then
 interpolated to the fine mesh (:func:`transfer`) and relaxed by the tip-depth controlled
 Newton. *Continuation*: the tip depth ``h`` is prescribed and ``eps`` solved for (bordered
 Newton), which follows stable and unstable parts alike and passes turning points in ``eps``
@@ -43,8 +42,10 @@ import numpy as np
 
 from outer.errors import ConvergenceError
 
-from .cell import CellState, SlabCell
+from ..core.continuation import nucleate
+from ..core.continuation import transfer as transfer_state
 from ..core.newton import NewtonOptions
+from .cell import CellState, SlabCell
 
 __all__ = ["SlabBranchPoint", "nucleate", "transfer", "branch_point", "trace_depths", "trace_arclength", "fit_alpha",
            "fit_alpha_energy", "AlphaFit"]
@@ -70,95 +71,14 @@ class SlabBranchPoint:
     seconds: float
 
 
-def nucleate(cell: SlabCell, eps: float, ell: float = 0.05, q_max: float = 1.5, n_push: int = 30,
-             n_hold: int = 5, n_release: int = 15, n_relax: int = 20, eta: float = 5.0,
-             max_eta: float = 500.0, progress=None) -> CellState:
-    """Create crease(s) at ``eps`` by push / hold / release / relax of a damped surface pressure.
-
-    Raises :class:`ConvergenceError` if no contact remains after the release.
-    """
-    sched = list(np.linspace(q_max / n_push, q_max, n_push)) + [q_max] * n_hold
-    sched += list(np.linspace(q_max, 0.0, n_release + 1)[1:]) + [0.0] * n_relax
-    st = cell.homogeneous(eps)
-    opt = NewtonOptions(max_iter=30)
-    loads = {}
-    k = 0
-    while k < len(sched):
-        q = sched[k]
-        if q not in loads:
-            loads[q] = cell.surface_load(q, ell) if q > 0 else None
-        try:
-            new = cell.solve(st, eps, options=opt, load=loads[q], eta=eta, z_prev=st.z)
-        except ConvergenceError:
-            eta *= 4.0
-            log.info("nucleation step %d failed; eta -> %g", k, eta)
-            if eta > max_eta:
-                raise
-            continue
-        st = new
-        k += 1
-        if progress is not None:
-            progress(k, len(sched), f"nucleate q={q:.3f} h={cell.h(st):.4f} contacts={int(st.active.sum())}")
-    if not st.active.any():
-        raise ConvergenceError("nucleation left no crease (no contact after release)", {"h": cell.h(st)})
-    return st
-
-
 def transfer(state: CellState, src: SlabCell, dst: SlabCell) -> CellState:
-    """Interpolate a state to another cell mesh (perturbation of ``u`` and element-mean ``p``)."""
-    eps = state.eps
-    w = state.z - src.reference_field(eps)
-    ws = src.space.u_of(w)
-    X = dst.space.node_x
-    wd = np.zeros((2, X.shape[1]))
-    for corner, idx, pts in _by_corner(src, X):
-        P = _basis_about(src, corner).probes(pts)
-        wd[:, idx] = np.vstack([P @ ws[0], P @ ws[1]])
-    z = dst.reference_field(eps)
-    z[: dst.space.n_u] += wd.T.ravel()
-    xc = np.einsum("ieq,eq->ie", dst.space.xq, dst.space.dx) / dst.space.elem_area
-    z[dst.space.p_dofs[:, 0]] = _pressure_at(src, state.z, xc)
-    cs = dst.contact
-    gap = cs.sign * (X[0][cs.nodes] + z[2 * cs.nodes] - cs.offset(eps))
-    return CellState(z, eps, gap < 1e-9)
-
-
-def _by_corner(cell: SlabCell, X: np.ndarray):
-    """Split points by the nearer crease corner and express them relative to it (inverse
-    mappings of tiny elements far from the origin lose accuracy in absolute coordinates)."""
-    corners = [np.array([0.0, 0.0]), np.array([cell.w, -1.0])]
-    d = np.stack([np.hypot(X[0] - c[0], X[1] - c[1]) for c in corners])
-    near = np.argmin(d, axis=0)
-    for k, c in enumerate(corners):
-        idx = np.flatnonzero(near == k)
-        if idx.size:
-            yield k, idx, X[:, idx] - c[:, None]
-
-
-def _mesh_about(cell: SlabCell, corner: int):
-    from skfem import MeshQuad
-
-    c = np.array([[0.0], [0.0]]) if corner == 0 else np.array([[cell.w], [-1.0]])
-    return MeshQuad(cell.fe_mesh.p - c, cell.fe_mesh.t)
-
-
-def _basis_about(cell: SlabCell, corner: int):
-    from skfem import CellBasis, ElementQuad2
-
-    if corner == 0:
-        return cell.space.basis
-    return CellBasis(_mesh_about(cell, corner), ElementQuad2(), intorder=cell.space.intorder)
-
-
-def _pressure_at(cell: SlabCell, z: np.ndarray, pts: np.ndarray) -> np.ndarray:
-    s = cell.space
-    e = np.zeros(pts.shape[1], int)
-    for corner, idx, q in _by_corner(cell, pts):
-        e[idx] = _mesh_about(cell, corner).element_finder()(q[0], q[1])
-    cent = np.einsum("ieq,eq->ie", s.xq[:, e], s.dx[e]) / s.elem_area[e]
-    hk = s.elem_h[e]
-    pe = z[s.p_dofs[e]]
-    return pe[:, 0] + pe[:, 1] * (pts[0] - cent[0]) / hk + pe[:, 2] * (pts[1] - cent[1]) / hk
+    """Interpolate a state to another cell mesh (:func:`inner.core.continuation.transfer`): the
+    pressure is read at the element centroids, and a contact node starts active if its gap is
+    below ``1e-9``."""
+    s = dst.space
+    xc = np.einsum("ieq,eq->ie", s.xq, s.dx) / s.elem_area
+    z, active = transfer_state(state, src, dst, centroids=xc, gap_tol=1e-9)
+    return CellState(z, state.eps, active)
 
 
 def branch_point(cell: SlabCell, st: CellState, seconds: float = 0.0, stability: bool = False) -> SlabBranchPoint:

@@ -35,27 +35,21 @@ from outer.errors import ParameterError
 from outer.fe.linear import LinearSolver
 from outer.fe.space import MixedSpace
 from outer.fe.supports import support_dofs
-from outer.modes import SUPPORTS
+from outer.pattern import Pattern
 
 from .bending import SurfaceBending
+from ..core.continuation import (State, energy_strain_derivative, face_pressure_load, homogeneous_direction,
+                                 homogeneous_field)
 from ..core.neohooke import NeoHookeMixed
+from ..core.newton import Constraints, ContactSet, NewtonOptions, newton
 from .mesh import SlabMeshSpec, slab_cell_mesh
-from ..core.cell_newton import CellConstraints, CellNewtonResult, ContactSet, cell_newton
-from ..core.newton import NewtonOptions
 
 __all__ = ["SlabCell", "CellState"]
 
 log = logging.getLogger(__name__)
 
 
-@dataclass
-class CellState:
-    """A state of a :class:`SlabCell` (usually a converged equilibrium)."""
-
-    z: np.ndarray
-    eps: float
-    active: np.ndarray
-    result: CellNewtonResult | None = None
+CellState = State  # a state of a SlabCell (usually a converged equilibrium)
 
 
 @dataclass
@@ -86,10 +80,7 @@ class SlabCell:
     space: MixedSpace = field(init=False, repr=False)
 
     def __post_init__(self):
-        if self.support not in SUPPORTS:
-            raise ParameterError(f"support {self.support!r} is not one of {SUPPORTS}")
-        if self.faces not in ("one", "both"):
-            raise ParameterError(f"faces {self.faces!r} must be 'one' or 'both'")
+        self.pattern = Pattern(self.support, self.mesh.L, self.faces)
         self.L = float(self.mesh.L)
         self.w = 0.5 * self.L
         self.fe_mesh = slab_cell_mesh(self.mesh)
@@ -123,8 +114,6 @@ class SlabCell:
         sign, o0, o1 = [np.ones(top.size)], [np.zeros(top.size)], [np.zeros(top.size)]
         cnodes = [top]
         if self.faces == "both":
-            if self.support != "free":
-                raise ParameterError("sulci on both faces need a free (unsupported) bottom")
             bot = np.setdiff1d(nodes["bottom"], side)
             bot = bot[X[0, bot] > (1 - self.contact_reach) * self.w]
             cnodes.append(bot)
@@ -144,28 +133,16 @@ class SlabCell:
 
     def reference_field(self, eps: float) -> np.ndarray:
         """The homogeneous state ``x_r = A X``, ``p = lam**-2``."""
-        lam = 1.0 - eps
-        s = self.space
-        z = np.zeros(s.n)
-        X = s.node_x
-        z[: s.n_u] = np.column_stack([(lam - 1.0) * X[0], (1.0 / lam - 1.0) * X[1]]).ravel()
-        z[s.p_dofs[:, 0]] = lam**-2
-        return z
+        return homogeneous_field(self.space, eps)
 
     def direction(self, eps: float) -> np.ndarray:
         """``d z_r / d eps``."""
-        lam = 1.0 - eps
-        s = self.space
-        d = np.zeros(s.n)
-        X = s.node_x
-        d[: s.n_u] = np.column_stack([-X[0], X[1] / lam**2]).ravel()
-        d[s.p_dofs[:, 0]] = 2.0 / lam**3
-        return d
+        return homogeneous_direction(self.space, eps)
 
-    def constraints(self, load: np.ndarray | None = None) -> CellConstraints:
+    def constraints(self, load: np.ndarray | None = None) -> Constraints:
         """Boundary conditions (values exact in ``eps``) and the contact set."""
         dd = self.dirichlet
-        return CellConstraints(
+        return Constraints(
             dirichlet=dd,
             values=lambda e: self.reference_field(e)[dd],
             dvalues=lambda e: self.direction(e)[dd],
@@ -190,22 +167,9 @@ class SlabCell:
     def energy_strain_derivative(self, state: CellState) -> float:
         """``d(Delta E)/d eps`` of an equilibrium: the reactions' work, creased minus flat.
 
-        Envelope theorem: at equilibrium only the constrained rows of the residual are nonzero,
-        so ``dPi/d eps = R(z) . d`` with ``d`` the ``eps``-derivative of the prescribed values
-        (Dirichlet dofs, and ``x1`` of active contact nodes on planes moving with ``eps``); no
-        extra solve. Along a branch of equilibria it is also ``d(Delta E)/d eps`` at fixed ``h``.
+        (:func:`inner.core.continuation.energy_strain_derivative`, the envelope theorem).
         """
-        c = self.constraints()
-        dd = c.dirichlet
-        d = np.zeros(self.space.n)
-        d[dd] = c.dvalues(state.eps)
-        cs = c.contact
-        on = cs.nodes[state.active]
-        d[2 * on] = cs.o1[state.active]
-        zr = self.reference_field(state.eps)
-        dr = np.zeros(self.space.n)
-        dr[dd] = d[dd]
-        return float(self.model.residual(state.z) @ d - self.model.residual(zr) @ dr)
+        return energy_strain_derivative(self, state)
 
     def h_bottom(self, state: CellState) -> float:
         """Height of the bottom crease tip above the compressed bottom face (both faces)."""
@@ -218,20 +182,8 @@ class SlabCell:
     def surface_load(self, q: float, ell: float) -> np.ndarray:
         """Dead normal pressure ``q w`` pushing into the slab near each crease,
         ``w = (1 - d/ell)^2`` for distance ``d < ell`` along the face from the crease."""
-        from skfem import ElementQuad2, FacetBasis, LinearForm, asm
-
-        f = np.zeros(self.space.n)
         faces = [("top", 0.0, -1.0)] + ([("bottom", self.w, 1.0)] if self.faces == "both" else [])
-        for name, x0, direction in faces:
-            fb = FacetBasis(self.fe_mesh, ElementQuad2(), facets=self.fe_mesh.boundaries[name], intorder=6)
-
-            @LinearForm
-            def lf(v, w, x0=x0):
-                d = np.abs(w.x[0] - x0)
-                return np.where(d < ell, (1 - d / ell) ** 2, 0.0) * v
-
-            f[1: self.space.n_u: 2] += direction * q * asm(lf, fb)
-        return f
+        return face_pressure_load(self.fe_mesh, self.space, faces, q, ell)
 
     def energy_density_excess(self, state: CellState) -> np.ndarray:
         """``W(F_s) - W(F_r)`` at the quadrature points (the constraint term vanishes weakly)."""
@@ -253,12 +205,53 @@ class SlabCell:
         ``(h, eps)`` plane with both unknown (pseudo-arclength)."""
         eps = state.eps if eps is None else float(eps)
         monitored = depth is not None or arc is not None
-        r = cell_newton(self.model, self.constraints(load), state.z, eps, state.active, options,
-                        depth_dof=self.depth_dof if monitored else None,
-                        depth_value=-depth if depth is not None else 0.0,
-                        eta=eta, z_prev=z_prev, laplacian=self.laplacian if eta > 0 else None,
-                        solver=self.solver, arc=arc)
+        r = newton(self.model, self.constraints(load), state.z, eps, state.active, options,
+                   depth_dof=self.depth_dof if monitored else None,
+                   depth_value=-depth if depth is not None else 0.0,
+                   eta=eta, z_prev=z_prev, laplacian=self.laplacian if eta > 0 else None,
+                   solver=self.solver, arc=arc, label="cell newton")
         return CellState(r.z, r.eps, r.active, r)
+
+    # ------------------------------------------------------------------ fields at points
+    def _by_corner(self, X: np.ndarray):
+        """Split points by the nearer crease corner and express them relative to it (inverse
+        mappings of tiny elements far from the origin lose accuracy in absolute coordinates)."""
+        corners = [np.array([0.0, 0.0]), np.array([self.w, -1.0])]
+        d = np.stack([np.hypot(X[0] - c[0], X[1] - c[1]) for c in corners])
+        near = np.argmin(d, axis=0)
+        for k, c in enumerate(corners):
+            idx = np.flatnonzero(near == k)
+            if idx.size:
+                yield k, idx, X[:, idx] - c[:, None]
+
+    def _mesh_about(self, corner: int):
+        from skfem import MeshQuad
+
+        c = np.array([[0.0], [0.0]]) if corner == 0 else np.array([[self.w], [-1.0]])
+        return MeshQuad(self.fe_mesh.p - c, self.fe_mesh.t)
+
+    def _basis_about(self, corner: int):
+        from skfem import CellBasis, ElementQuad2
+
+        if corner == 0:
+            return self.space.basis
+        return CellBasis(self._mesh_about(corner), ElementQuad2(), intorder=self.space.intorder)
+
+    def interpolate(self, values: np.ndarray, points: np.ndarray) -> np.ndarray:
+        """Nodal Q2 fields ``values`` (k, n_nodes) at ``points`` (2, m), evaluated about the
+        nearer crease corner."""
+        out = np.zeros((len(values), points.shape[1]))
+        for corner, idx, pts in self._by_corner(points):
+            P = self._basis_about(corner).probes(pts)
+            out[:, idx] = np.vstack([P @ v for v in values])
+        return out
+
+    def locate(self, points: np.ndarray) -> np.ndarray:
+        """The element of each point (2, m), found about the nearer crease corner."""
+        e = np.zeros(points.shape[1], int)
+        for corner, idx, q in self._by_corner(points):
+            e[idx] = self._mesh_about(corner).element_finder()(q[0], q[1])
+        return e
 
     def unstable_modes(self, state: CellState) -> int:
         """Number of unstable modes of the constrained tangent (contact-active dofs fixed)."""

@@ -17,6 +17,7 @@ import numpy as np
 
 from outer.biot import eps_biot
 from outer.errors import ConvergenceError, ParameterError
+from outer.pattern import Pattern
 
 from .cell import CellState, SlabCell
 from .branch import AlphaFit, fit_alpha, fit_alpha_energy, nucleate, trace_depths, transfer
@@ -73,12 +74,14 @@ class SimulationSpec:
     l_r: float = 0.0
 
     def __post_init__(self):
-        if not (np.isfinite(self.L) and self.L > 0):
-            raise ParameterError(f"L = {self.L!r} must be a finite positive period")
+        Pattern(self.support, self.L, self.faces)  # the support, faces and period rules
         if not (np.isfinite(self.l_r) and self.l_r >= 0):
             raise ParameterError(f"l_r = {self.l_r!r} must be a finite length >= 0")
-        if self.faces == "both" and self.support != "free":
-            raise ParameterError("sulci on both faces are simulated for the free (unsupported) slab only")
+
+    @property
+    def pattern(self) -> Pattern:
+        """The simulated pattern (:class:`outer.pattern.Pattern`)."""
+        return Pattern(self.support, self.L, self.faces)
 
     @property
     def eps_nuc(self) -> float:

@@ -6,10 +6,9 @@ the inner domain size is ``R/h``); shear modulus 1.
 
 Notes
 -----
-*Nucleation* (static Newton cannot cross the multiple bifurcation of the symmetric path):
-damped pseudo-time steps ``R(z) - f(t) + eta L (u - u_prev) = 0`` with a normal surface load
-``f`` near the origin pushed up, held, released and relaxed (``eta`` raised when a step
-fails), on a mildly graded mesh. The state is then interpolated to finer meshes
+*Nucleation* (:func:`inner.core.continuation.nucleate`, shared with the slab cell): damped
+pseudo-time steps with a normal surface load near the origin pushed up, held, released and
+relaxed, on a mildly graded mesh. The state is then interpolated to finer meshes
 (:func:`transfer`) and relaxed by the bordered (tip-depth controlled) Newton.
 
 *Branch*: with ``h`` prescribed and ``eps`` unknown, the equilibria ``eps(h)`` of the finite
@@ -32,6 +31,8 @@ import numpy as np
 from outer.errors import ConvergenceError
 
 from ..core.newton import NewtonOptions, newton
+from ..core.continuation import energy_strain_derivative, nucleate
+from ..core.continuation import transfer as transfer_state
 from .domain import SulcusDomain, SulcusState
 
 __all__ = [
@@ -55,81 +56,13 @@ class BranchPoint:
     iterations: int
 
 
-def nucleate(
-    dom: SulcusDomain,
-    eps: float,
-    ell: float = 0.05,
-    q_max: float = 1.5,
-    n_push: int = 30,
-    n_hold: int = 5,
-    n_release: int = 15,
-    n_relax: int = 20,
-    eta: float = 5.0,
-    max_eta: float = 500.0,
-) -> SulcusState:
-    """Create a crease by push / hold / release / relax of a damped normal surface load.
-
-    Raises :class:`ConvergenceError` if no crease (no active contact) remains after release.
-    """
-    sched = list(np.linspace(q_max / n_push, q_max, n_push)) + [q_max] * n_hold
-    sched += list(np.linspace(q_max, 0.0, n_release + 1)[1:]) + [0.0] * n_relax
-    st = dom.homogeneous(eps)
-    opt = NewtonOptions(max_iter=30)
-    k = 0
-    while k < len(sched):
-        q = sched[k]
-        cons = dom.constraints(eps, st.active, load=dom.surface_load(q, ell) if q > 0 else None)
-        try:
-            r = newton(dom.model, cons, st.z, eps, st.active, opt, eta=eta, z_prev=st.z,
-                       laplacian=dom.laplacian, solver=dom.solver)
-        except ConvergenceError:
-            eta *= 4.0
-            log.info("nucleation step %d failed; eta -> %g", k, eta)
-            if eta > max_eta:
-                raise
-            continue
-        st = SulcusState(r.z, eps, r.active, r)
-        if k % 10 == 0:
-            log.info("nucleation step %d/%d: load %.3f, h %.4g, contacts %d", k, len(sched), q, st.h, r.active.sum())
-        k += 1
-    if not st.active.any():
-        raise ConvergenceError("nucleation left no crease (no contact after release)", {"h": st.h})
-    return st
-
-
 def transfer(state: SulcusState, src: SulcusDomain, dst: SulcusDomain) -> SulcusState:
-    """Interpolate a state to another mesh (displacement perturbation and mean pressure)."""
-    eps = state.eps
-    w = state.z - src.reference_field(eps)
-    ws = src.space.u_of(w)
-    X = dst.space.node_x.copy()
-    r = np.hypot(X[0], X[1])
-    shrink = np.minimum(1.0, 0.97 * src.spec.R / np.maximum(r, 1e-300))
-    P = src.space.basis.probes(X * shrink)
-    wd = np.vstack([P @ ws[0], P @ ws[1]])
-    z = dst.reference_field(eps)
-    z[: dst.space.n_u] += wd.T.ravel()
-    # mean pressure of each destination element from the source pressure at its centroid
-    xc = dst.space.xq.mean(axis=2)
-    pc_src = _pressure_at(src, state.z, xc)
-    z[dst.space.p_dofs[:, 0]] = pc_src
-    gap = X[0][dst.contact_nodes] + z[2 * dst.contact_nodes]
-    active = gap < 0.5 * dst.space.node_h[dst.contact_nodes] * 1e-3
-    return SulcusState(z, eps, active)
-
-
-def _pressure_at(dom: SulcusDomain, z: np.ndarray, pts: np.ndarray) -> np.ndarray:
-    mesh = dom.mesh
-    finder = mesh.element_finder()
-    r = np.hypot(pts[0], pts[1])
-    pts = pts * np.minimum(1.0, 0.97 * dom.spec.R / np.maximum(r, 1e-300))
-    e = finder(pts[0], pts[1])
-    s = dom.space
-    area = s.elem_area[e]
-    cent = np.einsum("ieq,eq->ie", s.xq[:, e], s.dx[e]) / area
-    hk = s.elem_h[e]
-    pe = z[s.p_dofs[e]]
-    return pe[:, 0] + pe[:, 1] * (pts[0] - cent[0]) / hk + pe[:, 2] * (pts[1] - cent[1]) / hk
+    """Interpolate a state to another mesh (:func:`inner.core.continuation.transfer`): the
+    pressure is read at the mean of each element's quadrature points, and a contact node starts
+    active if its gap is below ``5e-4`` of its element size."""
+    z, active = transfer_state(state, src, dst, centroids=src.inside(dst.space.xq.mean(axis=2)),
+                               gap_tol=0.5 * dst.space.node_h[dst.contact_nodes] * 1e-3)
+    return SulcusState(z, state.eps, active)
 
 
 def relax(dom: SulcusDomain, state: SulcusState, h: float | None = None, options=NewtonOptions()) -> SulcusState:
@@ -164,12 +97,14 @@ def surface_penetration(dom: SulcusDomain, st: SulcusState, n_sample: int = 7) -
 
 def pinned_solve(dom: SulcusDomain, st: SulcusState, eps: float, h: float, options=NewtonOptions()) -> SulcusState:
     """Equilibrium at fixed ``eps`` with the tip held at depth ``h`` (a tip force is allowed)."""
-    cons = dom.constraints(eps, st.active)
-    base = cons.values
-    cons = dataclasses.replace(cons, dirichlet=np.append(cons.dirichlet, 1), g0=np.append(cons.g0, -h),
-                               g1=np.append(cons.g1, 0.0), values_fn=lambda e: np.append(base(e), -h))
-    z = st.z + (eps - st.eps) * dom.eps_direction(st.eps, st.active)  # homogeneous predictor
-    r = newton(dom.model, cons, z, eps, st.active, options, solver=dom.solver)
+    cons = dom.constraints()
+    values, dvalues = cons.values, cons.dvalues
+    cons = dataclasses.replace(cons, dirichlet=np.append(cons.dirichlet, dom.depth_dof),
+                               values=lambda e: np.append(values(e), -h), dvalues=lambda e: np.append(dvalues(e), 0.0))
+    d = dom.direction(st.eps)  # homogeneous predictor, off the tip and the active contact dofs
+    d[dom.depth_dof] = 0.0
+    d[2 * dom.contact_nodes[st.active]] = 0.0
+    r = newton(dom.model, cons, st.z + (eps - st.eps) * d, eps, st.active, options, solver=dom.solver)
     return SulcusState(r.z, eps, r.active, r)
 
 
@@ -198,19 +133,6 @@ def energy_zero_strain(dom: SulcusDomain, st: SulcusState, h: float, deps: float
         e2 = e1 - f1 * (e1 - e0) / (f1 - f0)
         e0, f0, e1, cur = e1, f1, e2, s1
     raise ConvergenceError("energy-zero strain did not converge", hist)
-
-
-def energy_strain_derivative(dom: SulcusDomain, st: SulcusState) -> float:
-    """``d(dE)/d eps`` at fixed tip depth: far-field reaction work minus the flat state's.
-
-    Envelope theorem: with all constraints held, ``dPi/d eps = R(z) . d`` where ``d`` moves the
-    Dirichlet values with ``eps`` (free rows of ``R`` vanish; ``d`` is zero on the tip and on
-    active contact dofs), so no extra solve is needed.
-    """
-    d = dom.eps_direction(st.eps, st.active)
-    zf = dom.reference_field(st.eps)
-    d0 = dom.eps_direction(st.eps)
-    return float(dom.model.residual(st.z) @ d - dom.model.residual(zf) @ d0)
 
 
 def energy_zero_estimate(dom: SulcusDomain, st: SulcusState) -> float:

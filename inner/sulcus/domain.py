@@ -15,37 +15,35 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from outer.fe.mesh import QuarterDiscSpec, graded_quarter_disc
 from outer.fe.linear import LinearSolver
+from outer.fe.mesh import QuarterDiscSpec, graded_quarter_disc
 from outer.fe.space import MixedSpace
-from outer.prestress import HomogeneousState
 
+from ..core.continuation import State, face_pressure_load, homogeneous_direction, homogeneous_field
 from ..core.neohooke import NeoHookeMixed
-from ..core.newton import Constraints, NewtonOptions, NewtonResult, newton
+from ..core.newton import Constraints, ContactSet, NewtonOptions, newton
 
 __all__ = ["SulcusDomain", "SulcusState"]
 
 log = logging.getLogger(__name__)
 
+DEPTH_DOF = 1  # u2 of node 0, the origin (the crease tip)
+
 
 @dataclass
-class SulcusState:
-    """A converged sulcus equilibrium (or any state of :class:`SulcusDomain`)."""
-
-    z: np.ndarray
-    eps: float
-    active: np.ndarray
-    result: NewtonResult | None = None
+class SulcusState(State):
+    """A state of :class:`SulcusDomain` (usually a converged equilibrium)."""
 
     @property
     def h(self) -> float:
         """Tip depth (the origin is node 0; its u2 dof is 1)."""
-        return float(-self.z[1])
+        return float(-self.z[DEPTH_DOF])
 
 
 @dataclass
 class SulcusDomain:
-    """Mesh, model and constraints of the isolated-sulcus problem.
+    """Mesh, model and constraints of the isolated-sulcus problem (an
+    :class:`inner.core.continuation.Domain`).
 
     Parameters
     ----------
@@ -67,69 +65,43 @@ class SulcusDomain:
         surface = s.boundary_nodes("surface")
         self.far_nodes, self.mirror_nodes, self.surface_nodes = far, mirror, surface
         mirror_only = np.setdiff1d(mirror, far)
-        dir_dofs = np.concatenate([2 * far, 2 * far + 1, 2 * mirror_only])
-        self._dir = dir_dofs
+        self.dirichlet = np.concatenate([2 * far, 2 * far + 1, 2 * mirror_only])
         self.contact_nodes = np.setdiff1d(surface, np.concatenate([mirror, far]))
+        self.contact = ContactSet.mirror(self.contact_nodes)
         self.laplacian = self.model.laplacian()
         self.solver = LinearSolver(rtol=1e-6)  # inexact Newton: 1e-6 keeps convergence fast
+        self.depth_dof = DEPTH_DOF
         assert np.allclose(X[:, 0], 0.0), "node 0 must be the origin"
 
     # ------------------------------------------------------------------ states
     def reference_field(self, eps: float) -> np.ndarray:
         """Homogeneous state ``u = (A - I) X``, ``p = p0`` as a state vector."""
-        st = HomogeneousState(eps)
-        s = self.space
-        z = np.zeros(s.n)
-        z[: s.n_u] = ((st.A - np.eye(2)) @ s.node_x).T.ravel()
-        z[s.p_dofs[:, 0]] = st.p0
-        return z
+        return homogeneous_field(self.space, eps)
 
-    def eps_direction(self, eps: float, active: np.ndarray | None = None) -> np.ndarray:
-        """d state / d eps of the homogeneous field, zero on active contact and tip dofs."""
-        st = HomogeneousState(eps)
-        s = self.space
-        d = np.zeros(s.n)
-        d[: s.n_u] = st.dx_deps(s.node_x).T.ravel()
-        d[s.p_dofs[:, 0]] = 2.0 / st.lam**3
-        d[1] = 0.0
-        if active is not None:
-            d[2 * self.contact_nodes[active]] = 0.0
-        return d
+    def direction(self, eps: float) -> np.ndarray:
+        """``d z_r / d eps`` of the homogeneous state."""
+        return homogeneous_direction(self.space, eps)
 
-    def constraints(self, eps: float, active=None, load=None) -> Constraints:
-        """Far field ``A(eps) X`` on ``|X| = R``, ``u1 = 0`` on the mirror, contact on the surface.
-
-        The Dirichlet values are linearised about ``eps`` (exact at ``eps``; the bordered solve
-        re-linearises until the far values are exact at the converged ``eps``).
-        """
-        d = self.eps_direction(eps, active)
-        g1 = d[self._dir]
+    def constraints(self, load=None) -> Constraints:
+        """Far field ``A(eps) X`` on ``|X| = R`` (exact in ``eps``), ``u1 = 0`` on the mirror,
+        contact ``x1 >= 0`` of the surface."""
+        dd = self.dirichlet
         return Constraints(
-            dirichlet=self._dir,
-            g0=self.reference_field(eps)[self._dir] - eps * g1,
-            g1=g1,
-            eps_direction=d,
-            contact_nodes=self.contact_nodes,
+            dirichlet=dd,
+            values=lambda e: self.reference_field(e)[dd],
+            dvalues=lambda e: self.direction(e)[dd],
+            direction=self.direction,
+            contact=self.contact,
             load=load,
-            values_fn=lambda e: self.reference_field(e)[self._dir],
-            direction_fn=self.eps_direction,
         )
 
     def surface_load(self, q: float, ell: float) -> np.ndarray:
         """Dead normal load ``-q w(X1) e2`` on the surface, ``w = (1 - X1/ell)^2`` for X1 < ell."""
-        from skfem import FacetBasis, ElementQuad2, LinearForm, asm
+        return face_pressure_load(self.mesh, self.space, [("surface", 0.0, -1.0)], q, ell)
 
-        fb = FacetBasis(self.mesh, ElementQuad2(), facets=self.mesh.boundaries["surface"], intorder=6)
-
-        @LinearForm
-        def lf(v, w):
-            x1 = w.x[0]
-            return np.where(x1 < ell, (1 - x1 / ell) ** 2, 0.0) * v
-
-        b = asm(lf, fb)
-        f = np.zeros(self.space.n)
-        f[1 : self.space.n_u : 2] = -q * b
-        return f
+    def h(self, state: SulcusState) -> float:
+        """Tip depth of ``state``."""
+        return state.h
 
     def solve(
         self,
@@ -141,29 +113,20 @@ class SulcusDomain:
         eta: float = 0.0,
         z_prev=None,
     ) -> SulcusState:
-        """Newton solve at fixed ``eps`` (``depth=None``) or at fixed tip depth (bordered)."""
+        """Newton solve at fixed ``eps`` (``depth=None``) or at fixed tip depth (bordered).
+
+        The far values are imposed exactly in ``eps`` at every iterate of the one Newton
+        (:func:`inner.core.newton.newton`), so a bordered solve needs no re-linearisation.
+        """
         eps = state.eps if eps is None else eps
         bordered = depth is not None
-        eps_now = eps
-        z = state.z.copy()
-        active = state.active.copy()
-        # bordered: re-linearise the far values until they are exact at the converged eps
-        for _ in range(3 if bordered else 1):
-            cons = self.constraints(eps_now, active, load)
-            res = newton(
-                self.model, cons, z, eps_now, active, options,
-                depth_dof=1 if bordered else None, depth_value=-depth if bordered else 0.0,
-                eta=eta, z_prev=z_prev, laplacian=self.laplacian if eta > 0 else None,
-                solver=self.solver,
-            )
-            z, active = res.z, res.active
-            if not bordered:
-                break
-            far_err = np.max(np.abs(z[self._dir] - self.reference_field(res.eps)[self._dir]))
-            eps_now = res.eps
-            if far_err < 1e-12:
-                break
-        return SulcusState(z=z, eps=res.eps, active=active, result=res)
+        res = newton(
+            self.model, self.constraints(load), state.z, eps, state.active, options,
+            depth_dof=self.depth_dof if bordered else None, depth_value=-depth if bordered else 0.0,
+            eta=eta, z_prev=z_prev, laplacian=self.laplacian if eta > 0 else None,
+            solver=self.solver,
+        )
+        return SulcusState(z=res.z, eps=res.eps, active=res.active, result=res)
 
     def homogeneous(self, eps: float) -> SulcusState:
         """The flat state at ``eps``."""
@@ -174,3 +137,19 @@ class SulcusDomain:
         m = self.model
         w = m.energy_density(state.z) - m.energy_density(self.reference_field(state.eps))
         return float(np.sum(w * self.space.dx))
+
+    # ------------------------------------------------------------------ fields at points
+    def inside(self, pts: np.ndarray) -> np.ndarray:
+        """Points pulled radially inside ``0.97 R`` (the polygonal arc lies inside ``|X| = R``)."""
+        r = np.hypot(pts[0], pts[1])
+        return pts * np.minimum(1.0, 0.97 * self.spec.R / np.maximum(r, 1e-300))
+
+    def interpolate(self, values: np.ndarray, points: np.ndarray) -> np.ndarray:
+        """Nodal Q2 fields ``values`` (k, n_nodes) at ``points`` (pulled inside the disc)."""
+        P = self.space.basis.probes(self.inside(points))
+        return np.vstack([P @ v for v in values])
+
+    def locate(self, points: np.ndarray) -> np.ndarray:
+        """The element of each point (pulled inside the disc)."""
+        q = self.inside(points)
+        return self.mesh.element_finder()(q[0], q[1])

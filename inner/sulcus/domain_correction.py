@@ -78,7 +78,7 @@ def dirichlet_image(dom: SulcusDomain, eps: float, degree: int = -1) -> np.ndarr
     g = -homogeneous_solution(degree, s.node_x[:, far], eps).u
     du = np.zeros(s.n)
     du[2 * far], du[2 * far + 1] = g[0], g[1]
-    free = np.setdiff1d(np.arange(s.n), dom._dir)
+    free = np.setdiff1d(np.arange(s.n), dom.dirichlet)
     rhs = -(K @ du)[free]
     ls = LinearSolver(rtol=1e-9)
     ls.factorize(K[free][:, free])

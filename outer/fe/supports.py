@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ParameterError
-from ..modes import SUPPORTS
+from ..pattern import check_support
 from .space import MixedSpace
 
 __all__ = ["support_dofs"]
@@ -40,5 +40,5 @@ def support_dofs(space: MixedSpace, support: str, pin: int | None = None) -> np.
             raise ParameterError("a free bottom needs the node whose u2 is pinned")
         fixed.append(np.array([2 * int(pin) + 1]))
     else:
-        raise ParameterError(f"support = {support!r} is not one of {', '.join(SUPPORTS)}")
+        check_support(support)
     return np.unique(np.concatenate(fixed))
