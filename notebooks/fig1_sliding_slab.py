@@ -37,10 +37,7 @@ import pathlib
 import matplotlib.pyplot as plt
 import numpy as np
 
-from inner.slab.simulation import SimulationSpec, simulate
-from sulcasym import sim_plots, theory
-from sulcasym.constants import load_cached_constants
-from sulcasym.simulation import compare
+from sulcasym import SimulationSpec, alpha, compare, load_cached_constants, reduced_energy, sim_plots, simulate
 
 QUICK = globals().get("QUICK", False)
 OUT = pathlib.Path(globals().get("OUT", "fig1_output"))
@@ -94,7 +91,7 @@ ax.set_ylabel("$h$")
 ax.legend(fontsize=8)
 ax = fig.add_subplot(2, 2, 4)
 Lt = np.linspace(0.5, 8, 60)
-ax.plot(Lt, [theory.reduced_energy(L, "sliding", constants=constants) for L in Lt], color="tab:blue", label="theory")
+ax.plot(Lt, [reduced_energy(L, "sliding", constants=constants) for L in Lt], color="tab:blue", label="theory")
 ax.plot(periods, [records[L]["reduced_energy_fe"] for L in periods], "ko", label="simulation")
 ax.set_xlabel("$L$")
 ax.set_ylabel(r"$\Delta\tilde E$")
@@ -124,7 +121,7 @@ fig.savefig(OUT / "fig1b.png", dpi=130)
 
 # %%
 fig, ax = plt.subplots(figsize=(5, 4))
-ax.plot(Lt, [theory.alpha(L, "sliding", constants=constants).alpha for L in Lt], color="tab:blue", label="theory")
+ax.plot(Lt, [alpha(L, "sliding", constants=constants).alpha for L in Lt], color="tab:blue", label="theory")
 ax.errorbar(periods, [records[L]["alpha_fe"] for L in periods], [records[L]["alpha_fe_stderr"] for L in periods],
             fmt="ko", label="simulation: slope of $h^2(\\epsilon)$")
 ax.errorbar(periods, [records[L]["alpha_fe_energy"] for L in periods],

@@ -29,12 +29,8 @@ import pathlib
 import matplotlib.pyplot as plt
 import numpy as np
 
-from inner.slab.buckled import BuckledSpec, buckled_branch
-from inner.slab.simulation import SimulationSpec, simulate
-from outer.biot import eps_biot
-from sulcasym import sim_plots, theory
-from sulcasym.constants import load_cached_constants
-from sulcasym.simulation import compare
+from outer import eps_biot
+from sulcasym import BuckledSpec, SimulationSpec, buckled_branch, compare, load_cached_constants, sim_plots, simulate
 
 QUICK = globals().get("QUICK", False)
 OUT = pathlib.Path(globals().get("OUT", "fig2_output"))

@@ -38,8 +38,8 @@ from outer.fe.space import MixedSpace
 
 from .newton import Constraints, ContactSet, NewtonOptions, NewtonResult
 
-__all__ = ["Domain", "State", "homogeneous_field", "homogeneous_direction", "face_pressure_load", "nucleate",
-           "transfer", "pressure_at", "energy_strain_derivative"]
+__all__ = ["BranchPoint", "Domain", "State", "homogeneous_field", "homogeneous_direction", "homogeneous_constraints",
+           "face_pressure_load", "nucleate", "transfer", "pressure_at", "energy_strain_derivative"]
 
 log = logging.getLogger(__name__)
 
@@ -52,6 +52,18 @@ class State:
     eps: float
     active: np.ndarray
     result: NewtonResult | None = None
+
+
+@dataclass(frozen=True)
+class BranchPoint:
+    """One equilibrium of a domain at prescribed tip depth ``h``."""
+
+    h: float
+    eps: float
+    energy_excess: float
+    n_active: int
+    max_penetration: float
+    iterations: int
 
 
 class Domain(Protocol):
@@ -100,6 +112,20 @@ def homogeneous_direction(space: MixedSpace, eps: float) -> np.ndarray:
     d[: space.n_u] = np.column_stack([-X[0], X[1] / lam**2]).ravel()
     d[space.p_dofs[:, 0]] = 2.0 / lam**3
     return d
+
+
+def homogeneous_constraints(space: MixedSpace, dirichlet: np.ndarray, contact: ContactSet,
+                            load: np.ndarray | None = None) -> Constraints:
+    """The dofs ``dirichlet`` held at the homogeneous state (exact in ``eps``), with ``contact``
+    and an optional dead ``load``: the constraints of both domains."""
+    return Constraints(
+        dirichlet=dirichlet,
+        values=lambda e: homogeneous_field(space, e)[dirichlet],
+        dvalues=lambda e: homogeneous_direction(space, e)[dirichlet],
+        direction=lambda e: homogeneous_direction(space, e),
+        contact=contact,
+        load=load,
+    )
 
 
 def face_pressure_load(mesh, space: MixedSpace, faces, q: float, ell: float) -> np.ndarray:

@@ -42,7 +42,7 @@ import numpy as np
 
 from outer.errors import ConvergenceError
 
-from ..core.continuation import nucleate
+from ..core.continuation import BranchPoint, nucleate
 from ..core.continuation import transfer as transfer_state
 from ..core.newton import NewtonOptions
 from .cell import CellState, SlabCell
@@ -54,19 +54,16 @@ log = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
-class SlabBranchPoint:
-    """One equilibrium of the cell at prescribed top tip depth ``h``."""
+class SlabBranchPoint(BranchPoint):
+    """One equilibrium of the cell at prescribed top tip depth ``h``, with the energy slope
+    ``d Delta E / d eps``, the energy-zero strain, the bottom tip height, the outer field's
+    shift of the surface at the far mirror, the unstable-mode count (-1: not counted) and the
+    solve time."""
 
-    h: float
-    eps: float
-    energy_excess: float
     energy_slope: float
     eps_energy_zero: float
     h_bottom: float
     far_shift: float
-    n_active: int
-    max_penetration: float
-    iterations: int
     unstable_modes: int
     seconds: float
 

@@ -52,8 +52,7 @@ class BuckledSpec:
     n_seg, r_min
         Mesh (:class:`inner.slab.mesh.SlabMeshSpec`); no tip needs resolving. The defaults keep
         the tangent free of spurious surface modes along the branch (one unstable mode, the
-        buckling mode, up to a trough strain of 0.44 at ``L = 2.4``; ``n_seg = 6`` with
-        ``r_min = 1e-2`` showed three from 0.43).
+        buckling mode; measured in ``docs/slab_simulations.md``).
     max_halvings
         Depth-step halvings before the trace stops (near the end of the branch the surface
         at the trough is at Biot's threshold and Newton stalls).

@@ -38,8 +38,8 @@ from outer.fe.supports import support_dofs
 from outer.pattern import Pattern
 
 from .bending import SurfaceBending
-from ..core.continuation import (State, energy_strain_derivative, face_pressure_load, homogeneous_direction,
-                                 homogeneous_field)
+from ..core.continuation import (State, energy_strain_derivative, face_pressure_load, homogeneous_constraints,
+                                 homogeneous_direction, homogeneous_field)
 from ..core.neohooke import NeoHookeMixed
 from ..core.newton import Constraints, ContactSet, NewtonOptions, newton
 from .mesh import SlabMeshSpec, slab_cell_mesh
@@ -141,15 +141,7 @@ class SlabCell:
 
     def constraints(self, load: np.ndarray | None = None) -> Constraints:
         """Boundary conditions (values exact in ``eps``) and the contact set."""
-        dd = self.dirichlet
-        return Constraints(
-            dirichlet=dd,
-            values=lambda e: self.reference_field(e)[dd],
-            dvalues=lambda e: self.direction(e)[dd],
-            direction=self.direction,
-            contact=self.contact,
-            load=load,
-        )
+        return homogeneous_constraints(self.space, self.dirichlet, self.contact, load)
 
     def homogeneous(self, eps: float) -> CellState:
         """The flat state at ``eps``."""

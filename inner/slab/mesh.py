@@ -15,7 +15,8 @@ chosen so that the cells between rings are near-square; the corner triangle ``r 
 fan of ``n_seg`` triangles. Between two isosceles fans lies a parallelogram, meshed as a
 structured grid with the same ``n_seg`` pieces along the diagonals, so the fans see the same
 angular resolution at every period (a single diagonal cut of a wide cell leaves few pieces near
-the vertical below the top crease: ``alpha_fe`` came out 21-30 % low at ``L = 4.29, 8``).
+the vertical below the top crease, and ``alpha_fe`` comes out far too low at long periods;
+the measurements are in ``docs/slab_simulations.md``, "Measurements behind the choices").
 Every cell is cut into four triangles by its centre and every triangle into three quads
 (:func:`outer.fe.mesh.split_triangles`), the construction of the isolated-sulcus mesh, so the
 element size is proportional to the distance from the corner, down to ``~(q - 1) r_min s``.
@@ -116,9 +117,9 @@ def _parallelogram(A, B, v, n_seg, s):
     """Triangles of the parallelogram ``A + t (B - A) + sigma v`` (``0 <= t, sigma <= 1``):
     ``n_seg`` pieces along ``A -> B`` (matching the fans' diagonals) and cells ``STRETCH``
     times longer along ``v`` than the pieces' height ``s / n_seg``, each cut into four
-    triangles by its centre. (Near-square skewed cells on the free top face gave spurious
-    unstable surface modes of Q2/P1disc from eps ~0.37 at L = 4.29 and 8; cells 4 times wider
-    than tall had none up to 0.385, as for the linear cell mesh of :mod:`outer.cell_mesh`.)"""
+    triangles by its centre. (Near-square skewed cells on the free top face give spurious
+    unstable surface modes of Q2/P1disc below Biot's strain, as for the linear cell mesh of
+    :mod:`outer.cell_mesh`; measured in ``docs/slab_simulations.md``.)"""
     A, B, v = (np.asarray(x, float) for x in (A, B, v))
     m = max(1, int(math.ceil(np.linalg.norm(v) * n_seg / (STRETCH * s))))
     t, sig = np.meshgrid(np.arange(n_seg + 1) / n_seg, np.arange(m + 1) / m, indexing="ij")

@@ -24,14 +24,13 @@ from __future__ import annotations
 
 import dataclasses
 import logging
-from dataclasses import dataclass
 
 import numpy as np
 
 from outer.errors import ConvergenceError
 
 from ..core.newton import NewtonOptions, newton
-from ..core.continuation import energy_strain_derivative, nucleate
+from ..core.continuation import BranchPoint, energy_strain_derivative, nucleate
 from ..core.continuation import transfer as transfer_state
 from .domain import SulcusDomain, SulcusState
 
@@ -42,18 +41,6 @@ __all__ = [
 ]
 
 log = logging.getLogger(__name__)
-
-
-@dataclass(frozen=True)
-class BranchPoint:
-    """One equilibrium of the finite domain at prescribed tip depth."""
-
-    h: float
-    eps: float
-    energy_excess: float
-    n_active: int
-    max_penetration: float
-    iterations: int
 
 
 def transfer(state: SulcusState, src: SulcusDomain, dst: SulcusDomain) -> SulcusState:

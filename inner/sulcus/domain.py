@@ -19,7 +19,8 @@ from outer.fe.linear import LinearSolver
 from outer.fe.mesh import QuarterDiscSpec, graded_quarter_disc
 from outer.fe.space import MixedSpace
 
-from ..core.continuation import State, face_pressure_load, homogeneous_direction, homogeneous_field
+from ..core.continuation import (State, face_pressure_load, homogeneous_constraints, homogeneous_direction,
+                                 homogeneous_field)
 from ..core.neohooke import NeoHookeMixed
 from ..core.newton import Constraints, ContactSet, NewtonOptions, newton
 
@@ -85,15 +86,7 @@ class SulcusDomain:
     def constraints(self, load=None) -> Constraints:
         """Far field ``A(eps) X`` on ``|X| = R`` (exact in ``eps``), ``u1 = 0`` on the mirror,
         contact ``x1 >= 0`` of the surface."""
-        dd = self.dirichlet
-        return Constraints(
-            dirichlet=dd,
-            values=lambda e: self.reference_field(e)[dd],
-            dvalues=lambda e: self.direction(e)[dd],
-            direction=self.direction,
-            contact=self.contact,
-            load=load,
-        )
+        return homogeneous_constraints(self.space, self.dirichlet, self.contact, load)
 
     def surface_load(self, q: float, ell: float) -> np.ndarray:
         """Dead normal load ``-q w(X1) e2`` on the surface, ``w = (1 - X1/ell)^2`` for X1 < ell."""

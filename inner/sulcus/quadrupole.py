@@ -9,9 +9,9 @@ The reciprocity integral with ``F_2`` (:func:`inner.sulcus.multipole.reciprocity
 out the ``r^-2`` coefficient of a *linear* field exactly. The sulcus' far field is not linear:
 the dipole's own stress, quadratic in ``a``, acts as a body force ``~ a^2 r^-5`` whose pairing
 with ``F_2 ~ r^2`` contributes ``~ a^2 / rho`` to the integral over an annulus at radius
-``rho`` (and the ``a b`` cross term ``~ 1 / rho^2``). Measured on annuli ``[rho, 4 rho]`` this is
-the whole drift of ``b`` from +0.21 (``rho = 3``) through 0 (``rho = 6``) to -0.3
-(``rho = 64``). So
+``rho`` (and the ``a b`` cross term ``~ 1 / rho^2``). On annuli ``[rho, 4 rho]`` this is the
+whole drift of ``b`` with ``rho`` (measured in ``docs/inner_method.md``, "The quadrupole b").
+So
 
     b(rho) = b + C / rho + D / rho^2,
 
@@ -23,9 +23,8 @@ it is a few 0.01 per unit ``a`` at ``rho >= 32`` and changes sign with the ring 
 and the effective-depth normalisation ``(h_eff / h)^-3`` of :mod:`inner.sulcus.domain_correction`
 (0.3% at ``R/h >= 500``). The value is the median over fit choices (``rho_min`` 4, 6, 8; all
 annuli or the largest dropped; with and without ``D``), the uncertainty their range.
-A least-squares fit of the annulus (the paper's route, presumably) has no plateau: its ``b``
-falls from 1.1 at ``rho = 3`` to 0.1-0.3 at ``rho = 32-64``, because the nonlinear ``r^-3``
-field is not among its columns.
+A least-squares fit of the annulus (the paper's route, presumably) has no plateau in ``rho``
+(``docs/inner_method.md``), because the nonlinear ``r^-3`` field is not among its columns.
 """
 
 from __future__ import annotations
