@@ -18,7 +18,7 @@ from importlib import import_module
 
 _EXPORTS = {
     "NeoHookeMixed": "inner.core", "NewtonOptions": "inner.core", "NewtonResult": "inner.core",
-    "Constraints": "inner.core", "newton": "inner.core",
+    "Constraints": "inner.core", "ContactSet": "inner.core", "State": "inner.core", "newton": "inner.core",
     "SulcusDomain": "inner.sulcus", "SulcusState": "inner.sulcus", "ComputeSettings": "inner.sulcus",
     "compute_inner_constants": "inner.sulcus",
     "SlabCell": "inner.slab", "CellState": "inner.slab", "SlabMeshSpec": "inner.slab",

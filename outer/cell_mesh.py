@@ -32,7 +32,7 @@ import numpy as np
 from skfem import MeshQuad
 
 from .errors import ParameterError
-from .pattern import check_support
+from .modes import check_support
 
 __all__ = ["CellSpec", "cell_mesh", "graded_grid"]
 

@@ -37,9 +37,19 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import ParameterError
-from .pattern import SUPPORTS, check_support
 
-__all__ = ["Layer", "Slab", "SUPPORTS", "basis_exponents", "component_factors", "bc_matrix"]
+__all__ = ["Layer", "Slab", "SUPPORTS", "check_support", "basis_exponents", "component_factors", "bc_matrix"]
+
+SUPPORTS = ("free", "sliding", "bonded")
+
+
+def check_support(support: str, *, name: str = "support") -> str:
+    """A face support: ``'free'`` (traction-free), ``'sliding'`` (``u2 = 0``, no shear) or
+    ``'bonded'`` (``u = 0``); raises :class:`ParameterError` otherwise (the one message of
+    this rule, see :mod:`outer.pattern`)."""
+    if support not in SUPPORTS:
+        raise ParameterError(f"{name} = {support!r} is not a support (one of {', '.join(SUPPORTS)})")
+    return support
 
 
 

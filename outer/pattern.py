@@ -3,7 +3,7 @@
 Scaling: lengths by the reference slab thickness; ``L`` is the reference (Lagrangian) period.
 
 The rules (each with one message): ``support`` is one of :data:`SUPPORTS`
-(:func:`check_support`), ``faces`` one of :data:`FACES` (:func:`check_faces`), sulci on both
+(:func:`check_support`, defined with the slab in :mod:`outer.modes`), ``faces`` one of :data:`FACES` (:func:`check_faces`), sulci on both
 faces need a traction-free bottom (:func:`check_faces_on_support`), and ``0 < L < inf``
 (:func:`outer.prestress.check_period`). :class:`Pattern` applies them when it is built; the
 theory (:mod:`sulcasym.theory`), the slab FE (:mod:`inner.slab`) and the command line take
@@ -24,20 +24,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .errors import ParameterError
+from .layer import Source
+from .modes import SUPPORTS, Slab, check_support
 from .prestress import check_period
 
 __all__ = ["Pattern", "FACES", "SUPPORTS", "check_support", "check_faces", "check_faces_on_support"]
 
-SUPPORTS = ("free", "sliding", "bonded")
 FACES = ("one", "both")
-
-
-def check_support(support: str, *, name: str = "support") -> str:
-    """A face support: ``'free'`` (traction-free), ``'sliding'`` (``u2 = 0``, no shear) or
-    ``'bonded'`` (``u = 0``); raises :class:`ParameterError` otherwise."""
-    if support not in SUPPORTS:
-        raise ParameterError(f"{name} = {support!r} is not a support (one of {', '.join(SUPPORTS)})")
-    return support
 
 
 def check_faces(faces: str) -> str:
@@ -80,17 +73,12 @@ class Pattern:
         object.__setattr__(self, "L", check_period(self.L))
 
     @property
-    def slab(self):
-        """The slab (:class:`outer.modes.Slab`) of unit thickness with this bottom support and
-        a free top face."""
-        from .modes import Slab
-
+    def slab(self) -> Slab:
+        """The slab of unit thickness with this bottom support and a free top face."""
         return Slab(bottom=self.support)
 
-    def sources(self) -> list:
-        """Unit dipoles (:class:`outer.layer.Source`) at the sulcus points of one period."""
-        from .layer import Source
-
+    def sources(self) -> list[Source]:
+        """Unit dipoles at the sulcus points of one period."""
         out = [Source(0.0, "top", "dipole", 1.0)]
         if self.faces == "both":
             out.append(Source(0.5 * self.L, "bottom", "dipole", 1.0))

@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ParameterError
-from ..pattern import check_support
+from ..modes import check_support
 from .space import MixedSpace
 
 __all__ = ["support_dofs"]
