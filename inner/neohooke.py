@@ -118,17 +118,29 @@ class NeoHookeMixed:
         return r if self.bending is None else r + self.bending.residual(z)
 
     def element_tangents(self, z: np.ndarray) -> np.ndarray:
-        """Element tangent matrices (nel, 21, 21)."""
+        """Element tangent matrices (nel, 21, 21).
+
+        Written block by block into the element matrices: the ``uu`` block interleaves the
+        components, ``K[2a+i, 2b+k] = delta_ik D_ab - e_ik C_ab`` with
+        ``C_ab = int p (grad phi_a x grad phi_b)``, and ``K_up`` is one batched product per
+        component, ``-(sum_j cof(F)_ij d_j phi_a) (psi_m dx)`` over quadrature points.
+        """
         s = self.space
         F, p = self.fields(z)
-        nel = F.shape[2]
-        cp = np.einsum("eabq,eq->eab", self._cross, p * s.dx)
-        kuu = np.einsum("ik,eab->eaibk", np.eye(2), self._D) - np.einsum("ik,eab->eaibk", _E, cp)
-        kup = -np.einsum("ijeq,eajq,emq,eq->eaim", cof2(F), s.dphi, s.psi, s.dx)
-        ke = np.zeros((nel, 21, 21))
-        ke[:, :18, :18] = kuu.reshape(nel, 18, 18)
-        ke[:, :18, 18:] = kup.reshape(nel, 18, 3)
-        ke[:, 18:, :18] = np.transpose(ke[:, :18, 18:], (0, 2, 1))
+        nel, nq = p.shape
+        cp = (self._cross.reshape(nel, 81, nq) @ (p * s.dx)[:, :, None]).reshape(nel, 9, 9)
+        wt = (s.psi * s.dx[:, None, :]).transpose(0, 2, 1)  # (nel, nq, 3)
+        d1, d2 = s.dphi[:, :, 0], s.dphi[:, :, 1]  # (nel, 9, nq)
+        ke = np.empty((nel, 21, 21))
+        ke[:, 0:18:2, 0:18:2] = self._D  # e_00 = e_11 = 0
+        ke[:, 1:18:2, 1:18:2] = self._D
+        ke[:, 0:18:2, 1:18:2] = -cp  # e_01 = 1
+        ke[:, 1:18:2, 0:18:2] = cp  # e_10 = -1
+        # cof F = [[F11, -F10], [-F01, F00]]
+        ke[:, 0:18:2, 18:] = (d2 * F[1, 0][:, None] - d1 * F[1, 1][:, None]) @ wt
+        ke[:, 1:18:2, 18:] = (d1 * F[0, 1][:, None] - d2 * F[0, 0][:, None]) @ wt
+        ke[:, 18:, :18] = ke[:, :18, 18:].transpose(0, 2, 1)
+        ke[:, 18:, 18:] = 0.0
         return ke
 
     def tangent(self, z: np.ndarray) -> sp.csr_matrix:

@@ -11,6 +11,7 @@ import logging
 import sys
 
 from outer.errors import SulcasymError
+from outer.fe.threads import single_threaded
 
 from . import __version__, cli_inner, cli_simulate, cli_theory, cli_thresholds
 
@@ -48,7 +49,8 @@ def main(argv: list[str] | None = None) -> int:
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
                         format="%(levelname)s %(name)s: %(message)s")
     try:
-        return int(args.handler(args))
+        with single_threaded():  # native libraries one thread each (see outer.fe.threads)
+            return int(args.handler(args))
     except SulcasymError as exc:
         print(f"sulcasym {args.command}: error: {exc}", file=sys.stderr)
         return 2

@@ -83,3 +83,63 @@ def test_both_faces_cell_tangent_is_solved_by_pardiso():
     x = ls.solve(b)
     assert ls._symmetric and ls.n_fallbacks == 0 and ls.last["backend"] == "pardiso"
     assert np.linalg.norm(K @ x - b) / np.linalg.norm(b) < 1e-8
+
+
+def test_cached_pattern_factorisation_equals_a_fresh_one():
+    # reason: the index maps (scaling, upper triangle, PARDISO's arrays) are built from the
+    # first matrix of a pattern; after the values change, the reused maps must give the same
+    # solution as a solver that sees the new matrix first (same arithmetic: to 1e-12)
+    A, b = _saddle()
+    n = A.shape[0]
+    C = A.tocoo()  # explicit (zero) diagonal, as in FixedPattern: PARDISO's symmetric mode needs it
+    A = sp.csr_matrix((np.r_[C.data, np.zeros(n)], (np.r_[C.row, np.arange(n)], np.r_[C.col, np.arange(n)])))
+    A.sort_indices()
+    for backend in ("pardiso", "superlu"):
+        reused = LinearSolver(backend=backend)
+        reused.factorize(A)
+        reused.solve(b)
+        A2 = A.copy()
+        w = np.random.default_rng(3).uniform(0.5, 2.0, A2.nnz)
+        A2.data *= 0.5 * (w + w[fesolve._Pattern(A).tpos])  # new values, still symmetric, same pattern
+        assert fesolve._Pattern(A2).matches(A)  # reason: the test is about an unchanged pattern
+        reused.factorize(A2)
+        x_reused = reused.solve(b)
+        fresh = LinearSolver(backend=backend)
+        fresh.factorize(A2)
+        x_fresh = fresh.solve(b)
+        assert np.linalg.norm(x_reused - x_fresh) <= 1e-12 * np.linalg.norm(x_fresh)
+        assert np.linalg.norm(A2 @ x_reused - b) / np.linalg.norm(b) < 1e-8  # reason: and it is right
+        if backend == "pardiso" and fesolve._pypardiso is not None:
+            assert reused.n_analyses == 1 and reused._symmetric  # reason: analysis reused, mode -2
+
+
+def test_pattern_maps_scaling_and_symmetry():
+    # reason: the per-pattern maps replace the row maxima of |A|, the transpose and the upper
+    # triangle; they must reproduce them exactly (same values, no tolerance needed beyond 0)
+    A, _ = _saddle()
+    pat = fesolve._Pattern(A)
+    assert np.array_equal(pat.row_max_abs(A.data), abs(A).max(axis=1).toarray().ravel())
+    assert pat.is_symmetric(A.data)
+    assert np.array_equal(A.data[pat.tpos], sp.csr_matrix(A.T).data)  # same pattern, sorted
+    U = sp.triu(A, format="csr")
+    assert np.array_equal(pat.ja - 1, U.indices) and np.array_equal(pat.ia - 1, U.indptr)
+    B = A.copy()
+    off = np.flatnonzero(pat.rows != pat.indices)[0]
+    B.data[off] += 1e-6 * np.abs(A.data).max()  # one off-diagonal entry: no longer symmetric
+    assert not pat.is_symmetric(B.data)
+
+
+def test_pardiso_handles_are_independent():
+    # reason: handles copied from the cached template must not share PARDISO's internal state:
+    # two solvers factorising different matrices, used in turn, both stay right to 1e-8
+    if fesolve._pypardiso is None:
+        pytest.skip("pypardiso not available")
+    (A1, b1), (A2, b2) = _saddle(seed=0), _saddle(n=200, m=40, seed=5)
+    s1, s2 = LinearSolver(), LinearSolver()
+    s1.factorize(A1)
+    s2.factorize(A2)
+    for _ in range(2):
+        x1, x2 = s1.solve(b1), s2.solve(b2)
+        assert np.linalg.norm(A1 @ x1 - b1) / np.linalg.norm(b1) < 1e-8
+        assert np.linalg.norm(A2 @ x2 - b2) / np.linalg.norm(b2) < 1e-8
+    assert s1._ps.pt is not s2._ps.pt and s1.last["backend"] == s2.last["backend"] == "pardiso"

@@ -15,23 +15,60 @@ residual exceeds ``rtol``, SuperLU is used instead; the choice is recorded in ``
 
 from __future__ import annotations
 
-import hashlib
+import copy
+import ctypes
+import functools
+import glob
 import logging
+import os
+import sys
 
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from ..errors import ConvergenceError
+from .threads import refresh as _refresh_threads
+from .threads import single_threaded
 
-__all__ = ["LinearSolver", "solve", "symmetric_scaling"]
+__all__ = ["LinearSolver", "pardiso_solver", "solve", "symmetric_scaling"]
 
 log = logging.getLogger(__name__)
 
-try:  # pragma: no cover - availability depends on the platform
-    import pypardiso as _pypardiso
-except Exception:  # noqa: BLE001
-    _pypardiso = None
+def _import_pypardiso():
+    """``pypardiso``, or None if it or MKL is missing.
+
+    pypardiso looks for ``mkl_rt`` with ``find_library`` and then under ``sys.prefix`` only; in
+    a virtual environment made from an interpreter that has MKL (``--system-site-packages``)
+    the library sits under ``sys.base_prefix``, so PARDISO silently went missing there (every
+    solve fell back to SuperLU). The base prefix is searched once and the path handed over by
+    pypardiso's documented ``PYPARDISO_MKL_RT`` (only when the user has not set it).
+    """
+    try:
+        import pypardiso
+
+        return pypardiso
+    except ImportError:
+        if "PYPARDISO_MKL_RT" in os.environ or sys.base_prefix == sys.prefix:
+            return None
+    except Exception:  # noqa: BLE001
+        return None
+    hits = sorted(glob.glob(f"{sys.base_prefix}/[Ll]ib*/*mkl_rt*"), key=len) or sorted(
+        glob.glob(f"{sys.base_prefix}/[Ll]ib*/**/*mkl_rt*", recursive=True), key=len
+    )
+    for path in hits:
+        os.environ["PYPARDISO_MKL_RT"] = path
+        try:
+            import pypardiso
+
+            log.debug("PARDISO: mkl_rt found in the base environment (%s)", path)
+            return pypardiso
+        except Exception:  # noqa: BLE001
+            del os.environ["PYPARDISO_MKL_RT"]
+    return None
+
+
+_pypardiso = _import_pypardiso()
 
 
 def symmetric_scaling(A: sp.csr_matrix) -> np.ndarray:
@@ -41,14 +78,82 @@ def symmetric_scaling(A: sp.csr_matrix) -> np.ndarray:
     return 1.0 / np.sqrt(m)
 
 
-def _is_symmetric(A: sp.csr_matrix, rtol: float = 1e-12) -> bool:
-    """``max |A - A^T| <= rtol max |A|``."""
-    d = abs(A - A.T)
-    return d.nnz == 0 or float(d.max()) <= rtol * float(abs(A).max())
+@functools.cache
+def _pardiso_template():
+    """The one ``PyPardisoSolver`` built per process: building one searches for ``mkl_rt``
+    (find_library, then a glob over the whole environment: 0.2-2 s each time)."""
+    ps = _pypardiso.PyPardisoSolver()
+    _refresh_threads()  # MKL is loaded now: let the thread limit see it
+    return ps
 
 
-def _pattern_key(A: sp.csr_matrix) -> str:
-    return hashlib.sha1(A.indptr.tobytes() + A.indices.tobytes()).hexdigest()
+def pardiso_solver(mtype: int):
+    """A fresh PARDISO handle of matrix type ``mtype`` without a new library search.
+
+    A shallow copy of the cached template shares the loaded library and gets its own
+    (zeroed) internal pointer, ``iparm`` and ``perm`` arrays, which is what a new
+    ``PyPardisoSolver(mtype)`` holds.
+    """
+    ps = copy.copy(_pardiso_template())
+    ps.pt = np.zeros_like(ps.pt)
+    ps.iparm = np.zeros_like(ps.iparm)
+    ps.perm = np.zeros_like(ps.perm)
+    ps.factorized_A = sp.csr_matrix((0, 0))
+    ps.set_matrix_type(mtype)
+    return ps
+
+
+class _Pattern:
+    """Index maps of one CSR pattern, built once and reused for every matrix with it.
+
+    ``rows`` (row of each stored entry), the permutation ``tpos`` taking each entry to its
+    transpose partner (None if the pattern is not structurally symmetric), the positions
+    ``upper`` of the upper triangle and its 1-based CSR arrays ``ia``, ``ja`` for PARDISO.
+    """
+
+    def __init__(self, A: sp.csr_matrix):
+        n = A.shape[0]
+        self.shape = A.shape
+        self.indptr = A.indptr.copy()
+        self.indices = A.indices.copy()
+        self.rows = np.repeat(np.arange(n, dtype=np.int32), np.diff(A.indptr))
+        self.full_rows = bool(np.all(np.diff(A.indptr) > 0))
+        key = self.rows.astype(np.int64) * n + self.indices
+        tkey = self.indices.astype(np.int64) * n + self.rows
+        pos = np.searchsorted(key, tkey)  # sorted indices: key is increasing
+        pos = np.minimum(pos, key.size - 1)
+        self.tpos = pos if np.array_equal(key[pos], tkey) else None
+        self.upper = np.flatnonzero(self.rows <= self.indices)
+        ucount = np.bincount(self.rows[self.upper], minlength=n)
+        self.ia = np.concatenate([[0], np.cumsum(ucount)]).astype(np.int32) + 1
+        self.ja = self.indices[self.upper].astype(np.int32) + 1
+        self.ia_full = A.indptr.astype(np.int32) + 1
+        self.ja_full = A.indices.astype(np.int32) + 1
+        self.has_diag = bool(np.all(np.bincount(self.rows[self.rows == self.indices], minlength=n) == 1))
+
+    def matches(self, A: sp.csr_matrix) -> bool:
+        """True if ``A`` (sorted CSR) has exactly this pattern."""
+        return (
+            A.shape == self.shape
+            and A.nnz == self.indices.size
+            and (A.indices is self.indices or np.array_equal(A.indices, self.indices))
+            and np.array_equal(A.indptr, self.indptr)
+        )
+
+    def row_max_abs(self, data: np.ndarray) -> np.ndarray:
+        """``max_j |A_ij|`` per row (0 for empty rows)."""
+        if self.full_rows:
+            return np.maximum.reduceat(np.abs(data), self.indptr[:-1])
+        m = np.zeros(self.shape[0])
+        np.maximum.at(m, self.rows, np.abs(data))
+        return m
+
+    def is_symmetric(self, data: np.ndarray, rtol: float = 1e-12) -> bool:
+        """``max |A - A^T| <= rtol max |A|`` for values ``data`` in this pattern."""
+        if self.tpos is None:
+            return False
+        amax = float(np.abs(data).max()) if data.size else 0.0
+        return float(np.abs(data - data[self.tpos]).max(initial=0.0)) <= rtol * amax
 
 
 class LinearSolver:
@@ -69,15 +174,28 @@ class LinearSolver:
         Backend used, residual and whether a fallback happened, for the latest solve.
     n_analyses, n_fallbacks : int
         Counters (symbolic analyses done, fallbacks to SuperLU).
+
+    Notes
+    -----
+    Everything that depends only on the CSR pattern (row of each entry, transpose partner,
+    upper-triangle positions, PARDISO's 1-based index arrays) is built once per pattern
+    (:class:`_Pattern`); a factorisation with an unchanged pattern then costs two gathers for
+    the scaling, one for the upper triangle and PARDISO's phase 22. Symmetry is decided once
+    per pattern, on the first matrix; a later matrix that is not symmetric under the same
+    pattern would fail the residual check of :meth:`solve` and be solved by SuperLU.
+    Native libraries run single-threaded during the calls (:mod:`outer.fe.threads`).
     """
 
     def __init__(self, backend: str = "pardiso", rtol: float = 1e-8, refinement_steps: int = 8):
         self.refinement_steps = refinement_steps
         self.backend = backend if _pypardiso is not None else "superlu"
+        if self.backend == "pardiso":
+            _pardiso_template()  # load MKL now, so the thread limit of the first call covers it
         self.rtol = rtol
         self._ps = None
-        self._key = None
-        self._Ap = None
+        self._pat = None
+        self._symmetric = False
+        self._pdata = None
         self._As = None
         self._s = None
         self._lu = None
@@ -88,54 +206,75 @@ class LinearSolver:
     # ---------------------------------------------------------------- factorisation
     def factorize(self, A: sp.spmatrix) -> None:
         """Scale and factorise ``A`` (analysis reused if the pattern is unchanged)."""
-        A = sp.csr_matrix(A)
-        A.sort_indices()
-        s = symmetric_scaling(A)
-        As = sp.csr_matrix(A.multiply(s[:, None]).multiply(s[None, :]))
-        As.sort_indices()
-        if As.nnz != A.nnz:  # keep the pattern (multiply may drop zeros)
-            As = sp.csr_matrix((A.data * s[A.indices] * np.repeat(s, np.diff(A.indptr)), A.indices, A.indptr), A.shape)
+        with single_threaded():
+            self._factorize(A)
+
+    def _factorize(self, A: sp.spmatrix) -> None:
+        if not (sp.issparse(A) and A.format == "csr"):
+            A = sp.csr_matrix(A)
+        if not A.has_sorted_indices:
+            A = A.copy()
+            A.sort_indices()
+        new_pattern = self._pat is None or not self._pat.matches(A)
+        if new_pattern:
+            self._pat = _Pattern(A)
+        pat = self._pat
+        data = np.asarray(A.data, dtype=float)
+        m = pat.row_max_abs(data)
+        m[m == 0] = 1.0
+        s = 1.0 / np.sqrt(m)
+        ds = data * s[pat.rows] * s[pat.indices]
+        As = sp.csr_matrix((ds, pat.indices, pat.indptr), shape=A.shape, copy=False)
         self._As, self._s, self._lu = As, s, None
         if self.backend == "pardiso":
             try:
-                key = _pattern_key(As)
-                if self._ps is None or key != self._key:
+                if new_pattern or self._ps is None:
                     if self._ps is not None:
                         self._ps.free_memory(everything=True)
-                    self._symmetric = _is_symmetric(As)
-                    self._ps = _pypardiso.PyPardisoSolver(mtype=-2 if self._symmetric else 11)
-                    self._Ap = self._pardiso_matrix(As)
-                    self._ps.set_phase(11)
-                    self._ps._call_pardiso(self._Ap, np.zeros((As.shape[0], 1)))
-                    self._key = key
+                    self._symmetric = pat.has_diag and pat.is_symmetric(ds)
+                    self._ps = pardiso_solver(-2 if self._symmetric else 11)
+                    self._pdata = ds[pat.upper] if self._symmetric else ds
+                    self._call(11, np.zeros(A.shape[0]))
                     self.n_analyses += 1
                 else:
-                    if self._symmetric and not _is_symmetric(As):
-                        raise ValueError("matrix lost its symmetry under an unchanged pattern")
-                    self._Ap = self._pardiso_matrix(As)
-                self._ps.set_phase(22)
-                self._ps._call_pardiso(self._Ap, np.zeros((As.shape[0], 1)))
+                    self._pdata = ds[pat.upper] if self._symmetric else ds
+                self._call(22, np.zeros(A.shape[0]))
                 return
             except Exception as exc:  # noqa: BLE001
                 log.warning("PARDISO factorisation failed (%s); using SuperLU", exc)
-                self._ps, self._key = None, None
+                self._ps = None
         self._lu = spla.splu(sp.csc_matrix(As))
 
-    def _pardiso_matrix(self, As: sp.csr_matrix) -> sp.csr_matrix:
-        """What PARDISO sees: the upper triangle (pattern kept) in symmetric mode."""
-        if not self._symmetric:
-            return As
-        coo = As.tocoo()
-        keep = coo.row <= coo.col
-        Ap = sp.csr_matrix((coo.data[keep], (coo.row[keep], coo.col[keep])), shape=As.shape)
-        Ap.sort_indices()
-        return Ap
+    def _call(self, phase: int, b: np.ndarray) -> np.ndarray:
+        """One PARDISO call on the prepared matrix (``b`` one right-hand side, contiguous).
+
+        The prepared 1-based index arrays are passed directly (pypardiso's own call converts
+        and copies them every time).
+        """
+        ps, pat = self._ps, self._pat
+        ia, ja = (pat.ia, pat.ja) if self._symmetric else (pat.ia_full, pat.ja_full)
+        b = np.ascontiguousarray(b, dtype=float)
+        x = np.zeros_like(b)
+        err = ctypes.c_int32(0)
+        i32p, f64p = ctypes.POINTER(ctypes.c_int32), ctypes.POINTER(ctypes.c_double)
+        ps._mkl_pardiso(
+            ps.pt.ctypes.data_as(ctypes.POINTER(ps._pt_type[0])),
+            ctypes.byref(ctypes.c_int32(1)), ctypes.byref(ctypes.c_int32(1)),  # maxfct, mnum
+            ctypes.byref(ctypes.c_int32(ps.mtype)), ctypes.byref(ctypes.c_int32(phase)),
+            ctypes.byref(ctypes.c_int32(pat.shape[0])),
+            self._pdata.ctypes.data_as(f64p), ia.ctypes.data_as(i32p), ja.ctypes.data_as(i32p),
+            ps.perm.ctypes.data_as(i32p), ctypes.byref(ctypes.c_int32(1)),  # nrhs
+            ps.iparm.ctypes.data_as(i32p), ctypes.byref(ctypes.c_int32(0)),  # msglvl
+            b.ctypes.data_as(f64p), x.ctypes.data_as(f64p), ctypes.byref(err),
+        )
+        if err.value != 0:
+            raise _pypardiso.pardiso_wrapper.PyPardisoError(err.value)
+        return x
 
     def _pardiso_solve(self, bs: np.ndarray) -> np.ndarray:
         # one right-hand side per call (mixing nrhs between calls corrupted MKL's memory here)
-        self._ps.set_phase(33)
         B = bs.reshape(bs.shape[0], -1)
-        cols = [self._ps._call_pardiso(self._Ap, np.ascontiguousarray(B[:, k])) for k in range(B.shape[1])]
+        cols = [self._call(33, B[:, k]) for k in range(B.shape[1])]
         return np.column_stack(cols).reshape(bs.shape)
 
     def _superlu(self, bs: np.ndarray) -> np.ndarray:
@@ -147,24 +286,29 @@ class LinearSolver:
         """Solve with the current factorisation; ``b`` of shape (n,) or (n, k)."""
         if self._As is None:
             raise RuntimeError("factorize() must be called before solve()")
+        with single_threaded():
+            return self._solve(b)
+
+    def _solve(self, b: np.ndarray) -> np.ndarray:
         b = np.asarray(b, dtype=float)
         bs = b * (self._s if b.ndim == 1 else self._s[:, None])
         used = "superlu"
         y = None
+        res = np.inf
         if self._lu is None and self._ps is not None:
             try:
-                self._ps.set_phase(33)
                 y = self._pardiso_solve(bs)
                 used = "pardiso"
-                for _ in range(self.refinement_steps):  # iterative refinement
-                    if self._residual(y, bs) <= self.rtol:
+                for _ in range(self.refinement_steps + 1):  # iterative refinement
+                    r = bs - self._As @ y
+                    res = self._relative(r, bs, y)
+                    if res <= self.rtol or _ == self.refinement_steps:
                         break
-                    y = y + self._pardiso_solve(bs - self._As @ y)
-
+                    y = y + self._pardiso_solve(r)
             except Exception as exc:  # noqa: BLE001
                 log.warning("PARDISO solve failed (%s)", exc)
                 y = None
-        res = self._residual(y, bs)
+                res = np.inf
         if y is None or not res <= self.rtol:
             if y is not None:
                 log.info("PARDISO residual %.2e > %.1e; falling back to SuperLU", res, self.rtol)
@@ -177,12 +321,17 @@ class LinearSolver:
         self.last = {"backend": used, "residual": res}
         return y * (self._s if b.ndim == 1 else self._s[:, None])
 
+    @staticmethod
+    def _relative(r, bs, y) -> float:
+        if not np.all(np.isfinite(y)):
+            return np.inf
+        nb = np.linalg.norm(bs)
+        return float(np.linalg.norm(r) / (nb if nb > 0 else 1.0))
+
     def _residual(self, y, bs) -> float:
         if y is None or not np.all(np.isfinite(y)):
             return np.inf
-        r = self._As @ y - bs
-        nb = np.linalg.norm(bs)
-        return float(np.linalg.norm(r) / (nb if nb > 0 else 1.0))
+        return self._relative(bs - self._As @ y, bs, y)
 
 
 def solve(A: sp.spmatrix, b: np.ndarray, backend: str = "pardiso", rtol: float = 1e-8) -> np.ndarray:

@@ -23,7 +23,7 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from .linear import _pypardiso, symmetric_scaling
+from .linear import _pypardiso, pardiso_solver, symmetric_scaling
 
 __all__ = ["inertia", "count_unstable_modes"]
 
@@ -53,7 +53,7 @@ def _inertia_pardiso(A: sp.csr_matrix) -> tuple[int, int, int]:
     U = U + sp.diags(np.zeros(A.shape[0]))  # explicit diagonal (PARDISO symmetric needs it)
     U = sp.csr_matrix(U)
     U.sort_indices()
-    ps = _pypardiso.PyPardisoSolver(mtype=-2)
+    ps = pardiso_solver(-2)
     ps.set_phase(12)
     ps._call_pardiso(U, np.zeros((A.shape[0], 1)))
     npos, nneg = int(ps.iparm[21]), int(ps.iparm[22])
