@@ -9,7 +9,8 @@ free; ``eps = 0.1, 0.2, 0.3, 0.4``; initial pressure 1 (the stress-free state). 
 the anchors' loop: assemble the tangent and the residual (Dirichlet increments lifted into the
 right-hand side), stop when ``|b|_2 < 1e-9``, else factorise and solve (the project's
 :class:`LinearSolver`: PARDISO, symmetric indefinite, residual-checked) and update. Seconds per
-iteration = wall time of the loop / number of solves, as in the anchors. ``n = 33 / 75 / 135``
+iteration = wall time of the loop / number of solves, as in the anchors (and the process's
+CPU time per iteration, which a loaded machine distorts less). ``n = 33 / 75 / 135``
 gives about 1e4 / 5e4 / 2e5 dofs. Expected runtime: ~5 s at n = 33, ~1 min at n = 135.
 
 The core is imported through two names (the Q2/P1disc space and the neo-Hookean model) and
@@ -59,7 +60,7 @@ def run(n: int) -> dict:
 
     t_asm = t_fac = t_sol = 0.0
     its, per_step = 0, []
-    T = time.perf_counter()
+    T, C = time.perf_counter(), time.process_time()
     for eps in STEPS:
         target = np.zeros(fixed.size)
         target[left.size : left.size + right.size] = -eps
@@ -86,7 +87,7 @@ def run(n: int) -> dict:
             t_sol += time.perf_counter() - t
             its += 1
         per_step.append(it)
-    wall = time.perf_counter() - T
+    wall, cpu = time.perf_counter() - T, time.process_time() - C
     p = space.pressure(z)
     lam = 1.0 - STEPS[-1]
     asm, fac, sol = t_asm / its, t_fac / its, t_sol / its
@@ -99,6 +100,7 @@ def run(n: int) -> dict:
         "iterations_per_step": per_step,
         "wall": round(wall, 4),
         "seconds_per_iteration": round(wall / its, 5),
+        "cpu_seconds_per_iteration": round(cpu / its, 5),  # less sensitive to a loaded machine
         "split": {
             "assembly": round(asm, 5),
             "factorisation": round(fac, 5),
