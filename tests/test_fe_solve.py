@@ -143,3 +143,19 @@ def test_pardiso_handles_are_independent():
         assert np.linalg.norm(A1 @ x1 - b1) / np.linalg.norm(b1) < 1e-8
         assert np.linalg.norm(A2 @ x2 - b2) / np.linalg.norm(b2) < 1e-8
     assert s1._ps.pt is not s2._ps.pt and s1.last["backend"] == s2.last["backend"] == "pardiso"
+
+
+def test_single_threaded_limits_and_restores():
+    # reason: the solves must run with one thread per native library (the MKL/OpenBLAS clash)
+    # and leave the process's own settings as they were afterwards (exact counts)
+    threadpoolctl = pytest.importorskip("threadpoolctl")
+    from outer.fe import threads
+
+    LinearSolver()  # loads MKL (with PARDISO) before the controller is built
+    threads.refresh()
+    before = [lib["num_threads"] for lib in threadpoolctl.threadpool_info()]
+    with threads.single_threaded():
+        inside = [lib["num_threads"] for lib in threadpoolctl.threadpool_info()]
+    after = [lib["num_threads"] for lib in threadpoolctl.threadpool_info()]
+    assert inside and all(n == 1 for n in inside)
+    assert after == before
