@@ -9,8 +9,16 @@ rows have a zero diagonal, hence row maxima rather than diagonals). PARDISO's sy
 use PARDISO's symmetric indefinite mode (``mtype = -2``, Bunch-Kaufman pivoting, upper
 triangle): on the graded Q2/P1disc meshes the unsymmetric mode (``mtype = 11``) perturbed about
 10 pivots that no refinement repaired (residual ~50 on the both-faces slab cell), while the
-symmetric mode reaches 1e-11 after one or two refinement sweeps and factorises 2-3x faster. If PARDISO is missing, raises, or returns a solution whose scaled
-residual exceeds ``rtol``, SuperLU is used instead; the choice is recorded in ``last``.
+symmetric mode reaches 1e-11 after one or two refinement sweeps and factorises 2-3x faster.
+If PARDISO is missing, raises, or returns a solution whose scaled residual exceeds ``rtol``,
+SuperLU is used instead; the choice is recorded in ``last``.
+
+Cost: everything that depends only on the pattern (entry rows, transpose partners, the upper
+triangle, PARDISO's 1-based index arrays) is built once per pattern, so a factorisation with an
+unchanged pattern is O(nnz) gathers plus PARDISO's phase 22 (about half the CPU time of the
+former per-call symmetry check, scaling by sparse products and COO rebuild, with bit-identical
+results; ``docs/performance.md``). PARDISO handles are copied from one per process, so the
+library search for ``mkl_rt`` runs once.
 """
 
 from __future__ import annotations
