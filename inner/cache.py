@@ -1,10 +1,17 @@
-"""Cached inner constants with provenance: ``inner/data/inner_constants.json``.
+"""The inner-constant cache, its one owner: ``inner/data/inner_constants.json``.
 
 :func:`recompute` runs :func:`inner.compute.compute_inner_constants` (``quick``: two coarse
 meshes, about a minute; full: three meshes, several minutes on 2 cores) and writes the JSON;
-:func:`load` reads the packaged file. Keys: ``eps_c``, ``eps_c_energy``, ``a``, ``b``,
-``tip_pressure_log_coefficient``, ``uncertainty`` (same keys), ``provenance`` (versions, date,
-settings, timings, solver), ``convergence`` (the per-mesh table).
+:func:`load` reads a cache file and validates it against :data:`SCHEMA`. Keys: ``eps_c``,
+``eps_c_energy``, ``a``, ``b``, ``tip_pressure_log_coefficient``, ``uncertainty`` (same keys),
+``provenance`` (versions, date, settings, timings, solver), ``convergence`` (the per-mesh
+table). Scaling: strains nominal; ``a``, ``b`` normalised by the tip depth.
+
+Integrity: :func:`write` is atomic (a temporary file in the same folder, flushed and
+``fsync``-ed, then ``os.replace``), so a reader sees the old file or the new one, never a
+half-written one, and a write killed half-way leaves the old cache intact. :func:`load`
+checks every field's type and range (:mod:`outer.validate`) and names the file and the field
+of the first one that fails.
 """
 
 from __future__ import annotations
@@ -12,16 +19,17 @@ from __future__ import annotations
 import datetime as _dt
 import json
 import logging
+import os
 import platform
 import subprocess
+import tempfile
 from importlib import resources
 from pathlib import Path
 
-from outer.errors import SulcasymError
+from outer.errors import ParameterError, SulcasymError
+from outer.validate import check_dipole, check_output_file, check_real, check_strain
 
-from .compute import FULL, QUICK, compute_inner_constants
-
-__all__ = ["recompute", "load", "default_path"]
+__all__ = ["recompute", "load", "validate", "write", "default_path", "output_path", "SCHEMA"]
 
 log = logging.getLogger(__name__)
 
@@ -29,8 +37,138 @@ FILE = "inner_constants.json"
 
 
 def default_path() -> Path:
-    """The packaged data file."""
+    """The packaged data file (the only place the cache's location is written)."""
     return Path(str(resources.files("inner") / "data" / FILE))
+
+
+def _optional_real(lo: float, hi: float, reason: str):
+    def check(v, name):
+        return float("nan") if v is None else check_real(v, name, lo=lo, hi=hi, reason=reason,
+                                                         allow_nan=True)
+    return check
+
+
+def _uncertainty(v, name):
+    if not isinstance(v, dict):
+        raise ParameterError(f"{name} must be an object (key: error estimate), got "
+                             f"{type(v).__name__}", parameter=name)
+    return {str(k): (float("nan") if x is None else
+                     check_real(x, f"{name}.{k}", lo=0.0, reason="an error estimate", allow_nan=True))
+            for k, x in v.items()}
+
+
+def _object(v, name):
+    if not isinstance(v, dict):
+        raise ParameterError(f"{name} must be an object, got {type(v).__name__}", parameter=name)
+    return v
+
+
+def _table(v, name):
+    if not isinstance(v, list):
+        raise ParameterError(f"{name} must be a list, got {type(v).__name__}", parameter=name)
+    return v
+
+
+# field -> (required, checker(value, name) -> value)
+SCHEMA = {
+    "eps_c": (True, lambda v, n: check_strain(v, n)),
+    "a": (True, lambda v, n: check_dipole(v, n)),
+    "b": (False, _optional_real(-100.0, 100.0, "a quadrupole strength of order one")),
+    "eps_c_energy": (False, lambda v, n: float("nan") if v is None else check_strain(v, n)),
+    "tip_pressure_log_coefficient": (False, _optional_real(-100.0, 100.0, "the local solution has -3/2")),
+    "uncertainty": (False, _uncertainty),
+    "provenance": (False, _object),
+    "convergence": (False, _table),
+}
+
+
+def validate(data, path) -> dict:
+    """``data`` (a parsed cache) checked against :data:`SCHEMA`; the message of a failure
+    names the file and the field."""
+    if not isinstance(data, dict):
+        raise ParameterError(f"inner-constant cache {path}: the file must hold a JSON object, got "
+                             f"{type(data).__name__}", parameter="constants")
+    out = dict(data)
+    for key, (required, check) in SCHEMA.items():
+        if key not in data:
+            if required:
+                raise ParameterError(f"inner-constant cache {path}: required field {key!r} is "
+                                     "missing", parameter="constants")
+            continue
+        try:
+            out[key] = check(data[key], key)
+        except ParameterError as exc:
+            raise ParameterError(f"inner-constant cache {path}: field {exc}",
+                                 parameter="constants") from None
+    return out
+
+
+def load(path=None) -> dict:
+    """Read and validate a cache file (default: the packaged one).
+
+    Raises
+    ------
+    SulcasymError
+        The file does not exist (run ``sulcasym inner --recompute``) or cannot be read.
+    ParameterError
+        It is not JSON, or a field is missing, of the wrong type or out of range.
+    """
+    p = Path(path) if path is not None else default_path()
+    if not p.is_file():
+        raise SulcasymError(f"no cached inner constants at {p}; run `sulcasym inner --recompute`"
+                            + ("" if path is None else " --out FILE to make one"))
+    try:
+        text = p.read_text()
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SulcasymError(f"inner-constant cache {p} cannot be read: {exc}") from None
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise ParameterError(f"inner-constant cache {p} is not valid JSON (line {exc.lineno}, "
+                             f"column {exc.colno}: {exc.msg}); rewrite it with `sulcasym inner "
+                             "--recompute`", parameter="constants") from None
+    return validate(data, p)
+
+
+def write(data: dict, path) -> Path:
+    """Write ``data`` as JSON to ``path`` atomically (temporary file in the same folder,
+    flush, ``fsync``, ``os.replace``); returns the path."""
+    out = Path(path)
+    text = json.dumps(data, indent=1, default=float) + "\n"
+    fd, tmp = tempfile.mkstemp(dir=out.parent, prefix=f".{out.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, out)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
+        raise
+    try:  # make the rename itself durable (POSIX); not possible everywhere
+        dfd = os.open(out.parent, os.O_RDONLY)
+        try:
+            os.fsync(dfd)
+        finally:
+            os.close(dfd)
+    except OSError:
+        pass
+    return out
+
+
+def output_path(quick: bool = False, path=None) -> Path:
+    """Where :func:`recompute` writes: ``path``; by default the package cache for the full
+    run and, for ``quick``, a new file in the system's temporary folder (a coarse run must
+    not replace the package's constants)."""
+    if path is not None:
+        return Path(path)
+    if not quick:
+        return default_path()
+    stamp = _dt.datetime.now(_dt.timezone.utc).strftime("%Y%m%dT%H%M%S")
+    return Path(tempfile.gettempdir()) / f"sulcasym_inner_constants_quick_{stamp}_{os.getpid()}.json"
 
 
 def _versions() -> dict:
@@ -69,9 +207,12 @@ def recompute(quick: bool = False, path=None) -> dict:
     quick
         Coarse meshes (the test suite's check); otherwise the full mesh sequence.
     path
-        Output file; default: the package's data file for the full run, and
-        ``inner_constants_quick.json`` in the current directory for ``quick``.
+        Output file; default :func:`output_path` (the package's data file for the full run,
+        a temporary file for ``quick``). It is checked before the computation.
     """
+    from .compute import FULL, QUICK, compute_inner_constants  # heavy: only when recomputing
+
+    out = check_output_file(output_path(quick, path), "out", suffixes={"json"})
     settings = QUICK if quick else FULL
     started = _dt.datetime.now(_dt.timezone.utc)
     log.info("recomputing inner constants (%s mode)", "quick" if quick else "full")
@@ -93,16 +234,7 @@ def recompute(quick: bool = False, path=None) -> dict:
         "solver": {"linear": "PARDISO (pypardiso) with symmetric scaling, residual check, SuperLU fallback",
                    "newton_tol_res": 1e-8, "newton_tol_inc": 1e-9},
     }
-    out = Path(path) if path is not None else (default_path() if not quick else Path(f"inner_constants_quick.json"))
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps(data, indent=1, default=float) + "\n")
+    validate(data, "(recomputed)")  # never write constants the loader would refuse
+    write(data, out)
     log.info("wrote %s", out)
     return data
-
-
-def load(path=None) -> dict:
-    """Read the cached constants (default: the packaged file); raises if it does not exist."""
-    p = Path(path) if path is not None else default_path()
-    if not p.is_file():
-        raise SulcasymError(f"no cached inner constants at {p}; run `sulcasym inner --recompute`")
-    return json.loads(p.read_text())

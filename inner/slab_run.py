@@ -169,10 +169,13 @@ def _switch_on_bending(spec: SimulationSpec, st: CellState, h0: float, fine: Sla
     return _settle(fine, st, depth=h0)
 
 
-def simulate(spec: SimulationSpec, progress=None) -> SimulationResult:
-    """Run the branch of ``spec``; ``progress(message)`` is called after each stage/point."""
+def simulate(spec: SimulationSpec, progress=None, on_point=None) -> SimulationResult:
+    """Run the branch of ``spec``; ``progress(message)`` is called after each stage/point and
+    ``on_point(point)`` with each converged branch point as it is found (in the order traced:
+    down from the nucleated depth, then up), so that a caller can save the branch as it grows."""
     t_start = time.perf_counter()
     say = progress or (lambda m: None)
+    tap = on_point or (lambda p: None)
     coarse = SlabCell(spec.support, spec.nucleation_mesh(), spec.faces)
     say(f"nucleating on the coarse mesh ({coarse.n_dofs} dofs) at eps = {spec.eps_nuc}")
     st = nucleate(coarse, spec.eps_nuc, ell=0.08, n_push=10, n_hold=2, n_release=6, n_relax=4)
@@ -184,11 +187,12 @@ def simulate(spec: SimulationSpec, progress=None) -> SimulationResult:
     grid = spec.depth_grid()
     i0 = int(np.argmin(np.abs(np.log(grid / h0))))
     st = _switch_on_bending(spec, transfer(st, coarse, fine), h0, fine, say)
-    down_p, down_s = trace_depths(fine, st, grid[i0:], spec.stability_every, say)
+    down_p, down_s = trace_depths(fine, st, grid[i0:], spec.stability_every, say,
+                                  stop=lambda p, st: tap(p) and False)
     start = next(st for p, st in zip(down_p, down_s) if abs(p.h - grid[i0]) < 1e-12 * grid[i0])
     eps_max = eps_biot()  # beyond Biot's strain the flat reference itself is unstable
     up_p, up_s = trace_depths(fine, start, grid[:i0][::-1], spec.stability_every, say, strict=False,
-                              stop=lambda p, st: p.eps >= eps_max)
+                              stop=lambda p, st: tap(p) or p.eps >= eps_max)
     pts = down_p[::-1] + up_p
     sts = down_s[::-1] + up_s
     on_grid = [p for p in pts if np.min(np.abs(np.log(grid / p.h))) < 1e-9]

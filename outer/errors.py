@@ -14,7 +14,20 @@ class SulcasymError(Exception):
 
 
 class ParameterError(ValueError, SulcasymError):
-    """An input outside its valid range; the message names the parameter and the range."""
+    """An input outside its valid range; the message names the parameter and the range.
+
+    Parameters
+    ----------
+    message
+        One sentence: the parameter, its value, the valid range and why.
+    parameter
+        The parameter's name (``'L'``, ``'a'``, ...), for machine-readable reports (the CLI's
+        ``--json`` error object); ``None`` if the error is not about one parameter.
+    """
+
+    def __init__(self, message: str, parameter: str | None = None):
+        super().__init__(message)
+        self.parameter = parameter
 
 
 class ConvergenceError(RuntimeError, SulcasymError):

@@ -9,47 +9,13 @@ gradient ``A = diag(lam, 1/lam)`` and the pressure ``p0 = lam**-2`` that makes t
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from .biot import eps_biot
-from .errors import ParameterError
+from .validate import check_period, check_strain
 
 __all__ = ["HomogeneousState", "check_period", "check_strain"]
-
-
-def check_strain(eps: float, *, name: str = "eps", allow_beyond_biot: bool = False) -> float:
-    """Validate a nominal compressive strain and return it as a float.
-
-    Raises :class:`ParameterError` unless ``0 < eps < eps_B`` (Biot's threshold), or
-    ``0 < eps < 1`` when ``allow_beyond_biot``.
-    """
-    try:
-        value = float(eps)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{name} must be a number, got {eps!r}") from None
-    upper = 1.0 if allow_beyond_biot else eps_biot()
-    if not (0.0 < value < upper) or math.isnan(value):
-        what = "1" if allow_beyond_biot else f"Biot's threshold eps_B = {upper:.6f}"
-        raise ParameterError(f"{name} = {value!r} is outside the valid range 0 < {name} < {what}")
-    return value
-
-
-def check_period(L, *, name: str = "L", allow_inf: bool = False) -> float:
-    """Validate a reference period ``0 < L < inf`` (``L = inf`` too when ``allow_inf``).
-
-    Raises :class:`ParameterError` naming the parameter and the valid range.
-    """
-    try:
-        value = float(L)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{name} must be a number, got {L!r}") from None
-    upper = "(or inf)" if allow_inf else "< inf"
-    if math.isnan(value) or not value > 0 or (math.isinf(value) and not allow_inf):
-        raise ParameterError(f"{name} = {L!r} is invalid: the period must satisfy 0 < {name} {upper}")
-    return value
 
 
 @dataclass(frozen=True)

@@ -1,57 +1,96 @@
 """Command-line interface: ``sulcasym <command> ...`` (also ``python -m sulcasym``).
 
-Each subcommand is a module with ``add_args(parser)`` and ``run(args) -> int``; this file only
-wires them and turns the package's errors into a message and a non-zero exit status.
+Each subcommand is a module (or class) with ``NAME``, ``HELP``, ``add_args(parser)`` and
+``run(args) -> int``, listed in :data:`COMMANDS`; this file only wires them and turns every
+way a run can end into an exit status:
+
+- 0: success (also when the reader of stdout closes the pipe early: ``... | head``);
+- 2: invalid input or a failed computation: one line ``sulcasym CMD: error: ...`` on stderr,
+  and with ``--json`` the object ``{"error": ..., "parameter": ...}`` on stdout;
+- 130: interrupted (Ctrl-C), one line on stderr.
 """
 
 from __future__ import annotations
 
 import argparse
 import logging
+import os
+import re
 import sys
 
-from outer.errors import SulcasymError
+from outer.errors import ParameterError, SulcasymError
 
 from . import __version__, cli_inner, cli_simulate, cli_theory, cli_thresholds
+from .cli_common import CliUsageError, Parser, emit_error
 
-__all__ = ["main", "build_parser"]
+__all__ = ["main", "build_parser", "COMMANDS"]
 
-COMMANDS = {
-    "thresholds": (cli_thresholds, "linear thresholds: Biot's strain and slab buckling"),
-    "alpha": (cli_theory.Alpha, "alpha(L) and the reduced energy of periodic patterns"),
-    "wavelength": (cli_theory.Wavelength, "the wavelength selected at onset"),
-    "plot": (cli_theory.Plot, "plot alpha(L) or the reduced energy"),
-    "inner": (cli_inner, "the inner constants eps_c, a, b (cached; --recompute)"),
-    "simulate": (cli_simulate, "full nonlinear FE of a slab cell: branch vs theory"),
-}
+# the subcommands, in the order of the help text; a new one is one more entry here
+COMMANDS = [cli_thresholds, cli_theory.Alpha, cli_theory.Wavelength, cli_theory.Plot, cli_inner,
+            cli_simulate]
+
+VERBOSE_HELP = "log progress to stderr (also accepted after the subcommand)"
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser() -> Parser:
     """The argument parser with every subcommand."""
-    parser = argparse.ArgumentParser(
+    parser = Parser(
         prog="sulcasym",
         description="Scale and nature of sulcus patterns in compressed elastomer slabs.")
     parser.add_argument("--version", action="version", version=f"sulcasym {__version__}")
-    parser.add_argument("-v", "--verbose", action="store_true", help="log progress to stderr")
-    sub = parser.add_subparsers(dest="command", required=True)
-    for name, (module, help_text) in COMMANDS.items():
-        p = sub.add_parser(name, help=help_text, description=help_text)
+    parser.add_argument("-v", "--verbose", action="store_true", help=VERBOSE_HELP)
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
+    for module in COMMANDS:
+        p = sub.add_parser(module.NAME, help=module.HELP, description=module.HELP)
+        p.add_argument("-v", "--verbose", action="store_true", default=argparse.SUPPRESS,
+                       help=VERBOSE_HELP)
         module.add_args(p)
         p.set_defaults(handler=module.run)
     return parser
 
 
+def _command(argv) -> str:
+    names = {m.NAME for m in COMMANDS}
+    return next((a for a in argv if a in names), "")
+
+
+def _flag_parameter(message: str) -> str | None:
+    """``'L'`` from argparse's ``"argument --L: ..."`` (the parameter of a usage error)."""
+    m = re.match(r"argument (?:-+)?([A-Za-z][\w-]*)", message)
+    return m.group(1).replace("-", "_") if m else None
+
+
 def main(argv: list[str] | None = None) -> int:
-    """Run the CLI; returns the exit status (0 success, 2 invalid input or failure)."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
-                        format="%(levelname)s %(name)s: %(message)s")
+    """Run the CLI; returns the exit status (0 success, 2 invalid input or failure, 130
+    interrupted)."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    want_json = "--json" in argv
+    cmd = _command(argv)
     try:
-        return int(args.handler(args))
-    except SulcasymError as exc:
-        print(f"sulcasym {args.command}: error: {exc}", file=sys.stderr)
-        return 2
+        try:
+            args = build_parser().parse_args(argv)
+        except CliUsageError as exc:
+            return emit_error(cmd, str(exc), _flag_parameter(str(exc)), want_json)
+        logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
+                            format="%(levelname)s %(name)s: %(message)s")
+        try:
+            return int(args.handler(args))
+        except ParameterError as exc:
+            return emit_error(cmd, str(exc), exc.parameter, want_json)
+        except SulcasymError as exc:
+            return emit_error(cmd, str(exc), None, want_json)
+    except KeyboardInterrupt:
+        print(f"sulcasym {cmd}: interrupted".replace("  ", " "), file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        # the reader closed stdout (e.g. `| head`): it has what it wanted; leave quietly, and
+        # point stdout at /dev/null so that the interpreter's final flush cannot fail again
+        try:
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
+        except (OSError, ValueError):
+            pass
+        return 0
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -1,47 +1,67 @@
 """``sulcasym simulate``: a full nonlinear slab branch compared with the theory.
 
-Writes to ``--out``: ``branch.csv``, ``result.json`` (keys ``alpha_fe``, ``alpha_theory``,
-``eps_c_fe``, ``eps_c``, ``a``, ``branch``, ...), ``bifurcation.png``, ``deformed.png`` and
-``sulcus.vtu``. Progress goes to stderr.
+Writes to ``--out``: ``result.json`` (``status``: ``running`` until the run ends, then
+``complete``, ``interrupted`` or ``failed``; keys ``alpha_fe``, ``alpha_theory``, ``eps_c_fe``,
+``eps_c``, ``a``, ``branch``, ...), ``branch.csv`` (each point appended and flushed as it
+converges), ``bifurcation.png``, ``deformed.png`` and ``sulcus.vtu``. The outputs of an
+earlier run in the same folder are removed first, so nothing stale is left. Progress goes to
+stderr. :func:`sulcasym.sim_plots.load_run` reads a finished or partial run.
 """
 
 from __future__ import annotations
 
 import argparse
-import json
-import pathlib
 import sys
 import time
 
-from .cli_common import add_faces, add_support, emit_json, json_safe, period
+from outer.validate import check_dipole, check_int, check_output_dir, check_real, check_strain
+
+from . import __version__
+from .cli_common import (add_constants, add_faces, add_support, constants_from, emit_json,
+                         input_spec, json_safe, _type)
+from .simulation import L_R_MAX, SIM_L_MAX, SIM_L_MIN, check_simulation_period
+
+NAME = "simulate"
+HELP = "full nonlinear FE of a slab cell: branch vs theory"
 
 
 def add_args(parser: argparse.ArgumentParser) -> None:
     add_support(parser)
-    parser.add_argument("--L", type=period, required=True, help="reference period (slab thicknesses)")
+    parser.add_argument("--L", type=_type(check_simulation_period, "real"), required=True,
+                        help=f"reference period in slab thicknesses, {SIM_L_MIN:g} <= L <= "
+                             f"{SIM_L_MAX:g}")
     add_faces(parser)
-    parser.add_argument("--quick", action="store_true", help="coarse meshes (a minute or two)")
-    parser.add_argument("--out", required=True, help="output directory (created)")
+    parser.add_argument("--quick", action="store_true",
+                        help="coarse meshes (about two minutes on 2 cores)")
+    parser.add_argument("--out", required=True, metavar="DIR",
+                        help="output folder (created; earlier outputs in it are replaced)")
     parser.add_argument("--json", action="store_true", help="print the result JSON to stdout")
-    parser.add_argument("--eps-c", type=float, default=None,
-                        help="inner eps_c to compare with (default: the package cache)")
-    parser.add_argument("--a", type=float, default=None,
-                        help="inner dipole strength a (default: the package cache)")
-    parser.add_argument("--l-r", type=float, default=0.0,
-                        help="surface bending regularisation length (default 0: the mesh alone)")
-    parser.add_argument("--stability-every", type=int, default=0,
+    add_constants(parser)
+    parser.add_argument("--eps-c", type=_type(lambda v: check_strain(v, "eps_c"), "real"),
+                        default=None, help="inner eps_c to compare with, 0 < eps_c < eps_B "
+                                           "(default: --constants or the package cache)")
+    parser.add_argument("--a", type=_type(check_dipole, "real"), default=None,
+                        help="inner dipole strength, -10 <= a <= -0.1 (default: --constants or "
+                             "the package cache)")
+    parser.add_argument("--l-r", type=_type(lambda v: check_real(
+        v, "l_r", lo=0.0, hi=L_R_MAX, reason="below the smallest fitted tip depth"), "real"),
+                        default=0.0, help=f"surface bending regularisation length, 0 <= l_r <= "
+                                          f"{L_R_MAX:g} (0: none, the mesh alone)")
+    parser.add_argument("--stability-every", type=_type(lambda v: check_int(
+        v, "stability_every", lo=0, hi=1000), "int"), default=0,
                         help="count unstable modes at every k-th branch point (slow; 0 = never)")
 
 
 def _constants(args):
-    from .constants import InnerConstants, load_cached_constants
+    from .constants import InnerConstants
 
     if args.eps_c is not None and args.a is not None:
         return InnerConstants(eps_c=args.eps_c, a=args.a, source="command line")
-    c = load_cached_constants()
+    c = constants_from(args)
     if args.eps_c is not None or args.a is not None:
         return InnerConstants(eps_c=args.eps_c if args.eps_c is not None else c.eps_c,
-                              a=args.a if args.a is not None else c.a, source="command line + cache")
+                              a=args.a if args.a is not None else c.a,
+                              source=f"command line + {c.source}")
     return c
 
 
@@ -51,27 +71,36 @@ def run(args) -> int:
     from . import sim_plots
     from .simulation import run_comparison
 
+    out = check_output_dir(args.out, "out")
     constants = _constants(args)
     spec = SimulationSpec(support=args.support, L=args.L, faces=args.faces, quick=args.quick,
                           stability_every=args.stability_every, l_r=args.l_r)
-    out = pathlib.Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    files = sim_plots.RunFiles(out, {"sulcasym_version": __version__, "input": input_spec(args)})
+    files.start()
     t0 = time.perf_counter()
 
     def progress(msg):
         print(f"[simulate {time.perf_counter() - t0:7.1f}s] {msg}", file=sys.stderr, flush=True)
 
-    result, record = run_comparison(spec, constants, progress)
+    try:
+        result, record = run_comparison(spec, constants, progress, on_point=files.point)
+    except KeyboardInterrupt:
+        files.abort("interrupted", "interrupted by the user (Ctrl-C)")
+        print(f"sulcasym simulate: {len(files.points)} branch points saved in {out}/branch.csv "
+              "(result.json: status interrupted)", file=sys.stderr)
+        raise
+    except Exception as exc:
+        files.abort("failed", f"{type(exc).__name__}: {exc}")
+        raise
     record = json_safe(record)
-    (out / "result.json").write_text(json.dumps(record, indent=2))
-    sim_plots.write_branch_csv(record, out / "branch.csv")
+    files.finish(record)
     sim_plots.plot_bifurcation(record, out / "bifurcation.png")
     sim_plots.plot_deformed(result.cell, result.states, out / "deformed.png")
     deepest = result.states[max(result.states)]
     sim_plots.write_vtu(result.cell, deepest, out / "sulcus.vtu")
     progress(f"wrote {out}/result.json, branch.csv, bifurcation.png, deformed.png, sulcus.vtu")
     if args.json:
-        emit_json(record)
+        emit_json({"status": "complete", **record}, args)
     else:
         print(f"alpha_fe = {record['alpha_fe']:.4f}   alpha_theory = {record['alpha_theory']}\n"
               f"alpha_fe (energy route) = {record['alpha_fe_energy']:.4f}\n"

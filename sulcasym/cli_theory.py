@@ -8,11 +8,16 @@ import sys
 
 import numpy as np
 
-from .cli_common import add_faces, add_support, emit_json, period
-from .constants import load_cached_constants
-from .theory import alpha_curve, select_wavelength
+from outer.errors import ParameterError
+from outer.validate import check_output_file
+
+from .cli_common import (PERIOD_RANGE, add_constants, add_faces, add_support, constants_from,
+                         count, emit_json, period)
+from .theory import L_RANGE, alpha_curve, longest_stable_period, select_wavelength
 
 __all__ = ["Alpha", "Wavelength", "Plot"]
+
+PLOT_FORMATS = {"png", "pdf", "svg"}
 
 
 def _faces(faces: str) -> str:
@@ -26,30 +31,34 @@ def _constants_json(c) -> dict:
 class Alpha:
     """alpha(L) and Delta E~(L) for the given periods."""
 
+    NAME = "alpha"
+    HELP = "alpha(L) and the reduced energy of periodic patterns"
+
     @staticmethod
     def add_args(parser: argparse.ArgumentParser) -> None:
         add_support(parser)
         add_faces(parser)
         parser.add_argument("--L", type=period, nargs="+", required=True,
-                            help="one or more reference periods")
+                            help=f"one or more reference periods, {PERIOD_RANGE}")
+        add_constants(parser)
         out = parser.add_mutually_exclusive_group()
         out.add_argument("--json", action="store_true", help="print JSON")
-        out.add_argument("--csv", action="store_true", help="print CSV (L, alpha, energy)")
+        out.add_argument("--csv", action="store_true", help="print CSV (L, alpha, energy, nature)")
 
     @staticmethod
     def run(args) -> int:
-        c = load_cached_constants()
+        c = constants_from(args)
         results = alpha_curve(args.L, args.support, args.faces, c)
-        rows = [{"L": r.pattern.L, "alpha": r.alpha, "reduced_energy": r.reduced_energy}
-                for r in results]
+        rows = [{"L": r.pattern.L, "alpha": r.alpha, "reduced_energy": r.reduced_energy,
+                 "nature": r.nature} for r in results]
         if args.json:
             emit_json({**_constants_json(c), "support": args.support, "faces": args.faces,
-                       "results": rows})
+                       "results": rows}, args)
         elif args.csv:
-            w = csv.DictWriter(sys.stdout, fieldnames=["L", "alpha", "reduced_energy"])
+            w = csv.DictWriter(sys.stdout, fieldnames=["L", "alpha", "reduced_energy", "nature"])
             w.writeheader()
             for row in rows:
-                w.writerow({k: repr(v) for k, v in row.items()})
+                w.writerow({k: v if isinstance(v, str) else repr(v) for k, v in row.items()})
         else:
             print(f"{args.support} slab, sulci on {_faces(args.faces)}; eps_c = {c.eps_c:.6f},"
                   f" a = {c.a:.6f}")
@@ -63,23 +72,33 @@ class Alpha:
 class Wavelength:
     """The wavelength minimising the reduced energy."""
 
+    NAME = "wavelength"
+    HELP = "the wavelength selected at onset (minimum of the reduced energy)"
+
     @staticmethod
     def add_args(parser: argparse.ArgumentParser) -> None:
         add_support(parser)
         add_faces(parser)
+        parser.add_argument("--L-min", type=period, default=L_RANGE[0],
+                            help=f"shortest period searched, {PERIOD_RANGE}")
+        parser.add_argument("--L-max", type=period, default=L_RANGE[1],
+                            help="longest period searched (cut below the longest stable period "
+                                 "of a free slab)")
+        add_constants(parser)
         parser.add_argument("--json", action="store_true", help="print JSON")
 
     @staticmethod
     def run(args) -> int:
-        c = load_cached_constants()
-        w = select_wavelength(args.support, args.faces, c)
-        data = {"support": w.support, "faces": w.faces, "L": w.L, "L_eulerian": w.L_eulerian,
-                "alpha": w.alpha, "reduced_energy": w.reduced_energy, **_constants_json(c),
-                "search_range": list(w.search_range), "at_boundary": w.at_boundary}
-        if args.json:
-            emit_json(data)
-            return 0
+        c = constants_from(args)
+        w = select_wavelength(args.support, args.faces, c, L_range=(args.L_min, args.L_max))
         nature = "supercritical" if w.alpha > 0 else "subcritical"
+        data = {"support": w.support, "faces": w.faces, "L": w.L, "L_eulerian": w.L_eulerian,
+                "alpha": w.alpha, "reduced_energy": w.reduced_energy, "nature": nature,
+                **_constants_json(c), "search_range": list(w.search_range),
+                "at_boundary": w.at_boundary}
+        if args.json:
+            emit_json(data, args)
+            return 0
         edge = " (at the edge of the search range)" if w.at_boundary else ""
         print(f"A {w.support} slab with sulci on {_faces(w.faces)} creases at eps_c = "
               f"{c.eps_c:.4f} with period L = {w.L:.4f} thicknesses{edge} (Eulerian "
@@ -91,24 +110,43 @@ class Wavelength:
 class Plot:
     """Figure of alpha(L) (with the reduced-energy inset) or of the reduced energy."""
 
+    NAME = "plot"
+    HELP = "plot alpha(L) or the reduced energy"
+
     @staticmethod
     def add_args(parser: argparse.ArgumentParser) -> None:
-        parser.add_argument("what", choices=("alpha", "energy"))
+        parser.add_argument("what", choices=("alpha", "energy"), help="which curve")
         add_support(parser)
         add_faces(parser)
-        parser.add_argument("--out", required=True, help="output file (.png, .pdf, .svg)")
-        parser.add_argument("--L-min", type=period, default=0.3)
-        parser.add_argument("--L-max", type=period, default=8.0)
-        parser.add_argument("--points", type=int, default=200)
+        parser.add_argument("--out", required=True, metavar="FILE",
+                            help="output file (.png, .pdf or .svg; its folder must exist)")
+        parser.add_argument("--L-min", type=period, default=0.3,
+                            help=f"shortest period plotted, {PERIOD_RANGE}")
+        parser.add_argument("--L-max", type=period, default=8.0,
+                            help="longest period plotted (a free slab: below its longest stable "
+                                 "period at eps_c, L < 2.733 with the package's constants)")
+        parser.add_argument("--points", type=count("points", 2, 1000, "periods on a log grid"),
+                            default=200, help="number of periods, 2 <= points <= 1000")
+        add_constants(parser)
 
     @staticmethod
     def run(args) -> int:
+        out = check_output_file(args.out, "out", suffixes=PLOT_FORMATS)
+        if not args.L_min < args.L_max:
+            raise ParameterError(f"--L-min = {args.L_min:g} must be below --L-max = {args.L_max:g}",
+                                 parameter="L_min")
+        c = constants_from(args)
+        L_stable = longest_stable_period(args.support, c.eps_c)
+        if args.L_max >= L_stable:
+            raise ParameterError(
+                f"--L-max = {args.L_max:g}: the flat {args.support} slab is linearly unstable at "
+                f"eps_c = {c.eps_c:.6f} for L >= {L_stable:.5g}; valid: --L-max < {L_stable:.5g}",
+                parameter="L_max")
         from .plotting import plot_alpha, plot_energy  # matplotlib only when plotting
 
-        c = load_cached_constants()
         Ls = np.geomspace(args.L_min, args.L_max, args.points)
         results = alpha_curve(Ls, args.support, args.faces, c)
         fig = (plot_alpha if args.what == "alpha" else plot_energy)(results)
-        fig.savefig(args.out, dpi=150, bbox_inches="tight")
-        print(f"wrote {args.out}")
+        fig.savefig(out, dpi=150, bbox_inches="tight")
+        print(f"wrote {out}")
         return 0

@@ -8,14 +8,17 @@ from outer.biot import eps_biot
 from outer.modes import Slab
 from outer.thresholds import buckling_strain
 
-from .cli_common import add_support, emit_json, period
+from .cli_common import PERIOD_RANGE, add_support, emit_json, period
 
+NAME = "thresholds"
+HELP = "linear thresholds: Biot's strain and slab buckling"
 N_HARMONICS = 8
 
 
 def add_args(parser: argparse.ArgumentParser) -> None:
     add_support(parser)
-    parser.add_argument("--L", type=period, required=True, help="reference period, 0 < L")
+    parser.add_argument("--L", type=period, required=True,
+                        help=f"reference period in slab thicknesses, {PERIOD_RANGE}")
     parser.add_argument("--json", action="store_true", help="print JSON")
 
 
@@ -31,7 +34,7 @@ def run(args) -> int:
         "searched": {"eps_max": eb, "harmonics": N_HARMONICS},
     }
     if args.json:
-        emit_json(data)
+        emit_json(data, args)
         return 0
     print(f"Biot's surface instability of the half-space: eps_B = {eb:.10f}")
     if t is None:

@@ -4,23 +4,20 @@ Scaling: ``eps_c`` is a nominal strain; ``a`` and ``b`` are the dipole and quadr
 of the isolated sulcus normalised by its tip depth (``h = 1``), in units of the slab thickness.
 
 The package's values are computed by the inner nonlinear FE (``sulcasym inner --recompute``) and
-cached with provenance in ``inner/data/inner_constants.json``. The theory takes them as an
-explicit :class:`InnerConstants` object so it can be evaluated with any other values.
+cached with provenance by :mod:`inner.cache` (the cache's one owner: its path, its schema, its
+atomic write). The theory takes them as an explicit :class:`InnerConstants` object so it can
+be evaluated with any other values; every value is checked by :mod:`outer.validate`.
 """
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass, field
-from importlib import resources
 
-from outer.biot import eps_biot
-from outer.errors import ParameterError, SulcasymError
+from outer.errors import ParameterError
+from outer.validate import check_dipole, check_real, check_strain
 
-__all__ = ["InnerConstants", "cache_path", "load_cached_constants"]
-
-CACHE_FILE = "inner_constants.json"
+__all__ = ["InnerConstants", "load_cached_constants"]
 
 
 @dataclass(frozen=True)
@@ -32,9 +29,11 @@ class InnerConstants:
     eps_c
         Critical nominal strain, ``0 < eps_c < eps_B``.
     a
-        Dipole strength of the scale-free sulcus (nonzero).
+        Dipole strength of the scale-free sulcus, ``-10 <= a <= -0.1`` (negative: a sulcus
+        relieves the compression; see :mod:`outer.validate`).
     b
-        Quadrupole strength (not used at the order of the theory implemented here).
+        Quadrupole strength (not used at the order of the theory implemented here; NaN:
+        unknown), ``|b| <= 100`` if given.
     source
         Where the numbers came from (a file path, or ``'user'``).
     uncertainty
@@ -48,38 +47,26 @@ class InnerConstants:
     uncertainty: dict = field(default_factory=dict, compare=False)
 
     def __post_init__(self):
-        for name in ("eps_c", "a"):
-            value = getattr(self, name)
-            if not isinstance(value, (int, float)) or math.isnan(value):
-                raise ParameterError(f"InnerConstants.{name} = {value!r} must be a number")
-        if not (0.0 < self.eps_c < eps_biot()):
-            raise ParameterError(
-                f"InnerConstants.eps_c = {self.eps_c!r} must satisfy 0 < eps_c < eps_B = "
-                f"{eps_biot():.6f}")
-        if self.a == 0.0:
-            raise ParameterError("InnerConstants.a must be nonzero")
+        object.__setattr__(self, "eps_c", check_strain(self.eps_c, "InnerConstants.eps_c"))
+        object.__setattr__(self, "a", check_dipole(self.a, "InnerConstants.a"))
+        object.__setattr__(self, "b", check_real(self.b, "InnerConstants.b", lo=-100.0, hi=100.0,
+                                                 allow_nan=True, reason="of order one"))
+        if not isinstance(self.source, str):
+            raise ParameterError(f"InnerConstants.source must be a string, got {self.source!r}",
+                                 parameter="InnerConstants.source")
 
 
-def cache_path():
-    """Path of the packaged cache of inner constants (it may not exist yet)."""
-    return resources.files("inner") / "data" / CACHE_FILE
+def load_cached_constants(path=None) -> InnerConstants:
+    """The inner constants of a cache file (default: the package's, written by ``sulcasym
+    inner --recompute``), validated by :func:`inner.cache.load`.
 
-
-def load_cached_constants() -> InnerConstants:
-    """The inner constants computed by ``sulcasym inner --recompute``.
-
-    Raises :class:`SulcasymError` if the cache has not been written: the package never falls
-    back to literature values.
+    Raises :class:`SulcasymError` if the file does not exist (the package never falls back to
+    literature values) and :class:`ParameterError` naming the file and field if it is invalid.
     """
-    path = cache_path()
-    if not path.is_file():
-        raise SulcasymError(
-            f"no cached inner constants at {path}; run `sulcasym inner --recompute` first")
-    data = json.loads(path.read_text())
-    return InnerConstants(
-        eps_c=float(data["eps_c"]),
-        a=float(data["a"]),
-        b=float(data.get("b", float("nan"))),
-        source=str(path),
-        uncertainty=dict(data.get("uncertainty", {})),
-    )
+    from inner import cache  # the cache's owner (light: the FE loads only to recompute)
+
+    data = cache.load(path)
+    p = cache.default_path() if path is None else path
+    b = data.get("b", math.nan)
+    return InnerConstants(eps_c=data["eps_c"], a=data["a"], b=b, source=str(p),
+                          uncertainty=dict(data.get("uncertainty", {})))

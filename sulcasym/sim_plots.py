@@ -6,35 +6,131 @@ from :mod:`sulcasym.simulation` or the cell's own energy density.
 
 from __future__ import annotations
 
+import csv
+import json
+import os
+import tempfile
+from pathlib import Path
+
 import numpy as np
 
-__all__ = ["plot_bifurcation", "plot_deformed", "draw_deformed", "write_vtu", "write_branch_csv"]
+__all__ = ["plot_bifurcation", "plot_deformed", "draw_deformed", "write_vtu", "write_branch_csv",
+           "RunFiles", "load_run"]
 
 _CSV_FIELDS = ("h", "eps", "energy_excess", "energy_per_period", "energy_slope", "eps_energy_zero", "h_bottom",
                "far_shift", "n_active", "max_penetration", "iterations", "unstable_modes", "seconds")
 
 
+def _csv_value(v) -> str:
+    return str(int(v)) if isinstance(v, (int, np.integer)) else repr(float(v))
+
+
+def _csv_line(p: dict) -> str:
+    return ",".join(_csv_value(p[k]) for k in _CSV_FIELDS) + "\n"
+
+
+def _write_atomic(path, text: str) -> None:
+    """Write ``text`` to ``path`` through a temporary file in the same folder (flush, fsync,
+    ``os.replace``): a reader sees the old file or the new one."""
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
 def write_branch_csv(record: dict, path) -> None:
-    """The branch points of a comparison record as CSV (one row per point)."""
-    with open(path, "w") as f:
-        f.write(",".join(_CSV_FIELDS) + "\n")
-        for p in record["branch"]:
-            f.write(",".join(repr(p[k]) for k in _CSV_FIELDS) + "\n")
+    """The branch points of a comparison record as CSV (one row per point), atomically."""
+    _write_atomic(path, ",".join(_CSV_FIELDS) + "\n" + "".join(_csv_line(p) for p in record["branch"]))
+
+
+class RunFiles:
+    """The files of one ``simulate`` run in ``out``, written so that nothing is lost.
+
+    :meth:`start` removes the outputs of any earlier run in ``out`` and writes ``result.json``
+    with ``"status": "running"``; :meth:`point` appends each branch point to ``branch.csv``
+    (flushed and fsync-ed: an interrupted or killed run keeps every point found);
+    :meth:`abort` rewrites ``result.json`` with ``"status": "interrupted"`` or ``"failed"``
+    and the partial branch; :meth:`finish` writes the complete record (``"status":
+    "complete"``) and the branch sorted by ``h``. Every ``result.json`` write is atomic.
+    """
+
+    OUTPUTS = ("result.json", "branch.csv", "bifurcation.png", "deformed.png", "sulcus.vtu")
+
+    def __init__(self, out, header: dict):
+        self.out = Path(out)
+        self.header = dict(header)
+        self.points: list[dict] = []
+        self._csv = None
+
+    def start(self) -> None:
+        self.out.mkdir(parents=True, exist_ok=True)
+        for name in self.OUTPUTS:
+            (self.out / name).unlink(missing_ok=True)
+        self._write_result({"status": "running", **self.header, "branch": []})
+        self._csv = open(self.out / "branch.csv", "w")
+        self._csv.write(",".join(_CSV_FIELDS) + "\n")
+        self._flush()
+
+    def point(self, row: dict) -> None:
+        self.points.append(row)
+        self._csv.write(_csv_line(row))
+        self._flush()
+
+    def abort(self, status: str, error: str) -> None:
+        self._close()
+        self._write_result({"status": status, "error": error, **self.header,
+                            "n_points": len(self.points), "branch": self.points})
+
+    def finish(self, record: dict) -> None:
+        self._close()
+        write_branch_csv(record, self.out / "branch.csv")
+        self._write_result({"status": "complete", **self.header, **record})
+
+    def _flush(self) -> None:
+        self._csv.flush()
+        os.fsync(self._csv.fileno())
+
+    def _close(self) -> None:
+        if self._csv is not None and not self._csv.closed:
+            self._csv.close()
+
+    def _write_result(self, data: dict) -> None:
+        from .cli_common import json_safe
+
+        _write_atomic(self.out / "result.json", json.dumps(json_safe(data), indent=2))
+
+
+def load_run(out) -> dict:
+    """The record of a ``simulate`` run folder: ``result.json`` (``status`` says whether it
+    is ``complete``) with its ``branch`` read from ``branch.csv`` when the run did not finish
+    (a killed run's ``result.json`` still says ``running``; its CSV has every point found)."""
+    out = Path(out)
+    data = json.loads((out / "result.json").read_text())
+    if data.get("status") != "complete":
+        with open(out / "branch.csv") as f:
+            rows = list(csv.DictReader(f))
+        data["branch"] = [{k: float(v) for k, v in r.items()} for r in rows]
+    return data
 
 
 def plot_bifurcation(record: dict, path) -> None:
     """``h`` against ``eps`` (FE points, theory ``h = sqrt(alpha (eps - eps_c))``, and the
     energy-zero strains ``eps_0`` of the energy route) and the energy per period against ``eps``."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure  # no pyplot: the caller's backend is left alone
 
     br = record["branch"]
     h = np.array([p["h"] for p in br])
     eps = np.array([p["eps"] for p in br])
     E = np.array([p["energy_per_period"] for p in br])
-    fig, (ax, bx) = plt.subplots(1, 2, figsize=(9, 3.6))
+    fig = Figure(figsize=(9, 3.6))
+    ax, bx = fig.subplots(1, 2)
     ax.plot(eps, h, "o-", ms=3, label="FE")
     a, ec = record["alpha_theory"], record["eps_c"]
     if a is not None and np.isfinite(a):
@@ -59,7 +155,6 @@ def plot_bifurcation(record: dict, path) -> None:
     bx.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=130)
-    plt.close(fig)
 
 
 def _element_excess(cell, state) -> np.ndarray:
@@ -101,20 +196,17 @@ def draw_deformed(ax, cell, state, zoom: float | None = None, lim: float | None 
 def plot_deformed(cell, states: dict, path, zoom: float | None = None) -> None:
     """Deformed cells (:func:`draw_deformed`), one panel per state (``states`` maps ``h`` to
     a state), written to ``path``."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure  # no pyplot: the caller's backend is left alone
 
     n = len(states)
-    fig, axes = plt.subplots(1, n, figsize=(3.6 * n, 2.6), squeeze=False)
+    fig = Figure(figsize=(3.6 * n, 2.6))
+    axes = fig.subplots(1, n, squeeze=False)
     for ax, (h, st) in zip(axes[0], sorted(states.items())):
         pc = draw_deformed(ax, cell, st, zoom)
         ax.set_title(f"h = {h:.3g}, eps = {st.eps:.4f}", fontsize=9)
         fig.colorbar(pc, ax=ax, shrink=0.7)
     fig.tight_layout()
     fig.savefig(path, dpi=130)
-    plt.close(fig)
 
 
 def write_vtu(cell, state, path) -> None:

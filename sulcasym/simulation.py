@@ -39,7 +39,29 @@ from outer.errors import ParameterError
 from .constants import InnerConstants
 from .theory import alpha as theory_alpha
 
-__all__ = ["compare", "run_comparison", "window_spread"]
+__all__ = ["compare", "run_comparison", "window_spread", "branch_row", "check_simulation_period",
+           "SIM_L_MIN", "SIM_L_MAX", "L_R_MAX"]
+
+# The slab cell's mesh and nucleation schedule are exercised for 0.5 <= L <= 8
+# (docs/slab_simulations.md); up to 16 the cost is at most about twice that of L = 8.
+SIM_L_MIN, SIM_L_MAX = 0.5, 16.0
+# The bending length must stay below the smallest tip depth of the fit (h >= 0.005 full,
+# 0.012 quick): a fold rounded on a larger scale than h is no longer a crease.
+L_R_MAX = 0.005
+
+
+def check_simulation_period(L, name: str = "L") -> float:
+    """A period the slab FE can simulate: ``SIM_L_MIN <= L <= SIM_L_MAX`` (see above)."""
+    from outer.validate import check_real
+
+    return check_real(L, name, lo=SIM_L_MIN, hi=SIM_L_MAX,
+                      reason="the slab cell's mesh and nucleation are exercised for 0.5 <= L <= 8")
+
+
+def branch_row(p) -> dict:
+    """One branch point (a :class:`inner.slab_branch.SlabBranchPoint`) as a record row, with
+    the energy per period (the cell holds half a period)."""
+    return asdict(p) | {"energy_per_period": 2.0 * p.energy_excess}
 
 log = logging.getLogger(__name__)
 
@@ -116,7 +138,7 @@ def compare(result, constants: InnerConstants, h_energy: float = 0.07) -> dict:
         "regularisation": (f"surface bending energy, l_r = {spec.l_r:g}" if spec.l_r > 0
                            else "mesh only (no surface bending energy)"),
         "continuation": "tip-depth control (bordered Newton in eps)",
-        "branch": [asdict(p) | {"energy_per_period": 2.0 * p.energy_excess} for p in result.points],
+        "branch": [branch_row(p) for p in result.points],
     }
 
 
@@ -142,9 +164,19 @@ def _dipole_from_branch(h, slope, fit_range, eps_c, n_creases: int = 1) -> float
     return dipole_from_energy_slope(float(k0), eps_c)
 
 
-def run_comparison(spec, constants: InnerConstants, progress=None):
-    """Simulate ``spec`` and compare; returns ``(result, record)``."""
+def run_comparison(spec, constants: InnerConstants, progress=None, on_point=None):
+    """Simulate ``spec`` and compare; returns ``(result, record)``.
+
+    ``progress(message)`` reports stages; ``on_point(row)`` receives each branch point as it
+    converges (a :func:`branch_row` dict, in the order traced), so a caller can write the
+    branch incrementally; an exception raised there (e.g. ``KeyboardInterrupt``) ends the run.
+    """
     from inner.slab_run import simulate
 
-    result = simulate(spec, progress=progress)
+    check_simulation_period(spec.L, "spec.L")
+    if not isinstance(constants, InnerConstants):
+        raise ParameterError(f"constants must be an InnerConstants, got {type(constants).__name__}",
+                             parameter="constants")
+    tap = None if on_point is None else (lambda p: on_point(branch_row(p)))
+    result = simulate(spec, progress=progress, on_point=tap)
     return result, compare(result, constants)

@@ -19,14 +19,18 @@ from dataclasses import dataclass
 import numpy as np
 
 from outer.errors import ParameterError
-from outer.thresholds import mode_thresholds
+from outer.modes import SUPPORTS, Slab
+from outer.thresholds import longest_stable_period as _longest_stable_period
+from outer.validate import check_choice, check_int, check_period, check_periods, check_strain
 
 from .bifurcation import bifurcation_system
 from .constants import InnerConstants, load_cached_constants
 from .energy import reduced_energy_of
 from .patterns import Pattern
 
-__all__ = ["PatternResult", "WavelengthResult", "alpha", "reduced_energy", "alpha_curve",
+L_RANGE = (0.25, 12.0)  # default wavelength search range, in thicknesses
+
+__all__ = ["L_RANGE", "PatternResult", "WavelengthResult", "alpha", "reduced_energy", "alpha_curve",
            "longest_stable_period", "select_wavelength"]
 
 
@@ -47,7 +51,12 @@ class PatternResult:
 
 
 def _constants(constants: InnerConstants | None) -> InnerConstants:
-    return load_cached_constants() if constants is None else constants
+    if constants is None:
+        return load_cached_constants()
+    if not isinstance(constants, InnerConstants):
+        raise ParameterError(f"constants must be an InnerConstants (or None for the package's "
+                             f"cache), got {type(constants).__name__}", parameter="constants")
+    return constants
 
 
 def alpha(L: float, support: str = "sliding", faces: str = "one",
@@ -58,7 +67,7 @@ def alpha(L: float, support: str = "sliding", faces: str = "one",
     an invalid pattern or a flat slab already linearly unstable at ``eps_c``.
     """
     c = _constants(constants)
-    pattern = Pattern(support=support, L=L, faces=faces)
+    pattern = Pattern(support=support, L=check_period(L), faces=faces)
     system = bifurcation_system(pattern.sources(), pattern.slab, c, pattern.L)
     per = system.depths_squared_per_delta()
     if not np.allclose(per, per[0], rtol=1e-8, atol=0.0):
@@ -75,32 +84,22 @@ def reduced_energy(L: float, support: str = "sliding", faces: str = "one",
 
 def alpha_curve(Ls, support: str = "sliding", faces: str = "one",
                 constants: InnerConstants | None = None) -> list[PatternResult]:
-    """:func:`alpha` for each period in ``Ls`` (constants loaded once)."""
+    """:func:`alpha` for each period in ``Ls`` (a sequence of numbers, not a string;
+    constants loaded once)."""
+    Ls = check_periods(Ls)
     c = _constants(constants)
     return [alpha(L, support, faces, c) for L in Ls]
 
 
 def longest_stable_period(support: str, eps: float) -> float:
-    """Largest period for which the flat slab is linearly stable at ``eps`` (``inf`` if all).
+    """Largest period ``L <= 1e3`` for which the flat slab is linearly stable at ``eps``
+    (``inf`` if all are; :func:`outer.thresholds.longest_stable_period`).
 
     Supported slabs have no threshold below Biot's. An unsupported slab buckles flexurally at
     long wavelengths: this solves ``eps_buckle(k = 2 pi / L) = eps`` for ``L``.
     """
-    if support != "free":
-        return float("inf")
-    from scipy.optimize import brentq  # lazy: keeps `sulcasym alpha` start-up short
-
-    slab = Pattern("free", 1.0).slab
-
-    def excess(k):
-        t = mode_thresholds(k, slab)
-        return (t[0].eps if t else 1.0) - eps
-
-    k_hi = 2 * np.pi / 0.05
-    k_lo = 1e-3
-    while excess(k_lo) > 0:
-        k_lo /= 10
-    return float(2 * np.pi / brentq(excess, k_lo, k_hi, xtol=1e-12))
+    check_choice(support, "support", SUPPORTS)
+    return _longest_stable_period(Slab(bottom=support), check_strain(eps))
 
 
 @dataclass(frozen=True)
@@ -124,16 +123,28 @@ def select_wavelength(support: str = "sliding", faces: str = "one",
                       n_grid: int = 80) -> WavelengthResult:
     """Minimise ``Delta E~(L)`` over ``L``: a log grid, then bounded Brent refinement.
 
-    The default range is ``0.25 <= L <= 12`` (in thicknesses), cut below the longest stable
-    period of an unsupported slab. ``at_boundary`` flags a minimum on the range's edge.
+    The default range is ``L_RANGE = (0.25, 12)`` (in thicknesses), cut below the longest
+    stable period of an unsupported slab; ``n_grid`` (``3 <= n_grid <= 1000``) grid points.
+    ``at_boundary`` flags a minimum on the range's edge.
     """
     from scipy.optimize import minimize_scalar  # lazy import (CLI start-up time)
 
+    check_choice(support, "support", SUPPORTS)
+    n_grid = check_int(n_grid, "n_grid", lo=3, hi=1000,
+                       reason="at least one interior point to refine; the cost is one alpha per point")
     c = _constants(constants)
-    lo, hi = L_range if L_range is not None else (0.25, 12.0)
-    hi = min(hi, 0.999 * longest_stable_period(support, c.eps_c))
-    if not (0 < lo < hi):
-        raise ParameterError(f"empty wavelength search range {lo} < L < {hi}")
+    if L_range is None:
+        L_range = L_RANGE
+    if isinstance(L_range, (str, bytes)) or len(L_range) != 2:
+        raise ParameterError(f"L_range = {L_range!r} must be a pair (L_min, L_max)", parameter="L_range")
+    lo, hi0 = check_period(L_range[0], "L_min"), check_period(L_range[1], "L_max")
+    L_stable = longest_stable_period(support, c.eps_c)
+    hi = min(hi0, 0.999 * L_stable)
+    if not lo < hi:
+        cut = (f" (the flat {support} slab is unstable at eps_c = {c.eps_c:.6f} for L >= "
+               f"{L_stable:.5g})" if hi < hi0 else "")
+        raise ParameterError(f"empty wavelength search range {lo:g} <= L <= {hi:g}{cut}; valid: "
+                             "L_min < L_max", parameter="L_min")
     grid = np.geomspace(lo, hi, n_grid)
     results = [alpha(L, support, faces, c) for L in grid]
     signs = np.sign([r.alpha for r in results])
@@ -143,7 +154,9 @@ def select_wavelength(support: str = "sliding", faces: str = "one",
             f"alpha changes sign between L = {grid[j - 1]:.4g} and L = {grid[j]:.4g} for "
             f"support = {support!r}, faces = {faces!r}: the sulci there are neither super- nor "
             "subcritical at this order (h**2 / delta diverges) and Delta E~ is unbounded, so "
-            "no wavelength is selected; pass L_range on one side of it, or use `alpha`")
+            "no wavelength is selected; restrict the search range to one side of it "
+            "(L_range in the API, --L-min/--L-max on the command line), or use `alpha`",
+            parameter="L_range")
     values = np.array([r.reduced_energy for r in results])
     i = int(np.argmin(values))
     at_boundary = i in (0, n_grid - 1)

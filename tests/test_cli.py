@@ -13,7 +13,7 @@ import sys
 import pytest
 
 from outer.biot import eps_biot
-from sulcasym import constants as constants_module
+from inner import cache as cache_module
 from sulcasym.cli import main
 from sulcasym.constants import InnerConstants
 from sulcasym.theory import alpha, select_wavelength
@@ -26,7 +26,7 @@ def cache(tmp_path, monkeypatch):
     path = tmp_path / "inner_constants.json"
     path.write_text(json.dumps({"eps_c": EPS_TEST, "a": A_TEST, "b": 1.0,
                                 "uncertainty": {}, "provenance": {"test": True}}))
-    monkeypatch.setattr(constants_module, "cache_path", lambda: path)
+    monkeypatch.setattr(cache_module, "default_path", lambda: path)
     return InnerConstants(EPS_TEST, A_TEST)
 
 
@@ -53,10 +53,10 @@ def test_thresholds_json(capsys):
     ["alpha", "--support", "sliding", "--L", "-2"],
 ])
 def test_bad_input_exits_nonzero_naming_parameter(argv, capsys):
-    with pytest.raises(SystemExit) as info:
-        main(argv)
-    assert info.value.code == 2
+    # reason: a usage error is returned as status 2 with one line on stderr (no usage dump)
+    assert main(argv) == 2
     err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1
     assert "--L" in err or "--support" in err
 
 
@@ -74,8 +74,10 @@ def test_alpha_json_matches_library(cache, capsys):
 def test_alpha_csv(cache, capsys):
     assert main(["alpha", "--support", "bonded", "--L", "2", "--csv"]) == 0
     lines = capsys.readouterr().out.strip().splitlines()
-    assert lines[0] == "L,alpha,reduced_energy"
-    L, a, e = map(float, lines[1].split(","))
+    assert lines[0] == "L,alpha,reduced_energy,nature"
+    *values, nature = lines[1].split(",")
+    L, a, e = map(float, values)
+    assert nature == ("supercritical" if a > 0 else "subcritical")
     assert a == pytest.approx(alpha(2.0, "bonded", "one", cache).alpha, rel=1e-14)
 
 
@@ -107,7 +109,7 @@ def test_plot_writes_png(cache, tmp_path, capsys):
 
 
 def test_missing_cache_is_a_clear_error(tmp_path, monkeypatch, capsys):
-    monkeypatch.setattr(constants_module, "cache_path", lambda: tmp_path / "none.json")
+    monkeypatch.setattr(cache_module, "default_path", lambda: tmp_path / "none.json")
     assert main(["alpha", "--support", "sliding", "--L", "2"]) == 2
     assert "sulcasym inner --recompute" in capsys.readouterr().err
 

@@ -1,0 +1,224 @@
+"""One validation layer for the scalar parameters of every public entry point.
+
+Scaling: lengths by the reference slab thickness; strains nominal; ``a``, ``b`` normalised by
+the crease-tip depth (``h = 1``).
+
+Every checker takes the value and its name, returns the value as a Python ``float`` (or
+``int``), and raises :class:`outer.errors.ParameterError` with one sentence naming the
+parameter, the valid range and why. The same checkers serve the library API, the loader of the
+inner-constant cache (:mod:`inner.cache`) and the CLI (``argparse`` types), so the three never
+disagree on what is valid.
+
+Ranges and their reasons
+------------------------
+``L`` (period): ``L_MIN <= L <= L_MAX`` = ``1e-3 <= L <= 1e3``. Above ``1e3`` the longest
+harmonic's flexural determinant of an unsupported slab (Euler strain ``pi**2 / (3 L**2) <
+3e-6``) is lost in round-off (measured: sign errors at ``L = 1e4``), the flat-stability check
+costs ``O(L)`` harmonics, and ``alpha`` has reached its isolated limit (sliding slab: 2.4956 at
+``L = 1e3``, 2.496 at ``L = inf``). Below ``1e-3`` the slab is a half-space on the scale of the
+period (``alpha ~ L**2`` to 12 digits from ``L = 0.1`` down), and the mode search meets
+wavenumbers ``k > 6e3`` whose thresholds are within round-off of Biot's.
+
+``eps`` (strain): ``0 < eps < eps_B`` (Biot's threshold), where the flat reference state is
+stable for the half-space.
+
+``a`` (dipole): ``A_MIN <= a <= A_MAX`` = ``-10 <= a <= -0.1``. The dipole must be negative: a
+sulcus relieves the compression, its energy falls with strain (``d Delta E / d eps = -k h**2``,
+``k > 0``, :func:`inner.multipole.dipole_from_energy_slope`), which in the reciprocity
+normalisation is a negative dipole; ``a >= 0`` would be a crease that stiffens the slab, and
+``alpha ~ 1 / a`` changes sign with it (a positive ``a`` makes every pattern "subcritical").
+Its size is of order one (this package computes -1.058, the paper -1.17); outside two decades
+about that the number is a unit or normalisation error, not a sulcus.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+import os
+from pathlib import Path
+
+import numpy as np
+
+from .errors import ParameterError
+
+__all__ = ["L_MIN", "L_MAX", "A_MIN", "A_MAX", "check_real", "check_int", "check_period",
+           "check_strain", "check_dipole", "check_periods", "check_choice", "check_output_file",
+           "check_output_dir"]
+
+L_MIN, L_MAX = 1e-3, 1e3
+A_MIN, A_MAX = -10.0, -0.1
+
+PERIOD_REASON = ("in slab thicknesses; above 1e3 the longest harmonic's flexural threshold is "
+                 "lost in round-off, below 1e-3 the slab is a half-space on the period's scale")
+DIPOLE_REASON = ("the dipole must be negative (a sulcus relieves the compression: its energy "
+                 "falls with strain) and of order one (computed: -1.058)")
+
+
+def _unwrap(value):
+    """A 0-d NumPy array of a real or integer dtype as its Python scalar (NumPy bools stay
+    rejected)."""
+    if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "fiu":
+        return value.item()
+    if isinstance(value, np.bool_):
+        return bool(value)
+    return value
+
+
+def _fmt(x: float) -> str:
+    return f"{x:g}"
+
+
+def check_real(value, name: str, *, lo: float | None = None, hi: float | None = None,
+               lo_open: bool = False, hi_open: bool = False, reason: str = "",
+               allow_nan: bool = False, allow_inf: bool = False) -> float:
+    """A real number (no bool, no string), finite, within ``[lo, hi]`` (open ends on request).
+
+    Parameters
+    ----------
+    value
+        The candidate: an ``int``, ``float`` or NumPy real scalar.
+    name
+        Its name in the message.
+    lo, hi
+        Bounds (``None``: unbounded).
+    lo_open, hi_open
+        Exclude the bound itself.
+    reason
+        Appended to the message (why the range is what it is).
+    allow_nan, allow_inf
+        Accept NaN (returned unchanged, e.g. "not computed") or an infinite value outside
+        the range check.
+
+    Returns
+    -------
+    float
+    """
+    why = f" ({reason})" if reason else ""
+    value = _unwrap(value)
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ParameterError(f"{name} must be a real number, got {value!r} "
+                             f"({type(value).__name__})", parameter=name)
+    x = float(value)
+    if math.isnan(x):
+        if allow_nan:
+            return x
+        raise ParameterError(f"{name} = nan is not a number", parameter=name)
+    if math.isinf(x) and allow_inf:
+        return x
+    rng = _range_text(name, lo, hi, lo_open, hi_open)
+    bad = (not math.isfinite(x)
+           or (lo is not None and (x < lo or (lo_open and x == lo)))
+           or (hi is not None and (x > hi or (hi_open and x == hi))))
+    if bad:
+        raise ParameterError(f"{name} = {value!r} is outside the valid range {rng}{why}",
+                             parameter=name)
+    return x
+
+
+def _range_text(name, lo, hi, lo_open, hi_open) -> str:
+    left = "" if lo is None else f"{_fmt(lo)} {'<' if lo_open else '<='} "
+    right = "" if hi is None else f" {'<' if hi_open else '<='} {_fmt(hi)}"
+    if lo is None and hi is None:
+        return "(finite)"
+    return f"{left}{name}{right}"
+
+
+def check_int(value, name: str, *, lo: int | None = None, hi: int | None = None,
+              reason: str = "") -> int:
+    """An integer count (no bool, no float, no string) within ``[lo, hi]``."""
+    why = f" ({reason})" if reason else ""
+    value = _unwrap(value)
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise ParameterError(f"{name} must be an integer, got {value!r} "
+                             f"({type(value).__name__})", parameter=name)
+    n = int(value)
+    if (lo is not None and n < lo) or (hi is not None and n > hi):
+        raise ParameterError(f"{name} = {n} is outside the valid range "
+                             f"{_range_text(name, lo, hi, False, False)}{why}", parameter=name)
+    return n
+
+
+def check_period(L, name: str = "L", *, allow_inf: bool = False) -> float:
+    """A reference period ``L_MIN <= L <= L_MAX`` (``inf`` too when ``allow_inf``: an
+    isolated source)."""
+    if allow_inf and isinstance(L, numbers.Real) and not isinstance(L, bool) and L == math.inf:
+        return math.inf
+    return check_real(L, name, lo=L_MIN, hi=L_MAX, reason=PERIOD_REASON)
+
+
+def check_periods(Ls, name: str = "Ls") -> list[float]:
+    """A non-empty sequence of periods (not a string), each :func:`check_period`."""
+    if isinstance(Ls, (str, bytes)) or not hasattr(Ls, "__iter__"):
+        raise ParameterError(f"{name} must be a sequence of periods, got {Ls!r}", parameter=name)
+    out = [check_period(L, f"{name}[{i}]") for i, L in enumerate(Ls)]
+    if not out:
+        raise ParameterError(f"{name} is empty: give at least one period", parameter=name)
+    return out
+
+
+def check_strain(eps, name: str = "eps", *, allow_beyond_biot: bool = False) -> float:
+    """A nominal compressive strain ``0 < eps < eps_B`` (``< 1`` when ``allow_beyond_biot``)."""
+    from .biot import eps_biot
+
+    if allow_beyond_biot:
+        return check_real(eps, name, lo=0.0, hi=1.0, lo_open=True, hi_open=True,
+                          reason="a compression below total collapse")
+    return check_real(eps, name, lo=0.0, hi=eps_biot(), lo_open=True, hi_open=True,
+                      reason="Biot's threshold eps_B bounds the stable flat state")
+
+
+def check_dipole(a, name: str = "a") -> float:
+    """The dipole strength ``A_MIN <= a <= A_MAX`` (negative, of order one: see the module)."""
+    return check_real(a, name, lo=A_MIN, hi=A_MAX, reason=DIPOLE_REASON)
+
+
+def check_choice(value, name: str, choices) -> str:
+    """One of ``choices`` (strings), exactly."""
+    if not isinstance(value, str) or value not in choices:
+        raise ParameterError(f"{name} = {value!r} is not one of {', '.join(choices)}",
+                             parameter=name)
+    return value
+
+
+def _writable_dir(d: Path) -> bool:
+    return d.is_dir() and os.access(d, os.W_OK | os.X_OK)
+
+
+def check_output_file(path, name: str = "out", *, suffixes=None) -> Path:
+    """An output file that can be written: its folder exists and is writable, the path is not
+    a folder, and (if given) its suffix is one of ``suffixes``. Checked before a computation,
+    so that nothing is computed for a result that cannot be saved."""
+    p = Path(path)
+    if p.is_dir():
+        raise ParameterError(f"{name} = {str(path)!r} is a folder; give a file name", parameter=name)
+    if suffixes is not None and p.suffix.lower().lstrip(".") not in suffixes:
+        raise ParameterError(f"{name} = {str(path)!r}: the file type {p.suffix or '(none)'!r} is not "
+                             f"one of {', '.join('.' + x for x in sorted(suffixes))}", parameter=name)
+    parent = p.parent if str(p.parent) else Path(".")
+    if not _writable_dir(parent):
+        why = "does not exist" if not parent.exists() else "is not a writable folder"
+        raise ParameterError(f"{name} = {str(path)!r}: its folder {str(parent)!r} {why}",
+                             parameter=name)
+    if p.exists() and not os.access(p, os.W_OK):
+        raise ParameterError(f"{name} = {str(path)!r} exists and is not writable", parameter=name)
+    return p
+
+
+def check_output_dir(path, name: str = "out") -> Path:
+    """An output folder: an existing writable folder, or a path whose nearest existing
+    ancestor is a writable folder (it will be created)."""
+    p = Path(path)
+    if p.exists():
+        if not p.is_dir():
+            raise ParameterError(f"{name} = {str(path)!r} exists and is not a folder", parameter=name)
+        if not _writable_dir(p):
+            raise ParameterError(f"{name} = {str(path)!r} is not a writable folder", parameter=name)
+        return p
+    anc = p.absolute().parent
+    while not anc.exists():
+        anc = anc.parent
+    if not _writable_dir(anc):
+        raise ParameterError(f"{name} = {str(path)!r} cannot be created: {str(anc)!r} is not a "
+                             "writable folder", parameter=name)
+    return p
