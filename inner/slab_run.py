@@ -17,6 +17,7 @@ import numpy as np
 
 from outer.biot import eps_biot
 from outer.errors import ConvergenceError, ParameterError
+from outer.validate import check_bending_length, check_simulation_period
 
 from .slab import CellState, SlabCell
 from .slab_branch import AlphaFit, fit_alpha, fit_alpha_energy, nucleate, trace_depths, transfer
@@ -73,10 +74,8 @@ class SimulationSpec:
     l_r: float = 0.0
 
     def __post_init__(self):
-        if not (np.isfinite(self.L) and self.L > 0):
-            raise ParameterError(f"L = {self.L!r} must be a finite positive period")
-        if not (np.isfinite(self.l_r) and self.l_r >= 0):
-            raise ParameterError(f"l_r = {self.l_r!r} must be a finite length >= 0")
+        object.__setattr__(self, "L", check_simulation_period(self.L))
+        object.__setattr__(self, "l_r", check_bending_length(self.l_r))
         if self.faces == "both" and self.support != "free":
             raise ParameterError("sulci on both faces are simulated for the free (unsupported) slab only")
 

@@ -36,6 +36,7 @@ from __future__ import annotations
 import math
 import numbers
 import os
+import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -44,10 +45,17 @@ from .errors import ParameterError
 
 __all__ = ["L_MIN", "L_MAX", "A_MIN", "A_MAX", "check_real", "check_int", "check_period",
            "check_strain", "check_dipole", "check_periods", "check_choice", "check_output_file",
-           "check_output_dir"]
+           "check_output_dir", "SIM_L_MIN", "SIM_L_MAX", "L_R_MAX", "check_simulation_period",
+           "check_bending_length"]
 
 L_MIN, L_MAX = 1e-3, 1e3
 A_MIN, A_MAX = -10.0, -0.1
+# Slab FE (`sulcasym simulate`): the cell's mesh and nucleation schedule are exercised for
+# 0.5 <= L <= 8 (docs/slab_simulations.md); up to 16 the cost is at most about twice L = 8's.
+SIM_L_MIN, SIM_L_MAX = 0.5, 16.0
+# The bending length must stay below the smallest fitted tip depth (h >= 0.005 full, 0.012
+# quick): a fold rounded on a larger scale than h is no longer a crease.
+L_R_MAX = 0.005
 
 PERIOD_REASON = ("in slab thicknesses; above 1e3 the longest harmonic's flexural threshold is "
                  "lost in round-off, below 1e-3 the slab is a half-space on the period's scale")
@@ -173,6 +181,18 @@ def check_dipole(a, name: str = "a") -> float:
     return check_real(a, name, lo=A_MIN, hi=A_MAX, reason=DIPOLE_REASON)
 
 
+def check_simulation_period(L, name: str = "L") -> float:
+    """A period the slab FE simulates: ``SIM_L_MIN <= L <= SIM_L_MAX`` = ``0.5 <= L <= 16``."""
+    return check_real(L, name, lo=SIM_L_MIN, hi=SIM_L_MAX,
+                      reason="the slab cell's mesh and nucleation are exercised for 0.5 <= L <= 8")
+
+
+def check_bending_length(l_r, name: str = "l_r") -> float:
+    """The surface bending length ``0 <= l_r <= L_R_MAX = 0.005`` (0: no bending energy)."""
+    return check_real(l_r, name, lo=0.0, hi=L_R_MAX,
+                      reason="below the smallest tip depth of the fit, h = 0.005")
+
+
 def check_choice(value, name: str, choices) -> str:
     """One of ``choices`` (strings), exactly."""
     if not isinstance(value, str) or value not in choices:
@@ -182,7 +202,17 @@ def check_choice(value, name: str, choices) -> str:
 
 
 def _writable_dir(d: Path) -> bool:
-    return d.is_dir() and os.access(d, os.W_OK | os.X_OK)
+    """``d`` is a folder in which a file can be created (tried: permission bits do not bind
+    every user, and some file systems refuse writes whatever the bits say)."""
+    if not d.is_dir():
+        return False
+    try:
+        fd, probe = tempfile.mkstemp(dir=d, prefix=".sulcasym-write-probe-")
+    except OSError:
+        return False
+    os.close(fd)
+    os.unlink(probe)
+    return True
 
 
 def check_output_file(path, name: str = "out", *, suffixes=None) -> Path:
@@ -200,25 +230,27 @@ def check_output_file(path, name: str = "out", *, suffixes=None) -> Path:
         why = "does not exist" if not parent.exists() else "is not a writable folder"
         raise ParameterError(f"{name} = {str(path)!r}: its folder {str(parent)!r} {why}",
                              parameter=name)
-    if p.exists() and not os.access(p, os.W_OK):
-        raise ParameterError(f"{name} = {str(path)!r} exists and is not writable", parameter=name)
+    if p.exists():
+        try:
+            with open(p, "a"):
+                pass
+        except OSError as exc:
+            raise ParameterError(f"{name} = {str(path)!r} exists and cannot be written "
+                                 f"({exc.strerror})", parameter=name) from None
     return p
 
 
 def check_output_dir(path, name: str = "out") -> Path:
-    """An output folder: an existing writable folder, or a path whose nearest existing
-    ancestor is a writable folder (it will be created)."""
+    """An output folder: an existing writable folder, or one that is created here (with its
+    parents), before the computation that will fill it."""
     p = Path(path)
-    if p.exists():
-        if not p.is_dir():
-            raise ParameterError(f"{name} = {str(path)!r} exists and is not a folder", parameter=name)
-        if not _writable_dir(p):
-            raise ParameterError(f"{name} = {str(path)!r} is not a writable folder", parameter=name)
-        return p
-    anc = p.absolute().parent
-    while not anc.exists():
-        anc = anc.parent
-    if not _writable_dir(anc):
-        raise ParameterError(f"{name} = {str(path)!r} cannot be created: {str(anc)!r} is not a "
-                             "writable folder", parameter=name)
+    if p.exists() and not p.is_dir():
+        raise ParameterError(f"{name} = {str(path)!r} exists and is not a folder", parameter=name)
+    try:
+        p.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ParameterError(f"{name} = {str(path)!r} cannot be created ({exc.strerror})",
+                             parameter=name) from None
+    if not _writable_dir(p):
+        raise ParameterError(f"{name} = {str(path)!r} is not a writable folder", parameter=name)
     return p

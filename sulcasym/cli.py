@@ -25,6 +25,8 @@ from .cli_common import CliUsageError, Parser, emit_error
 
 __all__ = ["main", "build_parser", "COMMANDS"]
 
+log = logging.getLogger("sulcasym.cli")
+
 # the subcommands, in the order of the help text; a new one is one more entry here
 COMMANDS = [cli_thresholds, cli_theory.Alpha, cli_theory.Wavelength, cli_theory.Plot, cli_inner,
             cli_simulate]
@@ -73,14 +75,16 @@ def main(argv: list[str] | None = None) -> int:
             return emit_error(cmd, str(exc), _flag_parameter(str(exc)), want_json)
         logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
                             format="%(levelname)s %(name)s: %(message)s")
+        log.info("started: %s", " ".join(argv))
         try:
             return int(args.handler(args))
         except ParameterError as exc:
             return emit_error(cmd, str(exc), exc.parameter, want_json)
         except SulcasymError as exc:
             return emit_error(cmd, str(exc), None, want_json)
-    except KeyboardInterrupt:
-        print(f"sulcasym {cmd}: interrupted".replace("  ", " "), file=sys.stderr)
+    except KeyboardInterrupt as exc:
+        detail = f"; {exc}" if str(exc) else ""
+        print(f"sulcasym{' ' + cmd if cmd else ''}: interrupted{detail}", file=sys.stderr)
         return 130
     except BrokenPipeError:
         # the reader closed stdout (e.g. `| head`): it has what it wanted; leave quietly, and

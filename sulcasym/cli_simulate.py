@@ -14,12 +14,12 @@ import argparse
 import sys
 import time
 
-from outer.validate import check_dipole, check_int, check_output_dir, check_real, check_strain
+from outer.validate import (L_R_MAX, SIM_L_MAX, SIM_L_MIN, check_bending_length, check_dipole,
+                            check_int, check_output_dir, check_simulation_period, check_strain)
 
 from . import __version__
 from .cli_common import (add_constants, add_faces, add_support, constants_from, emit_json,
                          input_spec, json_safe, _type)
-from .simulation import L_R_MAX, SIM_L_MAX, SIM_L_MIN, check_simulation_period
 
 NAME = "simulate"
 HELP = "full nonlinear FE of a slab cell: branch vs theory"
@@ -43,8 +43,7 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--a", type=_type(check_dipole, "real"), default=None,
                         help="inner dipole strength, -10 <= a <= -0.1 (default: --constants or "
                              "the package cache)")
-    parser.add_argument("--l-r", type=_type(lambda v: check_real(
-        v, "l_r", lo=0.0, hi=L_R_MAX, reason="below the smallest fitted tip depth"), "real"),
+    parser.add_argument("--l-r", type=_type(check_bending_length, "real"),
                         default=0.0, help=f"surface bending regularisation length, 0 <= l_r <= "
                                           f"{L_R_MAX:g} (0: none, the mesh alone)")
     parser.add_argument("--stability-every", type=_type(lambda v: check_int(
@@ -86,9 +85,8 @@ def run(args) -> int:
         result, record = run_comparison(spec, constants, progress, on_point=files.point)
     except KeyboardInterrupt:
         files.abort("interrupted", "interrupted by the user (Ctrl-C)")
-        print(f"sulcasym simulate: {len(files.points)} branch points saved in {out}/branch.csv "
-              "(result.json: status interrupted)", file=sys.stderr)
-        raise
+        raise KeyboardInterrupt(f"{len(files.points)} branch points saved in {out}/branch.csv "
+                                "(result.json: status interrupted)") from None
     except Exception as exc:
         files.abort("failed", f"{type(exc).__name__}: {exc}")
         raise

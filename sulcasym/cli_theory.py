@@ -128,6 +128,8 @@ class Plot:
         parser.add_argument("--points", type=count("points", 2, 1000, "periods on a log grid"),
                             default=200, help="number of periods, 2 <= points <= 1000")
         add_constants(parser)
+        parser.add_argument("--json", action="store_true",
+                            help="print JSON (the file written, the poles and the minimum)")
 
     @staticmethod
     def run(args) -> int:
@@ -142,11 +144,19 @@ class Plot:
                 f"--L-max = {args.L_max:g}: the flat {args.support} slab is linearly unstable at "
                 f"eps_c = {c.eps_c:.6f} for L >= {L_stable:.5g}; valid: --L-max < {L_stable:.5g}",
                 parameter="L_max")
-        from .plotting import plot_alpha, plot_energy  # matplotlib only when plotting
+        from .plotting import energy_minimum, plot_alpha, plot_energy, poles  # matplotlib only here
 
         Ls = np.geomspace(args.L_min, args.L_max, args.points)
         results = alpha_curve(Ls, args.support, args.faces, c)
         fig = (plot_alpha if args.what == "alpha" else plot_energy)(results)
         fig.savefig(out, dpi=150, bbox_inches="tight")
-        print(f"wrote {out}")
+        a = np.array([r.alpha for r in results])
+        E = np.array([r.reduced_energy for r in results])
+        i, edge = energy_minimum(Ls, a, E)
+        if args.json:
+            emit_json({"wrote": str(out), **_constants_json(c), "poles": poles(Ls, a),
+                       "minimum": None if i is None else {"L": float(Ls[i]), "reduced_energy":
+                                                          float(E[i]), "at_range_edge": edge}}, args)
+        else:
+            print(f"wrote {out}")
         return 0

@@ -35,28 +35,12 @@ import numpy as np
 from inner.multipole import dipole_from_energy_slope
 from inner.slab_branch import fit_alpha, fit_alpha_energy
 from outer.errors import ParameterError
+from outer.validate import check_simulation_period
 
 from .constants import InnerConstants
 from .theory import alpha as theory_alpha
 
-__all__ = ["compare", "run_comparison", "window_spread", "branch_row", "check_simulation_period",
-           "SIM_L_MIN", "SIM_L_MAX", "L_R_MAX"]
-
-# The slab cell's mesh and nucleation schedule are exercised for 0.5 <= L <= 8
-# (docs/slab_simulations.md); up to 16 the cost is at most about twice that of L = 8.
-SIM_L_MIN, SIM_L_MAX = 0.5, 16.0
-# The bending length must stay below the smallest tip depth of the fit (h >= 0.005 full,
-# 0.012 quick): a fold rounded on a larger scale than h is no longer a crease.
-L_R_MAX = 0.005
-
-
-def check_simulation_period(L, name: str = "L") -> float:
-    """A period the slab FE can simulate: ``SIM_L_MIN <= L <= SIM_L_MAX`` (see above)."""
-    from outer.validate import check_real
-
-    return check_real(L, name, lo=SIM_L_MIN, hi=SIM_L_MAX,
-                      reason="the slab cell's mesh and nucleation are exercised for 0.5 <= L <= 8")
-
+__all__ = ["compare", "run_comparison", "window_spread", "branch_row"]
 
 def branch_row(p) -> dict:
     """One branch point (a :class:`inner.slab_branch.SlabBranchPoint`) as a record row, with
