@@ -29,7 +29,7 @@ from pathlib import Path
 from outer.errors import ParameterError, SulcasymError
 from outer.validate import check_dipole, check_output_file, check_real, check_strain
 
-__all__ = ["recompute", "load", "validate", "write", "default_path", "output_path", "SCHEMA"]
+__all__ = ["recompute", "load", "validate", "write", "write_text_atomic", "default_path", "output_path", "SCHEMA"]
 
 log = logging.getLogger(__name__)
 
@@ -130,17 +130,25 @@ def load(path=None) -> dict:
     return validate(data, p)
 
 
-def write(data: dict, path) -> Path:
-    """Write ``data`` as JSON to ``path`` atomically (temporary file in the same folder,
-    flush, ``fsync``, ``os.replace``); returns the path."""
+def write_text_atomic(path, text: str) -> Path:
+    """Write ``text`` to ``path`` atomically: a temporary file in the same folder, flushed
+    and ``fsync``-ed, then ``os.replace``-d over ``path`` (a reader sees the old file or the
+    new one; an interrupted write leaves the old one and no temporary file). The file gets
+    the old file's permissions, or the default ones (``0o666`` less the umask)."""
     out = Path(path)
-    text = json.dumps(data, indent=1, default=float) + "\n"
+    try:
+        mode = out.stat().st_mode & 0o777
+    except FileNotFoundError:
+        umask = os.umask(0)
+        os.umask(umask)
+        mode = 0o666 & ~umask
     fd, tmp = tempfile.mkstemp(dir=out.parent, prefix=f".{out.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "w") as f:
             f.write(text)
             f.flush()
             os.fsync(f.fileno())
+        os.chmod(tmp, mode)
         os.replace(tmp, out)
     except BaseException:
         try:
@@ -157,6 +165,11 @@ def write(data: dict, path) -> Path:
     except OSError:
         pass
     return out
+
+
+def write(data: dict, path) -> Path:
+    """Write ``data`` as JSON to ``path`` atomically (:func:`write_text_atomic`)."""
+    return write_text_atomic(path, json.dumps(data, indent=1, default=float) + "\n")
 
 
 def output_path(quick: bool = False, path=None) -> Path:

@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from outer.errors import ParameterError
 from outer.halfspace import homogeneous_solution
 
 from .multipole import reciprocity_coefficients
@@ -105,6 +106,6 @@ def extrapolate_quadrupole(rows: list[dict], rho_mins=(4.0, 6.0, 8.0)) -> dict:
                     fits.append({"rho_range": [float(rho[idx][0]), float(rho[idx][-1])], "model": "C+D" if with_d else "C",
                                  "b": f[0], "C": f[1]})
     if not fits:
-        raise ValueError(f"too few annuli ({len(rows)}) to extrapolate b: the domain R/h is too small")
+        raise ParameterError(f"too few annuli ({len(rows)}) to extrapolate b: the domain R/h is too small")
     vals = np.array([f["b"] for f in fits])
     return {"b": float(np.median(vals)), "b_fit_range": float(np.ptp(vals)), "fits": fits}

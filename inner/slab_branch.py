@@ -41,7 +41,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from outer.errors import ConvergenceError
+from outer.errors import ConvergenceError, ParameterError
 
 from .slab import CellState, SlabCell
 from .solver import NewtonOptions
@@ -254,7 +254,7 @@ def trace_arclength(cell: SlabCell, prev: CellState, st: CellState, n_steps: int
     """
     h0, h1 = cell.h(prev), cell.h(st)
     if h1 == h0:
-        raise ValueError("the two starting states must differ in tip depth")
+        raise ParameterError("the two starting states must differ in tip depth")
     sigma = abs(st.eps - prev.eps) / abs(h1 - h0) or 1.0
     out_p, out_s = [], []
     opt = NewtonOptions(max_iter=25)
@@ -307,7 +307,7 @@ def fit_alpha(h, eps, h_lo: float = 0.0, h_hi: float = np.inf, order: int = 1) -
     cols = [np.ones_like(h), h**2] + ([h**3] if order >= 2 else [])
     V = np.column_stack(cols)
     if len(h) < V.shape[1]:
-        raise ValueError(f"need at least {V.shape[1]} branch points in [{h_lo}, {h_hi}], got {len(h)}")
+        raise ParameterError(f"need at least {V.shape[1]} branch points in [{h_lo}, {h_hi}], got {len(h)}")
     coef, *_ = np.linalg.lstsq(V, eps, rcond=None)
     dof = max(1, len(h) - V.shape[1])
     r = eps - V @ coef

@@ -7,7 +7,8 @@ way a run can end into an exit status:
 - 0: success (also when the reader of stdout closes the pipe early: ``... | head``);
 - 2: invalid input or a failed computation: one line ``sulcasym CMD: error: ...`` on stderr,
   and with ``--json`` the object ``{"error": ..., "parameter": ...}`` on stdout;
-- 130: interrupted (Ctrl-C), one line on stderr.
+- 130: interrupted (Ctrl-C), one line on stderr;
+- 1: an internal error (a bug): one line, and the traceback with ``-v``.
 """
 
 from __future__ import annotations
@@ -82,6 +83,14 @@ def main(argv: list[str] | None = None) -> int:
             return emit_error(cmd, str(exc), exc.parameter, want_json)
         except SulcasymError as exc:
             return emit_error(cmd, str(exc), None, want_json)
+        except (KeyboardInterrupt, BrokenPipeError):
+            raise
+        except Exception as exc:  # a bug, not bad input: one line, the traceback with -v
+            if args.verbose:
+                raise
+            emit_error(cmd, f"internal error ({type(exc).__name__}: {exc}); please report it "
+                            "with the traceback that -v prints", None, want_json)
+            return 1
     except KeyboardInterrupt as exc:
         detail = f"; {exc}" if str(exc) else ""
         print(f"sulcasym{' ' + cmd if cmd else ''}: interrupted{detail}", file=sys.stderr)

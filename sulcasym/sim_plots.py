@@ -9,10 +9,11 @@ from __future__ import annotations
 import csv
 import json
 import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
+
+from inner.cache import write_text_atomic
 
 __all__ = ["plot_bifurcation", "plot_deformed", "draw_deformed", "write_vtu", "write_branch_csv",
            "RunFiles", "load_run"]
@@ -29,25 +30,9 @@ def _csv_line(p: dict) -> str:
     return ",".join(_csv_value(p[k]) for k in _CSV_FIELDS) + "\n"
 
 
-def _write_atomic(path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file in the same folder (flush, fsync,
-    ``os.replace``): a reader sees the old file or the new one."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
 def write_branch_csv(record: dict, path) -> None:
     """The branch points of a comparison record as CSV (one row per point), atomically."""
-    _write_atomic(path, ",".join(_CSV_FIELDS) + "\n" + "".join(_csv_line(p) for p in record["branch"]))
+    write_text_atomic(path, ",".join(_CSV_FIELDS) + "\n" + "".join(_csv_line(p) for p in record["branch"]))
 
 
 class RunFiles:
@@ -104,7 +89,7 @@ class RunFiles:
     def _write_result(self, data: dict) -> None:
         from .cli_common import json_safe
 
-        _write_atomic(self.out / "result.json", json.dumps(json_safe(data), indent=2))
+        write_text_atomic(self.out / "result.json", json.dumps(json_safe(data), indent=2))
 
 
 def load_run(out) -> dict:
