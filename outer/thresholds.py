@@ -188,7 +188,7 @@ def check_flat_stable(slab: Slab, eps: float, L: float | None) -> None:
         return
     k = float(ks[int(np.argmax(flipped))])
     t = mode_thresholds(k, slab, eps_max=eps)[:1]
-    where = "" if not t else f" ({t[0].family} mode k = {k:.4g} buckles at eps = {t[0].eps:.6f})"
+    where = "" if not t else f" ({t[0].family} mode k = {k:.4g} buckles at eps = {t[0].eps:.6g})"
     L_stable = longest_stable_period(slab, eps)
     raise ParameterError(
         f"the flat {slab.bottom}-bottom slab of period L = {L:g} is linearly unstable at "
