@@ -31,6 +31,12 @@ from pathlib import Path
 
 SULCASYM = [sys.executable, "-m", "sulcasym"]
 CPU_LIMIT = 10.0  # seconds of CPU per row (load-independent; wall time is reported too)
+def _default_sigint():
+    """In the child: Ctrl-C acts (a shell starts background jobs with SIGINT ignored, and
+    Python then installs no KeyboardInterrupt handler)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 ENV = dict(os.environ, OMP_NUM_THREADS="1", MKL_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1")
 
 
@@ -145,7 +151,8 @@ def run_cli(row, timeout: float) -> dict:
     label, argv, expect, how = row
     t0 = time.perf_counter()
     p = subprocess.Popen(SULCASYM + argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                         text=True, env=ENV)
+                         text=True, env=ENV,
+                         preexec_fn=_default_sigint)
     got = {"out": [], "err": []}
     ready = threading.Event()
 

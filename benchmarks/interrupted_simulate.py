@@ -22,6 +22,12 @@ import tempfile
 import time
 from pathlib import Path
 
+def _default_sigint():
+    """In the child: Ctrl-C acts (a shell starts background jobs with SIGINT ignored, and
+    Python then installs no KeyboardInterrupt handler)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 ENV = dict(os.environ, OMP_NUM_THREADS="1", MKL_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1")
 
 
@@ -37,7 +43,8 @@ def main(argv=None) -> int:
     cmd = [sys.executable, "-m", "sulcasym", "simulate", "--support", "sliding", "--L", "2",
            "--quick", "--out", str(out)]
     t0 = time.perf_counter()
-    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=ENV)
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=ENV,
+                         preexec_fn=_default_sigint)
     csv = out / "branch.csv"
     while time.perf_counter() - t0 < a.timeout and p.poll() is None:
         if csv.exists() and len(csv.read_text().splitlines()) - 1 >= a.points:
@@ -45,7 +52,7 @@ def main(argv=None) -> int:
         time.sleep(0.5)
     t_int = time.perf_counter() - t0
     p.send_signal(signal.SIGINT)
-    _, err = p.communicate(timeout=120)
+    _, err = p.communicate(timeout=600)
     lines = [ln for ln in err.splitlines() if not ln.startswith("[simulate")]
     from sulcasym.sim_plots import load_run
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import re
 import sys
 
 from outer.errors import ParameterError
@@ -20,7 +21,8 @@ from outer.validate import L_MAX, L_MIN, check_int, check_period, check_real
 from . import __version__
 from .patterns import FACES
 
-__all__ = ["Parser", "CliUsageError", "StoreOnce", "period", "real", "count", "add_support",
+__all__ = ["Parser", "CliUsageError", "StoreOnce", "checked_type", "period", "real", "count",
+           "add_support",
            "add_faces", "add_constants", "constants_from", "emit_json", "emit_error", "json_safe",
            "input_spec"]
 
@@ -62,6 +64,10 @@ class Parser(argparse.ArgumentParser):
     def __init__(self, *a, **kw):
         kw.setdefault("formatter_class", _DefaultsFormatter)
         super().__init__(*a, **kw)
+        # `--a -1e-9`, `--a -inf`: a negative number in any float notation is a value, not a
+        # flag (argparse's own pattern knows only -1 and -1.5)
+        self._negative_number_matcher = re.compile(
+            r"^-(\d+\.?\d*|\d*\.\d+)([eE][-+]?\d+)?$|^-(inf|infinity|nan)$", re.IGNORECASE)
 
     def add_argument(self, *names, **kw):
         if names and names[0].startswith("-") and "action" not in kw:
@@ -72,7 +78,9 @@ class Parser(argparse.ArgumentParser):
         raise CliUsageError(message)
 
 
-def _type(check, what):
+def checked_type(check, what: str):
+    """argparse type: parse the text as a real (`what = "real"`) or an integer (`"int"`), then
+    apply `check` (an :mod:`outer.validate` checker); its message becomes argparse's."""
     def parse(text: str):
         try:
             value = float(text) if what == "real" else int(text)
@@ -86,18 +94,18 @@ def _type(check, what):
     return parse
 
 
-period = _type(check_period, "real")
+period = checked_type(check_period, "real")
 period.__doc__ = f"argparse type for a period ``{PERIOD_RANGE}`` (:func:`outer.validate.check_period`)."
 
 
 def real(name: str, **bounds):
     """argparse type for a real number checked by :func:`outer.validate.check_real`."""
-    return _type(lambda v: check_real(v, name, **bounds), "real")
+    return checked_type(lambda v: check_real(v, name, **bounds), "real")
 
 
 def count(name: str, lo: int, hi: int, reason: str = ""):
     """argparse type for an integer ``lo <= n <= hi``."""
-    return _type(lambda v: check_int(v, name, lo=lo, hi=hi, reason=reason), "int")
+    return checked_type(lambda v: check_int(v, name, lo=lo, hi=hi, reason=reason), "int")
 
 
 def add_support(parser: argparse.ArgumentParser) -> None:

@@ -19,7 +19,7 @@ from outer.validate import (L_R_MAX, SIM_L_MAX, SIM_L_MIN, check_bending_length,
 
 from . import __version__
 from .cli_common import (add_constants, add_faces, add_support, constants_from, emit_json,
-                         input_spec, json_safe, _type)
+                         input_spec, json_safe, checked_type)
 
 NAME = "simulate"
 HELP = "full nonlinear FE of a slab cell: branch vs theory"
@@ -27,7 +27,7 @@ HELP = "full nonlinear FE of a slab cell: branch vs theory"
 
 def add_args(parser: argparse.ArgumentParser) -> None:
     add_support(parser)
-    parser.add_argument("--L", type=_type(check_simulation_period, "real"), required=True,
+    parser.add_argument("--L", type=checked_type(check_simulation_period, "real"), required=True,
                         help=f"reference period in slab thicknesses, {SIM_L_MIN:g} <= L <= "
                              f"{SIM_L_MAX:g}")
     add_faces(parser)
@@ -37,16 +37,16 @@ def add_args(parser: argparse.ArgumentParser) -> None:
                         help="output folder (created; earlier outputs in it are replaced)")
     parser.add_argument("--json", action="store_true", help="print the result JSON to stdout")
     add_constants(parser)
-    parser.add_argument("--eps-c", type=_type(lambda v: check_strain(v, "eps_c"), "real"),
+    parser.add_argument("--eps-c", type=checked_type(lambda v: check_strain(v, "eps_c"), "real"),
                         default=None, help="inner eps_c to compare with, 0 < eps_c < eps_B "
                                            "(default: --constants or the package cache)")
-    parser.add_argument("--a", type=_type(check_dipole, "real"), default=None,
+    parser.add_argument("--a", type=checked_type(check_dipole, "real"), default=None,
                         help="inner dipole strength, -10 <= a <= -0.1 (default: --constants or "
                              "the package cache)")
-    parser.add_argument("--l-r", type=_type(check_bending_length, "real"),
+    parser.add_argument("--l-r", type=checked_type(check_bending_length, "real"),
                         default=0.0, help=f"surface bending regularisation length, 0 <= l_r <= "
                                           f"{L_R_MAX:g} (0: none, the mesh alone)")
-    parser.add_argument("--stability-every", type=_type(lambda v: check_int(
+    parser.add_argument("--stability-every", type=checked_type(lambda v: check_int(
         v, "stability_every", lo=0, hi=1000), "int"), default=0,
                         help="count unstable modes at every k-th branch point (slow; 0 = never)")
 
