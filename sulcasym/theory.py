@@ -135,7 +135,7 @@ def select_wavelength(support: str = "sliding", faces: str = "one",
     c = _constants(constants)
     if L_range is None:
         L_range = L_RANGE
-    if isinstance(L_range, (str, bytes)) or len(L_range) != 2:
+    if isinstance(L_range, (str, bytes)) or not hasattr(L_range, "__len__") or len(L_range) != 2:
         raise ParameterError(f"L_range = {L_range!r} must be a pair (L_min, L_max)", parameter="L_range")
     lo, hi0 = check_period(L_range[0], "L_min"), check_period(L_range[1], "L_max")
     L_stable = longest_stable_period(support, c.eps_c)
