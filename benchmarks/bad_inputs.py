@@ -284,7 +284,8 @@ def main(argv=None) -> int:
             from sulcasym.sim_plots import load_run
 
             run = load_run(s2)
-            partial = f"interrupted simulate: result.json status = {run['status']!r}, {len(run['branch'])} branch points"
+            partial = (f"row \"Ctrl-C on simulate\": result.json status = {run['status']!r}, "
+                       f"{len(run['branch'])} branch points (the interrupt came during nucleation)")
     api = [run_api(r) for r in api_rows()]
     rows = cli + api
     table = markdown(rows)
