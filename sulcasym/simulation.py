@@ -35,11 +35,17 @@ import numpy as np
 from inner.sulcus.multipole import dipole_from_energy_slope
 from inner.slab.branch import fit_alpha, fit_alpha_energy
 from outer.errors import ParameterError
+from outer.validate import check_simulation_period
 
 from .constants import InnerConstants
 from .theory import alpha as theory_alpha
 
-__all__ = ["compare", "run_comparison", "window_spread"]
+__all__ = ["compare", "run_comparison", "window_spread", "branch_row"]
+
+def branch_row(p) -> dict:
+    """One branch point (a :class:`inner.slab_branch.SlabBranchPoint`) as a record row, with
+    the energy per period (the cell holds half a period)."""
+    return asdict(p) | {"energy_per_period": 2.0 * p.energy_excess}
 
 log = logging.getLogger(__name__)
 
@@ -116,7 +122,7 @@ def compare(result, constants: InnerConstants, h_energy: float = 0.07) -> dict:
         "regularisation": (f"surface bending energy, l_r = {spec.l_r:g}" if spec.l_r > 0
                            else "mesh only (no surface bending energy)"),
         "continuation": "tip-depth control (bordered Newton in eps)",
-        "branch": [asdict(p) | {"energy_per_period": 2.0 * p.energy_excess} for p in result.points],
+        "branch": [branch_row(p) for p in result.points],
     }
 
 
@@ -142,9 +148,19 @@ def _dipole_from_branch(h, slope, fit_range, eps_c, n_creases: int = 1) -> float
     return dipole_from_energy_slope(float(k0), eps_c)
 
 
-def run_comparison(spec, constants: InnerConstants, progress=None):
-    """Simulate ``spec`` and compare; returns ``(result, record)``."""
+def run_comparison(spec, constants: InnerConstants, progress=None, on_point=None):
+    """Simulate ``spec`` and compare; returns ``(result, record)``.
+
+    ``progress(message)`` reports stages; ``on_point(row)`` receives each branch point as it
+    converges (a :func:`branch_row` dict, in the order traced), so a caller can write the
+    branch incrementally; an exception raised there (e.g. ``KeyboardInterrupt``) ends the run.
+    """
     from inner.slab.simulation import simulate
 
-    result = simulate(spec, progress=progress)
+    check_simulation_period(spec.L, "spec.L")
+    if not isinstance(constants, InnerConstants):
+        raise ParameterError(f"constants must be an InnerConstants, got {type(constants).__name__}",
+                             parameter="constants")
+    tap = None if on_point is None else (lambda p: on_point(branch_row(p)))
+    result = simulate(spec, progress=progress, on_point=tap)
     return result, compare(result, constants)
