@@ -42,6 +42,12 @@ class Alpha:
         results = alpha_curve(args.L, args.support, args.faces, c)
         rows = [{"L": r.pattern.L, "alpha": r.alpha, "reduced_energy": r.reduced_energy}
                 for r in results]
+        if args.json:  # next order (sulcasym.next_order): kappa, kappa_E, e_1
+            for row, r in zip(rows, results):
+                n = r.next_order
+                row.update(kappa=n.kappa, kappa_energy_route=n.kappa_energy_route,
+                           reduced_energy_next_order=n.reduced_energy_coefficient, b=n.b,
+                           depth_gauge=n.gauge)
         if args.json:
             emit_json({**_constants_json(c), "support": args.support, "faces": args.faces,
                        "results": rows})

@@ -22,6 +22,11 @@ The energy route (:func:`inner.slab_branch.fit_alpha_energy`) gives ``alpha`` a 
 from the strains at which each branch point's crease costs no energy; it is reported as
 ``alpha_fe_energy`` with its own window spread, and ``a_fe_energy`` is the dipole strength of
 the slab's crease from the same energy slope (the inner ``a`` at leading order).
+
+At finite depth (:mod:`sulcasym.finite_depth`, :mod:`sulcasym.next_order`) the record also
+carries ``kappa_theory`` (and ``kappa_energy_route_theory``), the FE's own cubic coefficients
+``kappa_fe`` / ``kappa_fe_energy`` with their window spreads, and ``alpha_fe_constrained``
+(``_energy``): the one-parameter fit with ``eps_c`` and the cubic held at the theory's.
 """
 
 from __future__ import annotations
@@ -37,6 +42,7 @@ from inner.slab_branch import fit_alpha, fit_alpha_energy
 from outer.errors import ParameterError
 
 from .constants import InnerConstants
+from .finite_depth import simulation_keys
 from .theory import alpha as theory_alpha
 
 __all__ = ["compare", "run_comparison", "window_spread"]
@@ -109,6 +115,7 @@ def compare(result, constants: InnerConstants, h_energy: float = 0.07) -> dict:
         "alpha_energy_rel_error": (fe.alpha - a_th) / a_th if math.isfinite(a_th) else float("nan"),
         "eps_c_fe_energy": fe.eps_c, "alpha_fe_energy_window_spread": spread_e,
         "a_fe_energy": a_fe, "energy_route_note": note,
+        **simulation_keys(spec, constants, h[on_grid], eps[on_grid], eps0[on_grid]),  # next order
         "linear_fit_h_range": list(lin.h_range),
         "n_dofs": result.n_dofs, "smallest_element": result.tip_size,
         "mesh": asdict(result.cell.mesh), "seconds": result.seconds,

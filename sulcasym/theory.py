@@ -1,7 +1,10 @@
 """Public API of the matching theory: ``alpha(L)``, ``Delta E~(L)`` and the selected wavelength.
 
 Scaling: lengths by the reference slab thickness; ``L`` is the reference period, ``(1 - eps_c)
-L`` the Eulerian one. ``h**2 = alpha (eps - eps_c)`` with ``h`` the crease-tip depth.
+L`` the Eulerian one. ``h**2 = alpha (eps - eps_c)`` with ``h`` the crease-tip depth; at
+next order ``eps - eps_c = h**2/alpha + kappa h**3`` (``PatternResult.kappa``,
+:mod:`sulcasym.next_order`), ``h`` the depth below ``x_r = (lam X1, X2/lam)`` (an unsupported
+slab's rigid translation fixed as in the FE: ``u2`` pinned at the cell centre).
 
 Examples
 --------
@@ -14,6 +17,7 @@ True
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -39,6 +43,20 @@ class PatternResult:
     alpha_per_sulcus: tuple
     reduced_energy: float
     constants: InnerConstants
+
+    @functools.cached_property
+    def next_order(self):
+        """The ``O(h)`` corrections (:func:`sulcasym.next_order.next_order`, computed on first
+        use): ``eps - eps_c = h**2/alpha + kappa h**3``, ``h`` below ``x_r`` in the FE's gauge."""
+        from .next_order import next_order
+
+        p = self.pattern
+        return next_order(p.L, p.support, p.faces, self.constants, alpha=self.alpha)
+
+    @property
+    def kappa(self) -> float:
+        """``kappa`` of ``eps - eps_c = h**2/alpha + kappa h**3`` (see :attr:`next_order`)."""
+        return self.next_order.kappa
 
     @property
     def nature(self) -> str:

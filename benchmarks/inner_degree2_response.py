@@ -1,0 +1,58 @@
+"""The isolated sulcus in a degree-2 far field: threshold shift against the quadrupole prediction.
+
+Runs :func:`inner.far_field_response.response_branches` (arc data ``A(eps) X + S F_2(X)``,
+``S = +-0.01, +-0.02``) and compares the measured slope ``d eps / d(S h)`` with
+``-(3/2) m_q b c_2 / (m a)`` for the cached ``a``, ``b``; prints the ``b`` the slope implies.
+Also a degree-0 field (rigid translation): the branch, with ``h`` from the translated surface,
+must not move. Single-threaded, a few minutes on an idle core (mesh: 4 sectors, ring 1e-5).
+
+    python benchmarks/inner_degree2_response.py [--out FILE.json] [--n-theta 4]
+"""
+
+import argparse
+import json
+import time
+
+import numpy as np
+
+from inner.far_field_response import degree2_threshold_slope, response_branches
+from outer.fe.mesh import QuarterDiscSpec
+from sulcasym.constants import load_cached_constants
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser()
+    p.add_argument("--out", default=None)
+    p.add_argument("--n-theta", type=int, default=4)
+    p.add_argument("--amplitudes", type=float, nargs="+", default=[0.01, 0.02])
+    args = p.parse_args(argv)
+    c = load_cached_constants()
+    spec = QuarterDiscSpec(R=1.0, r_min=1e-5, n_theta=args.n_theta, aspect=1.5)
+    t0 = time.perf_counter()
+    prog = lambda m: print(f"[{time.perf_counter() - t0:6.1f}s] {m}", flush=True)
+    br = response_branches(spec, args.amplitudes, progress=prog, eps_ref=c.eps_c)
+    pred = degree2_threshold_slope(c.a, c.b, c.eps_c)
+    rows = {}
+    for S in args.amplitudes:
+        k1, k2 = br.slope(S)
+        k1_lin, _ = br.slope(S, with_h2=False)
+        rows[f"{S:g}"] = {"k1": k1, "k2": k2, "k1_linear_only": k1_lin,
+                          "odd_shift": br.odd_shift(S).tolist(),
+                          "b_implied": c.b * k1 / pred}
+        print(f"S = {S:g}: slope k1 = {k1:.5f} (+ k2 h^2 term {k2:.4f}; pure linear {k1_lin:.5f});"
+              f" predicted {pred:.5f} with b = {c.b:.3f}: implied b = {c.b * k1 / pred:.3f}")
+    tr = response_branches(spec, [0.01], degree=0, progress=prog, eps_ref=c.eps_c)
+    t_shift = float(np.max(np.abs(tr.odd_shift(0.01))))
+    print(f"degree 0 (translation 0.01): max |odd shift| = {t_shift:.2e} (h from the translated surface)")
+    out = {"a": c.a, "b": c.b, "eps_c": c.eps_c, "predicted_slope": pred, "depths": list(br.depths),
+           "eps": {f"{k:+g}": list(v) for k, v in br.eps.items()}, "fits": rows,
+           "degree0_max_odd_shift": t_shift, "mesh": {"n_theta": args.n_theta, "r_min": 1e-5, "aspect": 1.5},
+           "seconds": time.perf_counter() - t0, "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}
+    if args.out:
+        with open(args.out, "w") as f:
+            json.dump(out, f, indent=1)
+    return out
+
+
+if __name__ == "__main__":
+    main()

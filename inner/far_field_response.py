@@ -1,0 +1,122 @@
+"""The isolated sulcus in a prescribed regular far field of degree ``n``: its threshold shift.
+
+Scaling: computational unit = domain radius ``R = 1`` (tip depths ``h`` are fractions of it);
+shear modulus 1; the far field ``S F_n(X)`` with ``F_n`` the mirror-symmetric traction-free
+regular solution of degree ``n`` (:func:`outer.halfspace.homogeneous_solution`, ``F_n(0, -1) =
+e2``), evaluated at a fixed reference strain ``eps_ref`` so that it does not move with ``eps``.
+
+Notes
+-----
+The arc holds ``x = A(eps) X + S F_n(X)``. In inner units (``Y = X/h``) the added field is
+``S h**(n-1) F_n(Y)``: a degree-2 field of outer amplitude ``S`` is a perturbation ``S h`` of
+the scale-free sulcus. By the reciprocal theorem the sulcus couples to it through its
+degree ``-2`` multipole only: seen from outside it is a surface quadrupole of moment ``Q = m_q b
+h**3`` whose energy in the field is ``Q S c_2``, ``c_2 = u2,11`` of ``F_2`` at the origin, while
+the uniform increment couples to its dipole ``P = m a h**2`` with energy ``P (eps - eps_c)``. So
+``E(h) = h**2 [m a (eps - eps_c) + m_q b c_2 S h] + ...`` and the branch ``dE/dh = 0`` moves by::
+
+    eps(h; S) - eps(h; 0) = -(3/2) (m_q b c_2 / (m a)) S h + O(S h**2, S**2).
+
+:func:`degree2_threshold_slope` is that prediction; :func:`response_branches` measures the
+left-hand side (odd part in ``S``, which removes the ``O(S**2)`` nonlinear response of the flat
+domain) on the package's inner FE. The slope measured this way is a value of ``b`` that does
+not use the annulus integrals of :mod:`inner.quadrupole`. A degree-0 field (``n = 0``, a rigid
+translation) must leave the branch unchanged when ``h`` is measured from the translated surface:
+:func:`response_branches` with ``degree=0`` checks the depth renormalisation's premise.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from outer.halfspace import homogeneous_solution
+from outer.layer import moment_per_amplitude
+
+from .isolated import follow_branch, nucleate, relax, transfer
+from .sulcus import SulcusDomain
+
+__all__ = ["DrivenSulcusDomain", "degree2_coupling", "degree2_threshold_slope", "response_branches",
+           "ResponseBranches"]
+
+
+class DrivenSulcusDomain(SulcusDomain):
+    """:class:`SulcusDomain` whose arc (and initial guess) carries ``S F_degree(X; eps_ref)``."""
+
+    def __init__(self, spec, amplitude: float, degree: int = 2, eps_ref: float = 0.3525):
+        self.amplitude, self.degree, self.eps_ref = float(amplitude), int(degree), float(eps_ref)
+        super().__init__(spec)
+        X = self.space.node_x
+        self._extra = (self.amplitude * homogeneous_solution(self.degree, X, self.eps_ref).u).T.ravel()
+
+    def reference_field(self, eps: float) -> np.ndarray:
+        """``A(eps) X + S F_degree(X)``, ``p = p0`` (exact data on the arc, a guess inside)."""
+        z = super().reference_field(eps)
+        z[: self.space.n_u] += self._extra
+        return z
+
+    def surface_shift(self) -> float:
+        """``u2`` of the added field at the origin (the translation the tip depth is measured
+        from: ``S`` for ``degree = 0``, zero for ``degree >= 1``)."""
+        return float(self._extra[1])
+
+
+def degree2_coupling(eps: float, d: float = 1e-3) -> float:
+    """``c_2 = u2,11`` of ``F_2`` at the origin (centred difference; ``F_2`` is quadratic)."""
+    u2 = [homogeneous_solution(2, np.array([x, 0.0]), eps).u[1] for x in (-d, 0.0, d)]
+    return float((u2[0] - 2 * u2[1] + u2[2]) / d**2)
+
+
+def degree2_threshold_slope(a: float, b: float, eps_c: float) -> float:
+    """Predicted ``d eps / d(S h)`` of the branch in a degree-2 far field ``S F_2`` (notes)."""
+    m, mq = moment_per_amplitude(eps_c), moment_per_amplitude(eps_c, "quadrupole")
+    return -1.5 * mq * b * degree2_coupling(eps_c) / (m * a)
+
+
+@dataclass(frozen=True)
+class ResponseBranches:
+    """``eps(h)`` for each far-field amplitude (``eps[S]`` aligned with ``depths``)."""
+
+    depths: tuple
+    eps: dict
+    degree: int
+    eps_ref: float
+    spec: object
+
+    def odd_shift(self, S: float) -> np.ndarray:
+        """``(eps(h; S) - eps(h; -S)) / 2`` at every depth."""
+        return 0.5 * (np.array(self.eps[S]) - np.array(self.eps[-S]))
+
+    def slope(self, S: float, with_h2: bool = True) -> tuple[float, float]:
+        """``k1`` (and ``k2``) of ``odd_shift / S = k1 h + k2 h**2`` by least squares."""
+        h = np.array(self.depths)
+        cols = [h, h**2] if with_h2 else [h]
+        c, *_ = np.linalg.lstsq(np.column_stack(cols), self.odd_shift(S) / S, rcond=None)
+        return float(c[0]), float(c[1]) if with_h2 else 0.0
+
+
+def response_branches(spec, amplitudes, depths=(0.04, 0.03, 0.02, 0.015, 0.01), degree: int = 2,
+                      eps_ref: float = 0.3525, seed_spec=None, progress=None) -> ResponseBranches:
+    """Depth-controlled branches of the sulcus in the far fields ``S F_degree`` for ``S`` in
+    ``amplitudes`` (both signs of each are run). For ``degree = 0`` the depth is measured from
+    the translated surface (the prescribed ``-u2(0)`` is ``h - S``, reported as ``h``).
+
+    One nucleation on ``seed_spec`` (default: 4 sectors, innermost ring 1e-3), transferred to
+    every driven mesh; bounded and loud like :func:`inner.isolated.follow_branch`.
+    """
+    from outer.fe.mesh import QuarterDiscSpec
+
+    seed_spec = seed_spec or QuarterDiscSpec(R=1.0, r_min=1e-3, n_theta=4, aspect=1.5)
+    seed = SulcusDomain(seed_spec)
+    st0 = relax(seed, nucleate(seed, 0.36, n_push=15, n_hold=3, n_release=8, n_relax=5))
+    out = {}
+    for S in sorted({s for A in amplitudes for s in (A, -A)}):
+        dom = DrivenSulcusDomain(spec, S, degree, eps_ref)
+        shift = dom.surface_shift()
+        st = relax(dom, transfer(st0, seed, dom), h=st0.h - shift)
+        pts, _ = follow_branch(dom, st, [h - shift for h in depths])
+        out[S] = tuple(p.eps for p in pts)
+        if progress:
+            progress(f"S = {S:+g}: eps = {', '.join(f'{e:.6f}' for e in out[S])}")
+    return ResponseBranches(tuple(depths), out, degree, eps_ref, spec)

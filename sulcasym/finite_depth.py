@@ -1,0 +1,121 @@
+"""FE branches at finite depth against the two-term theory of :mod:`sulcasym.next_order`.
+
+Scaling: lengths by the reference slab thickness, strains nominal; ``h`` the FE's tip depth
+below ``x_r`` (the gauge of :data:`sulcasym.next_order.DEPTH_GAUGE`).
+
+Notes
+-----
+Two FE curves per branch, each with its two-term law:
+
+- the branch (``direct``): ``eps = eps_c + h**2/alpha + kappa h**3``;
+- the energy route (``energy``): ``eps_0 = eps_c + h**2/(2 alpha) + kappa_E h**3``, ``eps_0``
+  the strain at which the depth-controlled crease costs no energy (docs/slab_simulations.md).
+
+Fits (uniform weights in strain, over a window ``h_lo <= h <= h_hi``):
+
+- *cubic*: ``(eps_c, alpha, kappa)`` free -- the FE's own cubic coefficient;
+- *constrained*: ``eps_c`` at the inner value and the cubic held at the theory's ``kappa``
+  (``kappa_E``), one parameter ``alpha`` (closed-form least squares).
+
+The spread of a fit is its range over :func:`windows`; the residual of a branch point against
+a law is reported in units of the leading term's scale ``h**2/|alpha|`` (the issue's measure).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["windows", "cubic_fit", "constrained_alpha", "relative_residuals", "finite_depth_record"]
+
+ROUTES = ("energy", "direct")
+_FACTOR = {"energy": 0.5, "direct": 1.0}  # leading coefficient is FACTOR / alpha
+
+
+def windows(h_lo: float) -> list[tuple[float, float]]:
+    """The fit windows a reader might equally choose: ``h_lo`` or ``2 h_lo`` up to 0.05-0.1."""
+    return [(lo, hi) for lo in (h_lo, 2 * h_lo) for hi in (0.05, 0.07, 0.1)]
+
+
+def _sel(h, window, n_min):
+    m = (h >= window[0] * (1 - 1e-9)) & (h <= window[1] * (1 + 1e-9))
+    return m if m.sum() >= n_min else None
+
+
+def cubic_fit(h, y, window, route: str = "energy") -> dict | None:
+    """``y = eps_c + F h**2 / alpha + kappa h**3`` by least squares (``None``: < 5 points)."""
+    h, y = np.asarray(h, float), np.asarray(y, float)
+    m = _sel(h, window, 5)
+    if m is None:
+        return None
+    V = np.column_stack([np.ones(m.sum()), h[m] ** 2, h[m] ** 3])
+    c, *_ = np.linalg.lstsq(V, y[m], rcond=None)
+    return {"eps_c": float(c[0]), "alpha": float(_FACTOR[route] / c[1]), "kappa": float(c[2]),
+            "window": list(window), "n": int(m.sum())}
+
+
+def constrained_alpha(h, y, eps_c: float, kappa: float, window, route: str = "energy") -> float:
+    """``alpha`` of ``y = eps_c + F h**2/alpha + kappa h**3`` with ``eps_c``, ``kappa`` held."""
+    h, y = np.asarray(h, float), np.asarray(y, float)
+    m = _sel(h, window, 2)
+    if m is None:
+        return float("nan")
+    r = y[m] - eps_c - kappa * h[m] ** 3
+    c = float(np.sum(h[m] ** 2 * r) / np.sum(h[m] ** 4))
+    return _FACTOR[route] / c
+
+
+def relative_residuals(h, y, eps_c, alpha, kappa, route: str = "energy") -> np.ndarray:
+    """``(y - law) / (h**2/|alpha|)`` for the two-term law (``kappa = 0``: the leading one)."""
+    h, y = np.asarray(h, float), np.asarray(y, float)
+    law = eps_c + _FACTOR[route] * h**2 / alpha + kappa * h**3
+    return (y - law) / (h**2 / abs(alpha))
+
+
+def finite_depth_record(h, eps, eps0, theory, eps_c: float, h_lo: float, h_check: float = 0.05) -> dict:
+    """The finite-depth comparison of one branch (keys merged into ``sulcasym simulate --json``).
+
+    ``theory`` is a :class:`sulcasym.next_order.NextOrderResult`; ``h_lo`` the lower end of the
+    default fit window. Values are for the window ``[h_lo, 0.1]``; ``*_spread`` is
+    ``[min, max]`` over :func:`windows`. ``worst_residual_*`` is the largest ``|residual|`` (in
+    units of ``h**2/|alpha|``) over the points with ``h <= h_check``; ``*_in_window`` over those
+    with ``h_lo <= h <= h_check`` (below ``h_lo`` the mesh does not resolve the crease).
+    """
+    h, curves = np.asarray(h, float), {"energy": np.asarray(eps0, float), "direct": np.asarray(eps, float)}
+    kap = {"energy": theory.kappa_energy_route, "direct": theory.kappa}
+    out = {"kappa_theory": theory.kappa, "kappa_energy_route_theory": theory.kappa_energy_route,
+           "kappa_theory_depth": theory.kappa_depth, "kappa_theory_quadrupole": theory.kappa_quadrupole,
+           "b_theory": theory.b, "reduced_energy_next_order_theory": theory.reduced_energy_coefficient,
+           "far_surface_shift_theory": theory.far_surface_shift_coefficient, "depth_gauge": theory.gauge}
+    main = (h_lo, 0.1)
+    for route in ROUTES:
+        y, tag = curves[route], "" if route == "direct" else "_energy"
+        fits = [f for f in (cubic_fit(h, y, w, route) for w in windows(h_lo)) if f]
+        f0 = cubic_fit(h, y, main, route)
+        out[f"kappa_fe{tag}"] = f0["kappa"] if f0 else float("nan")
+        out[f"kappa_fe{tag}_spread"] = ([min(f["kappa"] for f in fits), max(f["kappa"] for f in fits)]
+                                        if fits else [float("nan")] * 2)
+        ac = [constrained_alpha(h, y, eps_c, kap[route], w, route) for w in windows(h_lo)]
+        ac = [a for a in ac if np.isfinite(a)]
+        out[f"alpha_fe_constrained{tag}"] = constrained_alpha(h, y, eps_c, kap[route], main, route)
+        out[f"alpha_fe_constrained{tag}_spread"] = [min(ac), max(ac)] if ac else [float("nan")] * 2
+        for where, m in (("", h <= h_check), ("_in_window", (h >= h_lo * (1 - 1e-9)) & (h <= h_check))):
+            for name, k in (("two_term", kap[route]), ("leading", 0.0)):
+                r = relative_residuals(h[m], y[m], eps_c, theory.alpha, k, route)
+                out[f"worst_residual_{name}{tag}{where}"] = float(np.max(np.abs(r))) if r.size else float("nan")
+    out["residual_h_max"] = h_check
+    return out
+
+
+def simulation_keys(spec, constants, h, eps, eps0) -> dict:
+    """:func:`finite_depth_record` for a :class:`inner.slab_run.SimulationSpec` (its default fit
+    window's lower end); ``{"finite_depth_note": why}`` if the theory refuses the pattern."""
+    from outer.errors import ParameterError
+
+    from .next_order import next_order
+
+    try:
+        theory = next_order(spec.L, spec.support, spec.faces, constants)
+    except ParameterError as exc:
+        return {"finite_depth_note": str(exc)}
+    return finite_depth_record(h, eps, eps0, theory, constants.eps_c, spec.fit_range[0]) | {
+        "finite_depth_note": ""}

@@ -1,0 +1,203 @@
+"""The matching theory one order further: ``eps - eps_c = h**2/alpha + kappa h**3 + O(h**4)``.
+
+Scaling: lengths by the reference slab thickness, strains nominal, energies per period in units
+of ``mu H**2``; ``L`` the reference period; ``h`` the depth of the top crease tip **below the
+homogeneous state** ``x_r = (lam X1, X2/lam)`` (the FE's gauge, :mod:`inner.slab`:
+``h = -u2(0, 0)``). Multipole amplitudes as in :mod:`outer.layer`: a sulcus of depth ``h`` is
+``a h**2 f1/r + b h**3 f2/r**2`` far from its core.
+
+Notes
+-----
+**Orders.** In the inner variables ``Y = X/h`` the regular (outer) field at a sulcus, Taylor
+expanded about the sulcus point, is a sum of homogeneous regular solutions of degree
+``n = 0, 1, 2, ...``; a degree-``n`` term of outer size ``U_n |X|**n`` is ``h**(n-1) U_n |Y|**n``
+in inner displacement units. The outer field is ``O(h**2)`` (the dipoles ``a h**2``) plus the
+uniform increment ``delta = O(h**2)``, so the degree-1 part (a strain ``O(h**2)``) is the
+leading-order bifurcation equation (:mod:`sulcasym.bifurcation`), and relative corrections
+``O(h)`` come from (i) the degree-0 part, (ii) the degree-2 part and (iii) the quadrupoles
+``b h**3``, whose regular strain is ``O(h**3)``. Mirror symmetry about the sulcus (``u1`` odd,
+``u2`` even in ``X1``) removes the horizontal translation, the rotation (degree 1) and the odd
+degree-2 terms (``u1,11``, ``u2,12``); each remaining degree has exactly one symmetric
+traction-free solution (:func:`outer.halfspace.homogeneous_solution`). Translation equations
+hold by symmetry for the patterns here.
+
+**(i) Depth renormalisation (degree 0).** The regular part of the outer field translates the
+neighbourhood of sulcus ``i`` vertically by ``t = a h**2 R`` with
+
+    R = sum_j u2^reg_ij,  u2 at sulcus i due to the unit dipole j (own regular part for j = i),
+
+an exact symmetry of the nonlinear inner problem (the mirror is vertical), exactly as the image
+field of a finite domain does (:mod:`inner.domain_correction`). The tip sits at ``x2 = t - h_in``
+where ``h_in`` is the depth of the scale-free sulcus below its *local* surface, so the FE's
+``h = h_in - t`` and ``h_in = h (1 + a R h)``. The dipole is ``a h_in**2``. **Gauge**: ``R`` is
+taken in the gauge of the FE's ``h``. The spectral solver (:mod:`outer.layer`) omits the
+``k = 0`` mode, i.e. it sets the mean of ``u2`` over a period to zero at every depth. For the
+supported slabs that *is* the FE gauge: the ``k = 0`` mode of the linear problem is a rigid
+vertical translation (incompressibility), which the bottom (``u2 = u_r2``) removes. Note that
+the mean includes the dipole's concentrated surface displacement at the source (the area the
+fold takes in: the half-space dipole has ``u2 = C delta(X1)`` on its face), so a periodic row
+lifts the rest of the surface by ``C/L`` per unit amplitude; this makes ``R`` large for narrow
+cells. For the unsupported slab the FE pins ``u2`` at the cell centre ``(L/4, -1/2)`` to its
+homogeneous value; the theory does the same: ``R -> R - sum_j u2_j(L/4, -1/2)``. (For the
+both-faces pattern the centre is a point of symmetry, ``u2 = 0`` there in either gauge.) The
+same field predicts the FE's ``far_shift`` (``u2 - u_r2`` at ``(L/2, 0)``) as
+``a h**2 (sum_j u2_j(L/2, 0) - pin)``: :attr:`NextOrderResult.far_shift_coefficient`.
+
+**(ii), (iii) Quadrupoles.** Seen from outside, the sulcus is a surface source of dipole
+moment ``P = m a h**2`` (traction ``t1 = -P delta'``) and quadrupole moment ``Q = m_q b h**3``
+(``t2 = -Q delta''``), ``m, m_q`` the moments per unit amplitude
+(:func:`outer.layer.moment_per_amplitude`); by the reciprocal theorem on a contour in the
+linear region this is exact for its coupling to any regular field: the degree-``-n`` multipole
+pairs with the degree-``n`` field, nothing else survives. A load's energy in a field ``u`` is
+minus its work, ``-P u1,1 + Q u2,11``; Betti: ``P_i u1,1^(Q_j) = -Q_j u2,11^(P_i)``. So the
+outer energy per period of ``N`` equal sulci (uniform increment ``u1,1 = -delta``; it has
+``u2,11 = 0`` and does not couple to ``Q``) is, per sulcus,
+
+    E/N = m a [ h_in**2 delta - (A/2) h_in**4 - B h_in**5 ],   A = a M = 1/alpha,  B = b Mq,
+
+``M = sum_j u1,1`` due to unit dipoles (:mod:`sulcasym.bifurcation`) and ``Mq = sum_j u1,1`` at
+sulcus ``i`` due to the unit quadrupoles ``j``. The ``B`` term is the sum of two equal parts:
+the dipoles in the quadrupoles' strain (iii) and the quadrupoles in the dipoles' degree-2 field
+(ii) -- the cross terms of ``-1/2 W_mutual`` are equal by Betti. The core energy cancels at
+``eps_c`` (paper Eq. inner_energy) and the inner energy responds to its far field only through
+these pairings, so the branch ``dE/dh = 0`` is::
+
+    delta = A h_in**2 + (5/2) B h_in**3
+          = h**2/alpha + kappa h**3,     kappa = 2 a R / alpha + (5/2) b Mq.
+
+The ``5/2`` is ``1`` (the quadrupoles' regular strain acting like ``delta``) plus ``3/2`` (the
+response of a sulcus to a degree-2 field of outer amplitude ``S``: its threshold moves by
+``-(3/2) (m_q b c_2 / (m a)) S h``, ``c_2 = u2,11`` of the unit field at the sulcus; measured
+with the inner solver in :mod:`benchmarks.inner_degree2_response`).
+
+**Energy route.** The FE's energy route records, at each depth, the strain ``eps_0`` at which
+the depth-controlled crease costs no energy; from ``E = 0`` above::
+
+    eps_0 - eps_c = A h_in**2 / 2 + B h_in**3 = h**2 / (2 alpha) + kappa_E h**3,
+    kappa_E = a R / alpha + b Mq.
+
+**Reduced energy.** At the equilibrium ``E/N = m a [alpha delta**2 / 2 - B alpha**2 delta**2
+h_in]``, so::
+
+    Delta E / (L delta**2) = Delta E~ (1 + e_1 h + O(h**2)),   e_1 = -2 b Mq alpha,
+
+with ``h = sqrt(alpha delta)`` (``R`` does not enter: the energy at given ``delta`` is
+gauge-free).
+
+**Terms that vanish or are of higher order.** Horizontal translation, rotation, odd degree-2
+terms (mirror symmetry); the translation equation (symmetry); the change of ``a`` and of the
+outer operator with ``delta`` (relative ``O(h**2)``); the outer field's own nonlinearity
+(degree ``-3`` in the inner far field, relative ``O(h**2)``); the quadrupoles' degree-0 field
+(a depth change ``O(h**3)``). Only ``b`` and the slab's regular fields enter ``kappa``; the
+quadrupole term vanishes for narrow supported cells (``zeta(-2) = 0``: a periodic row of
+quadrupoles on a half-space has no regular surface strain), where the depth term dominates.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from outer.layer import Source, interaction_matrix, source_field
+from outer.thresholds import check_flat_stable
+
+from .constants import InnerConstants, load_cached_constants
+from .patterns import Pattern
+
+__all__ = ["NextOrderResult", "next_order", "DEPTH_GAUGE", "pin_point"]
+
+#: The depth gauge, as a sentence (the CLI and the docs quote it).
+DEPTH_GAUGE = ("h is the depth of the top crease tip below the homogeneous state x_r = (lam X1, "
+               "X2/lam), the bottom held at x_r (sliding, bonded) or, for an unsupported slab, u2 "
+               "pinned to its homogeneous value at the cell centre (L/4, -1/2), as in the FE")
+
+
+@dataclass(frozen=True)
+class NextOrderResult:
+    """The ``O(h)`` corrections of one periodic pattern (see the module notes).
+
+    ``kappa`` (branch) and ``kappa_energy_route`` are the ``h**3`` coefficients of ``eps`` and of
+    ``eps_0``; ``kappa = kappa_depth + kappa_quadrupole``. ``reduced_energy_coefficient`` is
+    ``e_1`` of ``Delta E / (L delta**2) = Delta E~ (1 + e_1 h)``. ``surface_shift`` is ``R`` and
+    ``quadrupole_strain`` is ``Mq`` (per unit amplitudes); ``far_surface_shift_coefficient`` is
+    ``(u2 - u_r2)(L/2, 0) / h**2`` predicted for the FE. ``b`` enters only ``kappa_quadrupole``,
+    ``kappa_energy_route`` and ``e_1``, all linearly.
+    """
+
+    pattern: Pattern
+    alpha: float
+    kappa: float
+    kappa_depth: float
+    kappa_quadrupole: float
+    kappa_energy_route: float
+    reduced_energy_coefficient: float
+    surface_shift: float
+    quadrupole_strain: float
+    far_surface_shift_coefficient: float
+    b: float
+    gauge: str = DEPTH_GAUGE
+
+    def kappa_with(self, b: float) -> float:
+        """``kappa`` with another quadrupole strength ``b`` (it is linear in ``b``)."""
+        return self.kappa_depth + 2.5 * b * self.quadrupole_strain
+
+    def kappa_energy_route_with(self, b: float) -> float:
+        """``kappa_E`` with another ``b``."""
+        return 0.5 * self.kappa_depth + b * self.quadrupole_strain
+
+    def branch_strain(self, h, eps_c: float) -> np.ndarray:
+        """Two-term branch ``eps_c + h**2/alpha + kappa h**3``."""
+        h = np.asarray(h, dtype=float)
+        return eps_c + h**2 / self.alpha + self.kappa * h**3
+
+    def energy_zero_strain(self, h, eps_c: float) -> np.ndarray:
+        """Two-term energy-route strain ``eps_c + h**2/(2 alpha) + kappa_E h**3``."""
+        h = np.asarray(h, dtype=float)
+        return eps_c + h**2 / (2.0 * self.alpha) + self.kappa_energy_route * h**3
+
+
+def pin_point(pattern: Pattern) -> tuple[float, float] | None:
+    """Where the FE fixes the rigid vertical translation of an unsupported slab (else ``None``)."""
+    return (0.25 * pattern.L, -0.5) if pattern.support == "free" else None
+
+
+def _u2_sum(X, sources, slab, eps_c, L) -> float:
+    X = np.array([[X[0]], [X[1]]], dtype=float)
+    return float(sum(source_field(X, s, slab, eps_c, L)["u2"][0] for s in sources))
+
+
+def next_order(L: float, support: str = "sliding", faces: str = "one",
+               constants: InnerConstants | None = None, alpha: float | None = None) -> NextOrderResult:
+    """``kappa`` and the next-order energy coefficient of a periodic pattern of equal sulci.
+
+    ``alpha`` may be passed if already known (it is recomputed otherwise). Uses ``constants.b``;
+    if it is not a number, the quadrupole terms are NaN (``kappa_depth`` is still returned).
+    Raises :class:`~outer.errors.ParameterError` like :func:`sulcasym.theory.alpha`.
+    """
+    c = load_cached_constants() if constants is None else constants
+    pattern = Pattern(support=support, L=L, faces=faces)
+    slab, eps_c = pattern.slab, c.eps_c
+    check_flat_stable(slab, eps_c, pattern.L)
+    dipoles = pattern.sources()
+    quads = [Source(s.x1, s.face, "quadrupole", 1.0) for s in dipoles]
+    M = interaction_matrix(dipoles, slab, eps_c, pattern.L, component="u11").sum(axis=1)
+    U2 = interaction_matrix(dipoles, slab, eps_c, pattern.L, component="u2").sum(axis=1)
+    Mq = interaction_matrix(quads, slab, eps_c, pattern.L, component="u11").sum(axis=1)
+    # equal sulci: row 0 (the top sulcus) represents all (the bottom one is its mirror image)
+    if alpha is None:
+        alpha = 1.0 / (c.a * M[0])
+    pin = pin_point(pattern)
+    shift0 = _u2_sum(pin, dipoles, slab, eps_c, pattern.L) if pin else 0.0
+    R = float(U2[0]) - shift0
+    far = _u2_sum((0.5 * pattern.L, 0.0), dipoles, slab, eps_c, pattern.L) - shift0
+    b = c.b if isinstance(c.b, (int, float)) else float("nan")
+    k_depth = 2.0 * c.a * R / alpha
+    k_quad = 2.5 * b * float(Mq[0])
+    return NextOrderResult(
+        pattern=pattern, alpha=float(alpha), kappa=k_depth + k_quad, kappa_depth=k_depth,
+        kappa_quadrupole=k_quad, kappa_energy_route=0.5 * k_depth + b * float(Mq[0]),
+        reduced_energy_coefficient=-2.0 * b * float(Mq[0]) * alpha, surface_shift=R,
+        quadrupole_strain=float(Mq[0]), far_surface_shift_coefficient=c.a * far,
+        b=float(b) if not math.isnan(b) else float("nan"))

@@ -1,0 +1,89 @@
+"""The O(h) corrections of the matching theory (sulcasym.next_order): closed forms, symmetries,
+gauge, and the energy-route algebra."""
+
+import numpy as np
+import pytest
+
+from outer.halfspace import homogeneous_solution
+from outer.layer import Source, source_field
+from sulcasym.constants import InnerConstants, load_cached_constants
+from sulcasym.next_order import next_order
+from sulcasym.patterns import Pattern
+from sulcasym.theory import alpha
+
+
+@pytest.fixture(scope="module")
+def constants():
+    return load_cached_constants()
+
+
+def _dipole_area_flux(eps: float, rho: float = 2.0, n: int = 2001) -> float:
+    """``C`` of the half-space dipole's surface displacement ``u2 = C delta(X1)``: by
+    incompressibility ``div (u1/lam, lam u2) = 0``, so ``lam C`` is minus the flux of that field
+    out through a half circle (trapezoid on the arc, endpoints included)."""
+    lam = 1.0 - eps
+    th = np.linspace(-np.pi, 0.0, n)
+    X = rho * np.stack([np.cos(th), np.sin(th)])
+    u = homogeneous_solution(-1, X, eps).u
+    wn = (u[0] / lam * np.cos(th) + lam * u[1] * np.sin(th)) * rho
+    return float(-np.sum(0.5 * (wn[1:] + wn[:-1]) * np.diff(th)) / lam)
+
+
+def test_narrow_cell_surface_shift_is_the_folds_area(constants):
+    # reason: a narrow sliding cell is a periodic row on a half-space (slab corrections
+    # ~exp(-4 pi H/L) < 1e-10 at L = 0.25); the mean of u2 vanishes with the dipole's concentrated
+    # surface displacement C delta(X1) counted, so the regular u2 at the sulcus is -C/L exactly.
+    # C from the flux through an arc (independent of the spectral solver); trapezoid error of a
+    # smooth periodic-like integrand on 2000 intervals < 1e-9 relative
+    C = _dipole_area_flux(constants.eps_c)
+    for L in (0.25, 0.4):
+        r = next_order(L, "sliding", constants=constants)
+        assert r.surface_shift * L == pytest.approx(-C, rel=1e-8)
+
+
+def test_narrow_cell_has_no_quadrupole_term(constants):
+    # reason: the regular surface strain of a periodic row of quadrupoles on a half-space is
+    # proportional to zeta(-2) = 0 (outer.lattice); only slab corrections exp(-4 pi/L) remain
+    r = next_order(0.25, "sliding", constants=constants)
+    assert abs(r.quadrupole_strain) < 1e-9
+    assert r.kappa == pytest.approx(r.kappa_depth, rel=1e-8)
+
+
+def test_both_faces_pin_is_a_symmetry_point(constants):
+    # reason: the both-faces pattern is symmetric under the point reflection about (L/4, -1/2)
+    # (u2 -> -u2), so the FE's pin and the spectral gauge (zero mean u2) agree there to rounding
+    p = Pattern("free", 2.4, "both")
+    X = np.array([[0.6], [-0.5]])
+    u2 = sum(source_field(X, s, p.slab, constants.eps_c, p.L)["u2"][0] for s in p.sources())
+    assert abs(u2) < 1e-10
+
+
+def test_kappa_parts_and_energy_route_algebra(constants):
+    # reason: from E/N = m a (x delta - A x^2/2 - B x^(5/2)), x = h_in^2, h_in = h (1 + a R h):
+    # the branch has kappa = 2 a R/alpha + 5/2 b Mq and the energy zero kappa_E = a R/alpha + b Mq;
+    # check both against a direct numerical solve of the two conditions at small h
+    # (error O(h^4)/h^3 -> relative ~1e-4 at h = 1e-4, tolerance 1e-3), and the linearity in b
+    r = next_order(3.0, "sliding", constants=constants)
+    A, B, aR = 1.0 / r.alpha, constants.b * r.quadrupole_strain, constants.a * r.surface_shift
+    h = 1e-4
+    h_in = h * (1 + aR * h)
+    delta_branch = A * h_in**2 + 2.5 * B * h_in**3  # dE/dh_in = 0
+    delta_zero = A * h_in**2 / 2 + B * h_in**3  # E = 0
+    assert (delta_branch - h**2 * A) / h**3 == pytest.approx(r.kappa, rel=1e-3)
+    assert (delta_zero - h**2 * A / 2) / h**3 == pytest.approx(r.kappa_energy_route, rel=1e-3)
+    assert r.kappa_with(constants.b) == pytest.approx(r.kappa, rel=1e-12)
+    assert r.kappa_with(0.0) == pytest.approx(r.kappa_depth, rel=1e-12)
+
+
+def test_theory_result_carries_kappa(constants):
+    # reason: the public API returns kappa with alpha and it is the next_order value
+    res = alpha(2.0, "sliding", constants=constants)
+    assert res.kappa == pytest.approx(next_order(2.0, "sliding", constants=constants).kappa, rel=1e-10)
+    assert np.isfinite(res.kappa)
+
+
+def test_missing_b_leaves_only_the_depth_term():
+    # reason: constants without b (user-supplied) still give the gauge term; quadrupole parts NaN
+    c = InnerConstants(eps_c=0.3525, a=-1.058)
+    r = next_order(2.0, "sliding", constants=c)
+    assert np.isfinite(r.kappa_depth) and np.isnan(r.kappa_quadrupole) and np.isnan(r.kappa)
