@@ -82,7 +82,9 @@ h_in]``, so::
     Delta E / (L delta**2) = Delta E~ (1 + e_1 h + O(h**2)),   e_1 = -2 b Mq alpha,
 
 with ``h = sqrt(alpha delta)`` (``R`` does not enter: the energy at given ``delta`` is
-gauge-free).
+gauge-free). Against the FE's depth instead, along the branch ``E/N = m a (A/2) h_in**4 (1 +
+3 B h_in/A)``, i.e. ``Delta E = Delta E~ L (h**2/alpha)**2 (1 + e_h h)`` with ``e_h = 4 a R +
+3 b Mq alpha`` (:attr:`NextOrderResult.energy_depth_coefficient`), which needs no threshold.
 
 **Terms that vanish or are of higher order.** Horizontal translation, rotation, odd degree-2
 terms (mirror symmetry); the translation equation (symmetry); the change of ``a`` and of the
@@ -147,14 +149,43 @@ class NextOrderResult:
         """``kappa_E`` with another ``b``."""
         return 0.5 * self.kappa_depth + b * self.quadrupole_strain
 
-    def branch_strain(self, h, eps_c: float) -> np.ndarray:
-        """Two-term branch ``eps_c + h**2/alpha + kappa h**3``."""
+    @property
+    def energy_depth_coefficient(self) -> float:
+        """``e_h`` of the branch energy against the FE's depth, ``Delta E = Delta E~ L (h**2 /
+        alpha)**2 (1 + e_h h)``: ``e_h = 4 a R + 3 b Mq alpha = 2 alpha kappa_depth + 3 alpha b
+        Mq`` (from ``E/N = m a A h_in**4 / 2 (1 + 3 B h_in / A)`` on the branch)."""
+        return 2.0 * self.alpha * self.kappa_depth + 3.0 * self.alpha * self.b * self.quadrupole_strain
+
+    def leading_order_depth_limit(self, tol: float = 0.05) -> float:
+        """Depth below which ``h**2 = alpha delta`` holds to ``tol``: ``|kappa h**3| <= tol
+        h**2/|alpha|``, i.e. ``h <= tol / |kappa alpha|`` (the cubic term's estimate)."""
+        return tol / abs(self.kappa * self.alpha)
+
+    def inner_depth(self, h) -> np.ndarray:
+        """``h_in`` solving ``h_in = h + a R h_in**2`` (the translation is made by the dipole
+        ``a h_in**2`` itself): the depth relation with its ``(a R)**2 h**4`` term resummed."""
         h = np.asarray(h, dtype=float)
+        aR = 0.5 * self.kappa_depth * self.alpha  # a R
+        if aR == 0.0:
+            return h
+        return (1.0 - np.sqrt(1.0 - 4.0 * aR * h)) / (2.0 * aR)
+
+    def branch_strain(self, h, eps_c: float, resummed: bool = False) -> np.ndarray:
+        """Two-term branch ``eps_c + h**2/alpha + kappa h**3``; ``resummed``: ``eps_c +
+        h_in**2/alpha + (5/2) b Mq h_in**3`` with :meth:`inner_depth`."""
+        h = np.asarray(h, dtype=float)
+        if resummed:
+            x = self.inner_depth(h)
+            return eps_c + x**2 / self.alpha + self.kappa_quadrupole * x**3
         return eps_c + h**2 / self.alpha + self.kappa * h**3
 
-    def energy_zero_strain(self, h, eps_c: float) -> np.ndarray:
-        """Two-term energy-route strain ``eps_c + h**2/(2 alpha) + kappa_E h**3``."""
+    def energy_zero_strain(self, h, eps_c: float, resummed: bool = False) -> np.ndarray:
+        """Two-term energy-route strain ``eps_c + h**2/(2 alpha) + kappa_E h**3`` (``resummed``:
+        in ``h_in``, as :meth:`branch_strain`)."""
         h = np.asarray(h, dtype=float)
+        if resummed:
+            x = self.inner_depth(h)
+            return eps_c + x**2 / (2.0 * self.alpha) + self.b * self.quadrupole_strain * x**3
         return eps_c + h**2 / (2.0 * self.alpha) + self.kappa_energy_route * h**3
 
 

@@ -140,3 +140,31 @@ def test_cli_refuses_both_faces_on_a_supported_slab(tmp_path):
                          "--eps-c", "0.35", "--a", "-1.1"])
     with pytest.raises(ParameterError):
         cli_simulate.run(args)
+
+
+def test_quick_branch_follows_the_two_term_law(quick_run):
+    # reason: issue 11: at finite depth the energy route's threshold strains follow
+    # eps_c + h^2/(2 alpha) + kappa_E h^3 (sulcasym.next_order, no fitted parameter) over the
+    # whole fitted range h_lo..0.19, to 4 % of h^2/|alpha| (measured 3.1 %, worst at h_lo, where
+    # the mesh's eps_c error of 2e-6 is 3 % of h^2/|alpha|), while the leading-order law alone
+    # is off by more than 10 % there (measured 17 % at h = 0.19): the cubic term is needed and
+    # is right. The one-parameter alpha (eps_c and kappa_E held) is within 2 % (measured +0.4 %).
+    # The far surface moves by the depth-gauge field: (u2 - u_r2)(L/2, 0)/h^2 -> the theory's
+    # coefficient within 5 % (measured +2.5 %, h -> 0 intercept on the fit window).
+    from sulcasym.finite_depth import relative_residuals
+    from sulcasym.next_order import next_order
+
+    rec, _ = quick_run
+    th = next_order(rec["L"], rec["support"], rec["faces"])
+    h = np.array([p["h"] for p in rec["branch"]])
+    eps0 = np.array([p["eps_energy_zero"] for p in rec["branch"]])
+    m = h >= rec["fit_h_range"][0] * (1 - 1e-9)
+    two = relative_residuals(h[m], eps0[m], rec["eps_c"], th.alpha, th.kappa_energy_route)
+    one = relative_residuals(h[m], eps0[m], rec["eps_c"], th.alpha, 0.0)
+    assert np.max(np.abs(two)) < 0.04
+    assert np.max(np.abs(one)) > 0.10
+    assert abs(rec["alpha_fe_constrained_energy"] / th.alpha - 1) < 0.02
+    far = np.array([p["far_shift"] for p in rec["branch"]])
+    w = m & (h <= 0.1)
+    intercept = np.polyfit(h[w], far[w] / h[w] ** 2, 1)[1]
+    assert intercept == pytest.approx(th.far_surface_shift_coefficient, rel=0.05)

@@ -1,0 +1,219 @@
+"""FE branches at finite depth against the two-term theory (issue 11, item 3-4): the table.
+
+Reads stored ``sulcasym simulate --json`` records (any ``*.json`` with a ``branch`` under the
+given directories, default ``/work/fe-runs``), or launches the missing ones (``--launch``,
+serially, single-threaded). For each case (support, L, faces) and mesh (full / ``--quick``):
+
+- the worst ``|eps_0 - (eps_c + h^2/(2 alpha) + kappa_E h^3)|`` over the branch points with
+  ``h <= 0.05``, in units of ``h^2/|alpha|`` (and the same for the leading-order law alone);
+- the FE's cubic coefficients (energy route ``kappa_E``, branch ``kappa``; free cubic fits,
+  window spread) against the theory's;
+- ``alpha_fe`` with ``eps_c`` and the cubic held at the theory's (one parameter), its error bar
+  = the largest deviation over the fit windows and the two meshes;
+- the far-surface shift ``(u2 - u_r2)(L/2, 0) / h^2`` against the theory's (depth-gauge check);
+- the quadrupole strength ``b`` implied by each case's ``kappa_E`` (``kappa_E = kappa_depth/2 +
+  b Mq``), and their weighted mean over the cases with a usable lever arm.
+
+    python benchmarks/next_order_fe.py [DIR ...] [--out summary.json] [--launch]
+
+Takes seconds from stored runs; each launched full run is 100-300 s on an idle core.
+"""
+
+from __future__ import annotations
+
+import argparse
+import glob
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+
+from sulcasym.constants import load_cached_constants
+from sulcasym.finite_depth import constrained_alpha, cubic_fit, relative_residuals, windows
+from sulcasym.next_order import next_order
+from sulcasym.theory import alpha
+
+CASES = ([("sliding", L, "one") for L in (0.5, 1.0, 2.0, 3.0, 4.29, 8.0)]
+         + [("bonded", L, "one") for L in (2.0, 4.0)]
+         + [("free", L, f) for L in (1.0, 2.4) for f in ("one", "both")])
+H_LO = {False: 0.005, True: 0.012}  # the default fit windows' lower ends (inner.slab_run)
+
+
+def load_runs(dirs) -> dict:
+    """``{(support, L, faces, quick): record}``; the newest file wins on duplicates."""
+    runs = {}
+    files = sorted({f for d in dirs for f in glob.glob(os.path.join(d, "**", "*.json"), recursive=True)},
+                   key=os.path.getmtime)
+    for f in files:
+        try:
+            rec = json.load(open(f))
+        except (json.JSONDecodeError, UnicodeDecodeError, OSError):
+            continue
+        if not isinstance(rec, dict) or "branch" not in rec or rec.get("l_r", 0) != 0:
+            continue
+        key = (rec["support"], round(float(rec["L"]), 4), rec["faces"], bool(rec["quick"]))
+        rec["_file"] = f
+        runs[key] = rec
+    return runs
+
+
+def arrays(rec):
+    b = rec["branch"]
+    return tuple(np.array([p[k] for p in b]) for k in ("h", "eps", "eps_energy_zero", "far_shift"))
+
+
+def analyse(rec, th, eps_c, energy_theory) -> dict:
+    """One run against the two-term theory ``th`` (a NextOrderResult)."""
+    h, eps, eps0, far = arrays(rec)
+    lo = H_LO[bool(rec["quick"])]
+    out = {"file": rec["_file"], "n_dofs": rec.get("n_dofs"), "h_min": float(h.min()), "h_max": float(h.max())}
+    for route, y, kap in (("energy", eps0, th.kappa_energy_route), ("direct", eps, th.kappa)):
+        for where, m in (("all", h <= 0.05), ("window", (h >= lo) & (h <= 0.05))):
+            r2 = relative_residuals(h[m], y[m], eps_c, th.alpha, kap, route)
+            r1 = relative_residuals(h[m], y[m], eps_c, th.alpha, 0.0, route)
+            law = (th.energy_zero_strain if route == "energy" else th.branch_strain)(h[m], eps_c, resummed=True)
+            r3 = (y[m] - law) / (h[m] ** 2 / abs(th.alpha))
+            out[f"{route}_worst_two_term_{where}"] = float(np.max(np.abs(r2)))
+            out[f"{route}_worst_leading_{where}"] = float(np.max(np.abs(r1)))
+            out[f"{route}_worst_resummed_{where}"] = float(np.max(np.abs(r3)))
+        fits = [f for f in (cubic_fit(h, y, w, route) for w in windows(lo)) if f]
+        main = cubic_fit(h, y, (lo, 0.1), route)
+        out[f"{route}_kappa_fe"] = main["kappa"] if main else float("nan")
+        out[f"{route}_kappa_fe_spread"] = [min(f["kappa"] for f in fits), max(f["kappa"] for f in fits)]
+        out[f"{route}_alpha_cubic"] = main["alpha"] if main else float("nan")
+        ac = [constrained_alpha(h, y, eps_c, kap, w, route) for w in windows(lo)]
+        out[f"{route}_alpha_constrained"] = constrained_alpha(h, y, eps_c, kap, (lo, 0.1), route)
+        out[f"{route}_alpha_constrained_windows"] = [float(a) for a in ac]
+        # the same with the cubic switched off (how much the kappa term matters to alpha)
+        out[f"{route}_alpha_leading_only"] = constrained_alpha(h, y, eps_c, 0.0, (lo, 0.05), route)
+    m = (h >= lo) & (h <= 0.1)
+    k = np.polyfit(h[m], far[m] / h[m] ** 2, 1)
+    out["far_shift_coefficient_fe"] = float(k[1])  # h -> 0 intercept of far_shift / h^2
+    # reduced energy at finite depth: E / (L delta^2 Delta E~) = 1 + e_1 h (+ c), delta from the
+    # inner eps_c; slope and intercept of a line in h over the window
+    E = np.array([p["energy_per_period"] for p in rec["branch"]])
+    ratio = E[m] / (rec["L"] * (eps[m] - eps_c) ** 2 * energy_theory)
+    k = np.polyfit(h[m], ratio - 1.0, 1)
+    out["reduced_energy_e1_fe"], out["reduced_energy_ratio_at_0"] = float(k[0]), float(1 + k[1])
+    # the same against the depth (no threshold needed): E / (Delta E~ L h^4/alpha^2) = 1 + e_h h
+    ratio_h = E[m] / (energy_theory * rec["L"] * h[m] ** 4 / th.alpha**2)
+    k = np.polyfit(h[m], ratio_h - 1.0, 1)
+    out["energy_depth_e_h_fe"], out["energy_depth_ratio_at_0"] = float(k[0]), float(1 + k[1])
+    return out
+
+
+def table(runs, constants):
+    rows = []
+    for case in CASES:
+        sup, L, faces = case
+        th = next_order(L, sup, faces, constants)
+        e_th = alpha(L, sup, faces, constants).reduced_energy
+        row = {"support": sup, "L": L, "faces": faces, "alpha": th.alpha, "kappa": th.kappa,
+               "kappa_E": th.kappa_energy_route, "kappa_depth": th.kappa_depth,
+               "kappa_quadrupole": th.kappa_quadrupole, "Mq": th.quadrupole_strain,
+               "far_shift_theory": th.far_surface_shift_coefficient,
+               "reduced_energy_next_order": th.reduced_energy_coefficient, "reduced_energy": e_th,
+               "energy_depth_e_h": th.energy_depth_coefficient,
+               "meshes": {}}
+        for quick in (False, True):
+            rec = runs.get((sup, round(L, 4), faces, quick))
+            if rec is not None:
+                row["meshes"]["quick" if quick else "full"] = analyse(rec, th, constants.eps_c, e_th)
+        ms = row["meshes"]
+        if ms:
+            best = ms.get("full") or ms["quick"]
+            vals = [a for mm in ms.values() for a in mm["energy_alpha_constrained_windows"] if np.isfinite(a)]
+            row["alpha_fe"] = best["energy_alpha_constrained"]
+            row["alpha_fe_err"] = float(max(abs(v - row["alpha_fe"]) for v in vals))
+            row["alpha_fe_mesh"] = "full" if "full" in ms else "quick"
+            ks = [k for mm in ms.values() for k in mm["energy_kappa_fe_spread"]] + [best["energy_kappa_fe"]]
+            row["kappa_E_fe"] = best["energy_kappa_fe"]
+            row["kappa_E_fe_err"] = float(max(abs(k - row["kappa_E_fe"]) for k in ks))
+            # b implied by this case's energy-route cubic: kappa_E = kappa_depth/2 + b Mq
+            if abs(th.quadrupole_strain) > 0.1:
+                row["b_implied"] = (row["kappa_E_fe"] - 0.5 * th.kappa_depth) / th.quadrupole_strain
+                row["b_implied_err"] = row["kappa_E_fe_err"] / abs(th.quadrupole_strain)
+        rows.append(row)
+    return rows
+
+
+def fit_b(rows) -> dict:
+    """Weighted mean of the per-case ``b`` (weights 1/err^2; err floored at 0.02) and the
+    leave-one-out range."""
+    use = [r for r in rows if "b_implied" in r and np.isfinite(r["b_implied"])]
+    if not use:
+        return {"b": float("nan"), "n": 0}
+    b = np.array([r["b_implied"] for r in use])
+    e = np.maximum([r["b_implied_err"] for r in use], 0.02)
+    w = 1 / e**2
+    mean = float(np.sum(w * b) / np.sum(w))
+    err = float(1 / np.sqrt(np.sum(w)))
+    chi2 = float(np.sum(w * (b - mean) ** 2) / max(1, len(b) - 1))
+    loo = [float(np.sum(np.delete(w * b, i)) / np.sum(np.delete(w, i))) for i in range(len(b))] if len(b) > 1 else [mean]
+    return {"b": mean, "b_err": err * max(1.0, np.sqrt(chi2)), "chi2_per_dof": chi2,
+            "leave_one_out": [min(loo), max(loo)], "n": len(b),
+            "cases": [f"{r['support']} L={r['L']:g} {r['faces']}" for r in use]}
+
+
+def launch(missing, outdir):
+    exe = os.path.join(os.path.dirname(sys.executable), "sulcasym")
+    env = dict(os.environ, OMP_NUM_THREADS="1", MKL_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1")
+    for sup, L, faces, quick in missing:
+        name = f"{sup}_L{L:g}_{faces}_{'quick' if quick else 'full'}"
+        cmd = [exe, "simulate", "--support", sup, "--L", str(L), "--faces", faces, "--json",
+               "--out", os.path.join(outdir, name)] + (["--quick"] if quick else [])
+        print("running", " ".join(cmd), flush=True)
+        with open(os.path.join(outdir, name + ".json"), "w") as f:
+            subprocess.run(cmd, stdout=f, env=env, check=True)
+
+
+def print_table(rows, bfit):
+    print("| case | alpha theory | kappa_E theory | kappa_E FE | alpha_fe (cubic held) | err | worst "
+          "two-term / leading, h<=0.05 (window) | far shift FE / theory | b implied |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        name = f"{r['support']} L={r['L']:g}" + (f" {r['faces']}" if r["support"] == "free" else "")
+        if not r["meshes"]:
+            print(f"| {name} | {r['alpha']:.4f} | {r['kappa_E']:.3f} | (no run) |||||")
+            continue
+        best = r["meshes"][r["alpha_fe_mesh"]]
+        rel = (r["alpha_fe"] - r["alpha"]) / r["alpha"]
+        b = f"{r['b_implied']:+.2f} +- {r['b_implied_err']:.2f}" if "b_implied" in r else "-"
+        print(f"| {name} ({r['alpha_fe_mesh']}) | {r['alpha']:.4f} | {r['kappa_E']:.3f} | "
+              f"{r['kappa_E_fe']:.3f} +- {r['kappa_E_fe_err']:.3f} | {r['alpha_fe']:.4f} ({rel:+.1%}) | "
+              f"{r['alpha_fe_err'] / abs(r['alpha']):.1%} | {best['energy_worst_two_term_all']:.3f} / "
+              f"{best['energy_worst_leading_all']:.3f} ({best['energy_worst_two_term_window']:.3f} / "
+              f"{best['energy_worst_leading_window']:.3f}) | {best['far_shift_coefficient_fe']:.3f} / "
+              f"{r['far_shift_theory']:.3f} | {b} |")
+    print(f"\nb from the FE cubic coefficients: {bfit.get('b', float('nan')):+.3f} +- "
+          f"{bfit.get('b_err', float('nan')):.3f} over {bfit['n']} cases "
+          f"(leave-one-out {bfit.get('leave_one_out')}, chi2/dof {bfit.get('chi2_per_dof', float('nan')):.2f})")
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("dirs", nargs="*", default=["/work/fe-runs"])
+    p.add_argument("--out", default=None, help="write the summary JSON here")
+    p.add_argument("--launch", action="store_true", help="run the missing cases first (serially)")
+    p.add_argument("--launch-dir", default="/work/fe-runs/nextorder")
+    args = p.parse_args(argv)
+    c = load_cached_constants()
+    runs = load_runs(args.dirs)
+    if args.launch:
+        missing = [(s, L, f, q) for s, L, f in CASES for q in (False, True) if (s, round(L, 4), f, q) not in runs]
+        os.makedirs(args.launch_dir, exist_ok=True)
+        launch(missing, args.launch_dir)
+        runs = load_runs(args.dirs + [args.launch_dir])
+    rows = table(runs, c)
+    bfit = fit_b(rows)
+    print_table(rows, bfit)
+    if args.out:
+        with open(args.out, "w") as f:
+            json.dump({"rows": rows, "b_fit": bfit, "b_inner": c.b, "eps_c": c.eps_c, "a": c.a}, f, indent=1)
+    return rows, bfit
+
+
+if __name__ == "__main__":
+    main()
