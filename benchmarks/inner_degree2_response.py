@@ -3,13 +3,15 @@
 Runs :func:`inner.far_field_response.response_branches` (arc data ``A(eps) X + S F_2(X)``,
 ``S = +-0.01, +-0.02``) and compares the measured slope ``d eps / d(S h)`` with
 ``-(3/2) m_q b c_2 / (m a)`` for the cached ``a``, ``b``; prints the ``b`` the slope implies.
-Also a degree-0 field (rigid translation): the branch, with ``h`` from the translated surface,
-must not move. Single-threaded, a few minutes on an idle core (mesh: 4 sectors, ring 1e-5).
+With ``--translation`` also a degree-0 field (rigid translation): the branch, with ``h`` from
+the translated surface, must not move. Single-threaded, a few minutes per mesh on an idle core
+(4 sectors, ring 1e-5: ~2.5 CPU-minutes for four branches; 6 sectors about twice that).
 
-    python benchmarks/inner_degree2_response.py [--out FILE.json] [--n-theta 4]
+    python benchmarks/inner_degree2_response.py [--out FILE.json] [--n-theta 4] [--amplitudes S ...]
 """
 
 import argparse
+import sys
 import json
 import time
 
@@ -25,12 +27,15 @@ def main(argv=None):
     p.add_argument("--out", default=None)
     p.add_argument("--n-theta", type=int, default=4)
     p.add_argument("--amplitudes", type=float, nargs="+", default=[0.01, 0.02])
+    p.add_argument("--depths", type=float, nargs="+", default=[0.04, 0.03, 0.02, 0.015, 0.01])
+    p.add_argument("--translation", action="store_true",
+                   help="also the degree-0 (rigid translation) check (two more branches)")
     args = p.parse_args(argv)
     c = load_cached_constants()
     spec = QuarterDiscSpec(R=1.0, r_min=1e-5, n_theta=args.n_theta, aspect=1.5)
     t0 = time.perf_counter()
     prog = lambda m: print(f"[{time.perf_counter() - t0:6.1f}s] {m}", flush=True)
-    br = response_branches(spec, args.amplitudes, progress=prog, eps_ref=c.eps_c)
+    br = response_branches(spec, args.amplitudes, depths=args.depths, progress=prog, eps_ref=c.eps_c)
     pred = degree2_threshold_slope(c.a, c.b, c.eps_c)
     rows = {}
     for S in args.amplitudes:
@@ -41,12 +46,15 @@ def main(argv=None):
                           "b_implied": c.b * k1 / pred}
         print(f"S = {S:g}: slope k1 = {k1:.5f} (+ k2 h^2 term {k2:.4f}; pure linear {k1_lin:.5f});"
               f" predicted {pred:.5f} with b = {c.b:.3f}: implied b = {c.b * k1 / pred:.3f}")
-    tr = response_branches(spec, [0.01], degree=0, progress=prog, eps_ref=c.eps_c)
-    t_shift = float(np.max(np.abs(tr.odd_shift(0.01))))
-    print(f"degree 0 (translation 0.01): max |odd shift| = {t_shift:.2e} (h from the translated surface)")
+    t_shift = None
+    if args.translation:
+        tr = response_branches(spec, [0.01], depths=args.depths, degree=0, progress=prog, eps_ref=c.eps_c)
+        t_shift = float(np.max(np.abs(tr.odd_shift(0.01))))
+        print(f"degree 0 (translation 0.01): max |odd shift| = {t_shift:.2e} (h from the translated surface)")
     out = {"a": c.a, "b": c.b, "eps_c": c.eps_c, "predicted_slope": pred, "depths": list(br.depths),
            "eps": {f"{k:+g}": list(v) for k, v in br.eps.items()}, "fits": rows,
            "degree0_max_odd_shift": t_shift, "mesh": {"n_theta": args.n_theta, "r_min": 1e-5, "aspect": 1.5},
+           "command": "python benchmarks/inner_degree2_response.py " + " ".join(argv or sys.argv[1:]),
            "seconds": time.perf_counter() - t0, "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}
     if args.out:
         with open(args.out, "w") as f:

@@ -1,0 +1,51 @@
+"""The isolated sulcus in a prescribed degree-2 far field (inner.far_field_response): the
+threshold shift that the quadrupole b predicts (sulcasym.next_order, term (ii))."""
+
+import numpy as np
+import pytest
+
+from inner.far_field_response import DrivenSulcusDomain, degree2_coupling, degree2_threshold_slope
+from outer.fe.mesh import QuarterDiscSpec
+from outer.halfspace import homogeneous_solution
+
+
+def test_degree2_field_is_quadratic_and_symmetric():
+    # reason: F_2 is a homogeneous polynomial of degree 2, so the centred second difference of
+    # u2 along the surface is exact up to rounding at any step, and u1 is odd in X1 (the field
+    # respects the mirror, so it can be imposed with u1 = 0 on the mirror)
+    c1, c2 = degree2_coupling(0.35, d=1e-2), degree2_coupling(0.35, d=1e-3)
+    assert c1 == pytest.approx(c2, rel=1e-6)
+    X = np.array([[0.3, -0.3], [-0.2, -0.2]])
+    u = homogeneous_solution(2, X, 0.35).u
+    assert u[0, 0] == pytest.approx(-u[0, 1], rel=1e-12) and u[1, 0] == pytest.approx(u[1, 1], rel=1e-12)
+
+
+def test_driven_domain_carries_the_field_on_the_arc():
+    # reason: the arc data must be A(eps) X + S F_2(X) exactly (Dirichlet values of the solve)
+    dom = DrivenSulcusDomain(QuarterDiscSpec(R=1.0, r_min=1e-2, n_theta=4, aspect=1.5), 0.02, 2, 0.35)
+    far = dom.far_nodes
+    z = dom.reference_field(0.35) - super(DrivenSulcusDomain, dom).reference_field(0.35)
+    F = 0.02 * homogeneous_solution(2, dom.space.node_x[:, far], 0.35).u
+    assert np.allclose(z[2 * far], F[0], atol=1e-14) and np.allclose(z[2 * far + 1], F[1], atol=1e-14)
+
+
+@pytest.mark.slow
+def test_threshold_shift_in_a_degree2_field_has_the_quadrupole_slope():
+    # reason: E(h) = h^2 [m a delta + m_q b c_2 S h] predicts that the branch moves by
+    # k1 S h with k1 = -(3/2) m_q b c_2 / (m a) = -0.088 for b = -0.38 (+0.28 for the paper's
+    # b = +1.21). Measured on this coarse mesh (4 sectors; odd part in S removes the S^2 response
+    # of the flat disc): k1 = -0.130 (S = 0.02), -0.102 (S = 0.01), the point-to-point scatter of
+    # the contact front (~5e-5 in eps) being the error. Tolerance 0.06 on k1 (about +-0.25 in b):
+    # the sign and size of the inner b, and far from the paper's value. ~3 CPU-minutes.
+    from inner.far_field_response import response_branches
+    from sulcasym.constants import load_cached_constants
+
+    c = load_cached_constants()
+    spec = QuarterDiscSpec(R=1.0, r_min=1e-5, n_theta=4, aspect=1.5)
+    br = response_branches(spec, [0.02], depths=(0.04, 0.03, 0.02, 0.015, 0.01), eps_ref=c.eps_c)
+    h = np.array(br.depths)
+    y = br.odd_shift(0.02) / 0.02
+    k1 = float(np.sum(h * y) / np.sum(h * h))
+    pred = degree2_threshold_slope(c.a, c.b, c.eps_c)
+    assert k1 < 0
+    assert abs(k1 - pred) < 0.06
