@@ -30,8 +30,9 @@ import sys
 
 import numpy as np
 
+from inner.multipole import dipole_from_energy_slope
 from sulcasym.constants import load_cached_constants
-from sulcasym.finite_depth import constrained_alpha, cubic_fit, relative_residuals, windows
+from sulcasym.finite_depth import constrained_alpha, cubic_fit, fit_b as fit_b_case, relative_residuals, windows
 from sulcasym.next_order import next_order
 from sulcasym.theory import alpha
 
@@ -73,8 +74,10 @@ def analyse(rec, th, eps_c, energy_theory) -> dict:
         for where, m in (("all", h <= 0.05), ("window", (h >= lo) & (h <= 0.05))):
             r2 = relative_residuals(h[m], y[m], eps_c, th.alpha, kap, route)
             r1 = relative_residuals(h[m], y[m], eps_c, th.alpha, 0.0, route)
-            law = (th.energy_zero_strain if route == "energy" else th.branch_strain)(h[m], eps_c, resummed=True)
-            r3 = (y[m] - law) / (h[m] ** 2 / abs(th.alpha))
+            fn = th.energy_zero_strain if route == "energy" else th.branch_strain
+            r3 = (y[m] - fn(h[m], eps_c, resummed=True)) / (h[m] ** 2 / abs(th.alpha))
+            r4 = (y[m] - fn(h[m], eps_c, strain_dependence=True)) / (h[m] ** 2 / abs(th.alpha))
+            out[f"{route}_worst_strain_dependent_{where}"] = float(np.max(np.abs(r4)))
             out[f"{route}_worst_two_term_{where}"] = float(np.max(np.abs(r2)))
             out[f"{route}_worst_leading_{where}"] = float(np.max(np.abs(r1)))
             out[f"{route}_worst_resummed_{where}"] = float(np.max(np.abs(r3)))
@@ -86,11 +89,27 @@ def analyse(rec, th, eps_c, energy_theory) -> dict:
         ac = [constrained_alpha(h, y, eps_c, kap, w, route) for w in windows(lo)]
         out[f"{route}_alpha_constrained"] = constrained_alpha(h, y, eps_c, kap, (lo, 0.1), route)
         out[f"{route}_alpha_constrained_windows"] = [float(a) for a in ac]
+        Ap = th.inverse_alpha_strain_derivative
+        acs = [constrained_alpha(h, y, eps_c, kap, w, route, Ap) for w in windows(lo)]
+        out[f"{route}_alpha_strain_dependent"] = constrained_alpha(h, y, eps_c, kap, (lo, 0.1), route, Ap)
+        out[f"{route}_alpha_strain_dependent_windows"] = [float(a) for a in acs]
         # the same with the cubic switched off (how much the kappa term matters to alpha)
         out[f"{route}_alpha_leading_only"] = constrained_alpha(h, y, eps_c, 0.0, (lo, 0.05), route)
+    bf = [f for f in (fit_b_case(h, eps0, th, eps_c, w) for w in windows(lo)) if f]
+    main_b = fit_b_case(h, eps0, th, eps_c, (lo, 0.1))
+    out["b_fit"] = main_b["b"] if main_b else float("nan")
+    out["b_fit_windows"] = [f["b"] for f in bf]
+    out["b_fit_eps_c_offset"] = main_b["eps_c_offset"] if main_b else float("nan")
     m = (h >= lo) & (h <= 0.1)
     k = np.polyfit(h[m], far[m] / h[m] ** 2, 1)
     out["far_shift_coefficient_fe"] = float(k[1])  # h -> 0 intercept of far_shift / h^2
+    # the crease's dipole from the energy slope, normalised by the inner depth h_in (the depth
+    # renormalisation) instead of h: mean over the window, against the inner a
+    slope = np.array([p["energy_slope"] for p in rec["branch"]])
+    n_cr = 2 if rec["faces"] == "both" else 1
+    for tag, d in (("h", h), ("h_in", th.inner_depth(h))):
+        k_ = -slope[m] / (n_cr * d[m] ** 2)
+        out[f"a_fe_by_{tag}"] = [dipole_from_energy_slope(float(x), rec["eps_c"]) for x in (k_.min(), k_.max())]
     # reduced energy at finite depth: E / (L delta^2 Delta E~) = 1 + e_1 h (+ c), delta from the
     # inner eps_c; slope and intercept of a line in h over the window
     E = np.array([p["energy_per_period"] for p in rec["branch"]])
@@ -131,10 +150,15 @@ def table(runs, constants):
             ks = [k for mm in ms.values() for k in mm["energy_kappa_fe_spread"]] + [best["energy_kappa_fe"]]
             row["kappa_E_fe"] = best["energy_kappa_fe"]
             row["kappa_E_fe_err"] = float(max(abs(k - row["kappa_E_fe"]) for k in ks))
-            # b implied by this case's energy-route cubic: kappa_E = kappa_depth/2 + b Mq
+            # b from this case's energy route (strain-dependent two-term law, b and an eps_c
+            # offset fitted); error: the largest deviation over windows and meshes
+            vals_s = [a for mm in ms.values() for a in mm["energy_alpha_strain_dependent_windows"] if np.isfinite(a)]
+            row["alpha_fe_strain_dependent"] = best["energy_alpha_strain_dependent"]
+            row["alpha_fe_strain_dependent_err"] = float(max(abs(v - row["alpha_fe_strain_dependent"]) for v in vals_s))
             if abs(th.quadrupole_strain) > 0.1:
-                row["b_implied"] = (row["kappa_E_fe"] - 0.5 * th.kappa_depth) / th.quadrupole_strain
-                row["b_implied_err"] = row["kappa_E_fe_err"] / abs(th.quadrupole_strain)
+                bs = [b for mm in ms.values() for b in mm["b_fit_windows"]]
+                row["b_implied"] = best["b_fit"]
+                row["b_implied_err"] = float(max(abs(b - best["b_fit"]) for b in bs))
         rows.append(row)
     return rows
 

@@ -25,7 +25,8 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["windows", "cubic_fit", "constrained_alpha", "relative_residuals", "finite_depth_record"]
+__all__ = ["windows", "cubic_fit", "constrained_alpha", "fit_b", "relative_residuals", "finite_depth_record",
+           "simulation_keys"]
 
 ROUTES = ("energy", "direct")
 _FACTOR = {"energy": 0.5, "direct": 1.0}  # leading coefficient is FACTOR / alpha
@@ -53,15 +54,35 @@ def cubic_fit(h, y, window, route: str = "energy") -> dict | None:
             "window": list(window), "n": int(m.sum())}
 
 
-def constrained_alpha(h, y, eps_c: float, kappa: float, window, route: str = "energy") -> float:
-    """``alpha`` of ``y = eps_c + F h**2/alpha + kappa h**3`` with ``eps_c``, ``kappa`` held."""
+def constrained_alpha(h, y, eps_c: float, kappa: float, window, route: str = "energy",
+                      A_prime: float = 0.0) -> float:
+    """``alpha`` of ``y = eps_c + F h**2/alpha + kappa h**3`` with ``eps_c``, ``kappa`` held;
+    with ``A_prime`` the right side's ``delta`` is divided by ``1 - F A' h**2`` (the strain
+    dependence of the outer problem, :mod:`sulcasym.next_order`)."""
     h, y = np.asarray(h, float), np.asarray(y, float)
     m = _sel(h, window, 2)
     if m is None:
         return float("nan")
-    r = y[m] - eps_c - kappa * h[m] ** 3
+    r = (y[m] - eps_c) * (1.0 - _FACTOR[route] * A_prime * h[m] ** 2) - kappa * h[m] ** 3
     c = float(np.sum(h[m] ** 2 * r) / np.sum(h[m] ** 4))
     return _FACTOR[route] / c
+
+
+def fit_b(h, eps0, theory, eps_c: float, window) -> dict | None:
+    """The quadrupole ``b`` (and a threshold offset) that best fit the energy route ``eps_0`` with
+    the law ``eps_c + (h**2/(2 alpha) + (kappa_depth/2 + b Mq) h**3) / (1 - A' h**2/2)``;
+    residuals weighted by ``|alpha|/h**2`` (the issue's measure). ``None``: < 4 points."""
+    h, y = np.asarray(h, float), np.asarray(eps0, float)
+    m = _sel(h, window, 4)
+    if m is None:
+        return None
+    h = h[m]
+    den = 1.0 - 0.5 * theory.inverse_alpha_strain_derivative * h**2
+    base = eps_c + (h**2 / (2 * theory.alpha) + 0.5 * theory.kappa_depth * h**3) / den
+    w = abs(theory.alpha) / h**2
+    V = np.column_stack([np.ones_like(h), theory.quadrupole_strain * h**3 / den]) * w[:, None]
+    c, *_ = np.linalg.lstsq(V, (y[m] - base) * w, rcond=None)
+    return {"b": float(c[1]), "eps_c_offset": float(c[0]), "window": list(window), "n": int(m.sum())}
 
 
 def relative_residuals(h, y, eps_c, alpha, kappa, route: str = "energy") -> np.ndarray:
@@ -98,6 +119,8 @@ def finite_depth_record(h, eps, eps0, theory, eps_c: float, h_lo: float, h_check
         ac = [a for a in ac if np.isfinite(a)]
         out[f"alpha_fe_constrained{tag}"] = constrained_alpha(h, y, eps_c, kap[route], main, route)
         out[f"alpha_fe_constrained{tag}_spread"] = [min(ac), max(ac)] if ac else [float("nan")] * 2
+        out[f"alpha_fe_constrained{tag}_strain_dependent"] = constrained_alpha(
+            h, y, eps_c, kap[route], main, route, theory.inverse_alpha_strain_derivative)
         for where, m in (("", h <= h_check), ("_in_window", (h >= h_lo * (1 - 1e-9)) & (h <= h_check))):
             for name, k in (("two_term", kap[route]), ("leading", 0.0)):
                 r = relative_residuals(h[m], y[m], eps_c, theory.alpha, k, route)

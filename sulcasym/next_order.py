@@ -86,9 +86,19 @@ gauge-free). Against the FE's depth instead, along the branch ``E/N = m a (A/2) 
 3 B h_in/A)``, i.e. ``Delta E = Delta E~ L (h**2/alpha)**2 (1 + e_h h)`` with ``e_h = 4 a R +
 3 b Mq alpha`` (:attr:`NextOrderResult.energy_depth_coefficient`), which needs no threshold.
 
+**The strain dependence of the outer problem (formally next-next order, but large near a
+flexural resonance).** The outer fields are those of the slab linearised about ``x_r(eps)``,
+not ``x_r(eps_c)``; with ``A(eps) = A + A' delta`` in the energy above, the branch and the
+energy zero become ``delta (1 - A' h**2) = ...`` and ``delta_0 (1 - A' h**2/2) = ...``
+(``strain_dependence=True``). This is a relative ``O(h**2)`` correction, ``A' h**2/A``, small for
+supported slabs (``|A'/A| ~ 2``) but ``|A'/A| ~ 30`` for the unsupported slab at ``L = 2.4``,
+whose flexural mode softens like ``1/(eps_buckle - eps)``: there it is as large as the
+``O(h)`` terms at ``h ~ 0.03``. :attr:`NextOrderResult.inverse_alpha_strain_derivative` is
+``A'``.
+
 **Terms that vanish or are of higher order.** Horizontal translation, rotation, odd degree-2
-terms (mirror symmetry); the translation equation (symmetry); the change of ``a`` and of the
-outer operator with ``delta`` (relative ``O(h**2)``); the outer field's own nonlinearity
+terms (mirror symmetry); the translation equation (symmetry); the change of ``a`` with
+``delta`` and the strain dependence above (relative ``O(h**2)``); the outer field's own nonlinearity
 (degree ``-3`` in the inner far field, relative ``O(h**2)``); the quadrupoles' degree-0 field
 (a depth change ``O(h**3)``). Only ``b`` and the slab's regular fields enter ``kappa``; the
 quadrupole term vanishes for narrow supported cells (``zeta(-2) = 0``: a periodic row of
@@ -139,6 +149,7 @@ class NextOrderResult:
     quadrupole_strain: float
     far_surface_shift_coefficient: float
     b: float
+    inverse_alpha_strain_derivative: float = float("nan")
     gauge: str = DEPTH_GAUGE
 
     def kappa_with(self, b: float) -> float:
@@ -170,23 +181,31 @@ class NextOrderResult:
             return h
         return (1.0 - np.sqrt(1.0 - 4.0 * aR * h)) / (2.0 * aR)
 
-    def branch_strain(self, h, eps_c: float, resummed: bool = False) -> np.ndarray:
+    def branch_strain(self, h, eps_c: float, resummed: bool = False,
+                      strain_dependence: bool = False) -> np.ndarray:
         """Two-term branch ``eps_c + h**2/alpha + kappa h**3``; ``resummed``: ``eps_c +
-        h_in**2/alpha + (5/2) b Mq h_in**3`` with :meth:`inner_depth`."""
+        h_in**2/alpha + (5/2) b Mq h_in**3`` with :meth:`inner_depth`; ``strain_dependence``:
+        divided by ``1 - A' h**2`` (the outer problem's dependence on ``delta``, module notes)."""
         h = np.asarray(h, dtype=float)
         if resummed:
             x = self.inner_depth(h)
-            return eps_c + x**2 / self.alpha + self.kappa_quadrupole * x**3
-        return eps_c + h**2 / self.alpha + self.kappa * h**3
+            d = x**2 / self.alpha + self.kappa_quadrupole * x**3
+        else:
+            d = h**2 / self.alpha + self.kappa * h**3
+        return eps_c + (d / (1.0 - self.inverse_alpha_strain_derivative * h**2) if strain_dependence else d)
 
-    def energy_zero_strain(self, h, eps_c: float, resummed: bool = False) -> np.ndarray:
-        """Two-term energy-route strain ``eps_c + h**2/(2 alpha) + kappa_E h**3`` (``resummed``:
-        in ``h_in``, as :meth:`branch_strain`)."""
+    def energy_zero_strain(self, h, eps_c: float, resummed: bool = False,
+                           strain_dependence: bool = False) -> np.ndarray:
+        """Two-term energy-route strain ``eps_c + h**2/(2 alpha) + kappa_E h**3`` (``resummed``,
+        ``strain_dependence``: as :meth:`branch_strain`, the latter with ``1 - A' h**2 / 2``)."""
         h = np.asarray(h, dtype=float)
         if resummed:
             x = self.inner_depth(h)
-            return eps_c + x**2 / (2.0 * self.alpha) + self.b * self.quadrupole_strain * x**3
-        return eps_c + h**2 / (2.0 * self.alpha) + self.kappa_energy_route * h**3
+            d = x**2 / (2.0 * self.alpha) + self.b * self.quadrupole_strain * x**3
+        else:
+            d = h**2 / (2.0 * self.alpha) + self.kappa_energy_route * h**3
+        return eps_c + (d / (1.0 - 0.5 * self.inverse_alpha_strain_derivative * h**2)
+                        if strain_dependence else d)
 
 
 def pin_point(pattern: Pattern) -> tuple[float, float] | None:
@@ -224,6 +243,7 @@ def next_order(L: float, support: str = "sliding", faces: str = "one",
     R = float(U2[0]) - shift0
     far = _u2_sum((0.5 * pattern.L, 0.0), dipoles, slab, eps_c, pattern.L) - shift0
     b = c.b if isinstance(c.b, (int, float)) else float("nan")
+    A_prime = _inverse_alpha_slope(pattern, c)
     k_depth = 2.0 * c.a * R / alpha
     k_quad = 2.5 * b * float(Mq[0])
     return NextOrderResult(
@@ -231,4 +251,17 @@ def next_order(L: float, support: str = "sliding", faces: str = "one",
         kappa_quadrupole=k_quad, kappa_energy_route=0.5 * k_depth + b * float(Mq[0]),
         reduced_energy_coefficient=-2.0 * b * float(Mq[0]) * alpha, surface_shift=R,
         quadrupole_strain=float(Mq[0]), far_surface_shift_coefficient=c.a * far,
-        b=float(b) if not math.isnan(b) else float("nan"))
+        b=float(b) if not math.isnan(b) else float("nan"), inverse_alpha_strain_derivative=A_prime)
+
+
+def _inverse_alpha_slope(pattern: Pattern, c: InnerConstants, d: float = 2.5e-3) -> float:
+    """``A' = d(1/alpha)/d eps`` of the outer problem linearised about ``x_r(eps)`` (centred
+    difference; ``1/alpha = a M(eps)`` with ``a`` fixed)."""
+    from .bifurcation import bifurcation_system
+
+    vals = []
+    for e in (c.eps_c - d, c.eps_c + d):
+        ce = InnerConstants(eps_c=e, a=c.a, b=c.b)
+        system = bifurcation_system(pattern.sources(), pattern.slab, ce, pattern.L)
+        vals.append(1.0 / system.depths_squared_per_delta()[0])
+    return float((vals[1] - vals[0]) / (2 * d))
