@@ -103,6 +103,11 @@ def analyse(rec, th, eps_c, energy_theory) -> dict:
     m = (h >= lo) & (h <= 0.1)
     k = np.polyfit(h[m], far[m] / h[m] ** 2, 1)
     out["far_shift_coefficient_fe"] = float(k[1])  # h -> 0 intercept of far_shift / h^2
+    # pointwise: far shift = a h_in^2 (far field per unit dipole), h_in = h (1 + a R h): the
+    # depth renormalisation seen at the far surface; ratio FE / theory at the smallest depths
+    sm = h <= 0.0125
+    out["far_shift_ratio_small_h"] = (far[sm] / (th.far_surface_shift_coefficient * th.inner_depth(h[sm]) ** 2)).tolist()
+    out["far_shift_ratio_small_h_plain"] = (far[sm] / (th.far_surface_shift_coefficient * h[sm] ** 2)).tolist()
     # the crease's dipole from the energy slope, normalised by the inner depth h_in (the depth
     # renormalisation) instead of h: mean over the window, against the inner a
     slope = np.array([p["energy_slope"] for p in rec["branch"]])
@@ -194,9 +199,10 @@ def launch(missing, outdir):
 
 
 def print_table(rows, bfit):
-    print("| case | alpha theory | kappa_E theory | kappa_E FE | alpha_fe (cubic held) | err | worst "
-          "two-term / leading, h<=0.05 (window) | far shift FE / theory | b implied |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("| case | alpha theory | kappa_E theory | kappa_E FE (free cubic) | alpha_fe (cubic held) | err | worst "
+          "two-term / leading, h<=0.05 (h_lo..0.05) | far shift FE / a h_in^2, h<=0.0125 | alpha_fe with A' "
+          "(err); its worst residual | b fitted |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         name = f"{r['support']} L={r['L']:g}" + (f" {r['faces']}" if r["support"] == "free" else "")
         if not r["meshes"]:
@@ -205,12 +211,16 @@ def print_table(rows, bfit):
         best = r["meshes"][r["alpha_fe_mesh"]]
         rel = (r["alpha_fe"] - r["alpha"]) / r["alpha"]
         b = f"{r['b_implied']:+.2f} +- {r['b_implied_err']:.2f}" if "b_implied" in r else "-"
+        fr = best["far_shift_ratio_small_h"]
+        fs = f"{min(fr):.3f}-{max(fr):.3f}" if fr else "-"
+        rs = (r["alpha_fe_strain_dependent"] - r["alpha"]) / r["alpha"]
+        sd = (f"{r['alpha_fe_strain_dependent']:.4f} ({rs:+.1%}) +- {r['alpha_fe_strain_dependent_err'] / abs(r['alpha']):.1%}"
+              f"; {best['energy_worst_strain_dependent_all']:.3f}")
         print(f"| {name} ({r['alpha_fe_mesh']}) | {r['alpha']:.4f} | {r['kappa_E']:.3f} | "
               f"{r['kappa_E_fe']:.3f} +- {r['kappa_E_fe_err']:.3f} | {r['alpha_fe']:.4f} ({rel:+.1%}) | "
               f"{r['alpha_fe_err'] / abs(r['alpha']):.1%} | {best['energy_worst_two_term_all']:.3f} / "
               f"{best['energy_worst_leading_all']:.3f} ({best['energy_worst_two_term_window']:.3f} / "
-              f"{best['energy_worst_leading_window']:.3f}) | {best['far_shift_coefficient_fe']:.3f} / "
-              f"{r['far_shift_theory']:.3f} | {b} |")
+              f"{best['energy_worst_leading_window']:.3f}) | {fs} | {sd} | {b} |")
     print(f"\nb from the FE cubic coefficients: {bfit.get('b', float('nan')):+.3f} +- "
           f"{bfit.get('b_err', float('nan')):.3f} over {bfit['n']} cases "
           f"(leave-one-out {bfit.get('leave_one_out')}, chi2/dof {bfit.get('chi2_per_dof', float('nan')):.2f})")
