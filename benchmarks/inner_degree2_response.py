@@ -30,12 +30,15 @@ def main(argv=None):
     p.add_argument("--depths", type=float, nargs="+", default=[0.04, 0.03, 0.02, 0.015, 0.01])
     p.add_argument("--translation", action="store_true",
                    help="also the degree-0 (rigid translation) check (two more branches)")
+    p.add_argument("--follow-eps", action="store_true",
+                   help="the far field F_2(X; eps) at the current strain (default: fixed at eps_c)")
     args = p.parse_args(argv)
     c = load_cached_constants()
     spec = QuarterDiscSpec(R=1.0, r_min=1e-5, n_theta=args.n_theta, aspect=1.5)
     t0 = time.perf_counter()
     prog = lambda m: print(f"[{time.perf_counter() - t0:6.1f}s] {m}", flush=True)
-    br = response_branches(spec, args.amplitudes, depths=args.depths, progress=prog, eps_ref=c.eps_c)
+    br = response_branches(spec, args.amplitudes, depths=args.depths, progress=prog,
+                            eps_ref=None if args.follow_eps else c.eps_c)
     pred = degree2_threshold_slope(c.a, c.b, c.eps_c)
     rows = {}
     for S in args.amplitudes:
@@ -54,7 +57,7 @@ def main(argv=None):
     out = {"a": c.a, "b": c.b, "eps_c": c.eps_c, "predicted_slope": pred, "depths": list(br.depths),
            "eps": {f"{k:+g}": list(v) for k, v in br.eps.items()}, "fits": rows,
            "degree0_max_odd_shift": t_shift, "mesh": {"n_theta": args.n_theta, "r_min": 1e-5, "aspect": 1.5},
-           "command": "python benchmarks/inner_degree2_response.py " + " ".join(argv or sys.argv[1:]),
+           "follow_eps": args.follow_eps, "command": "python benchmarks/inner_degree2_response.py " + " ".join(argv or sys.argv[1:]),
            "seconds": time.perf_counter() - t0, "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}
     if args.out:
         with open(args.out, "w") as f:

@@ -42,24 +42,44 @@ __all__ = ["DrivenSulcusDomain", "degree2_coupling", "degree2_threshold_slope", 
 
 
 class DrivenSulcusDomain(SulcusDomain):
-    """:class:`SulcusDomain` whose arc (and initial guess) carries ``S F_degree(X; eps_ref)``."""
+    """:class:`SulcusDomain` whose arc (and initial guess) carries ``S F_degree(X; e)``, with
+    ``e = eps_ref`` fixed, or (``eps_ref=None``) ``e = eps`` the current strain, so that the
+    added field is an exact solution of the problem linearised about ``A(eps)`` at every point
+    of the branch (a fixed ``eps_ref`` leaves a mismatch ``S (eps - eps_ref) dF/d eps`` on the
+    arc, whose degree-1 part shifts the strain seen by the crease by ``O(S (eps - eps_ref))``,
+    which mimics the ``S h`` signal because ``eps - eps_c ~ h**2``)."""
 
-    def __init__(self, spec, amplitude: float, degree: int = 2, eps_ref: float = 0.3525):
-        self.amplitude, self.degree, self.eps_ref = float(amplitude), int(degree), float(eps_ref)
+    def __init__(self, spec, amplitude: float, degree: int = 2, eps_ref: float | None = 0.3525):
+        self.amplitude, self.degree = float(amplitude), int(degree)
+        self.eps_ref = None if eps_ref is None else float(eps_ref)
         super().__init__(spec)
-        X = self.space.node_x
-        self._extra = (self.amplitude * homogeneous_solution(self.degree, X, self.eps_ref).u).T.ravel()
+
+    def _extra(self, eps: float) -> np.ndarray:
+        e = eps if self.eps_ref is None else self.eps_ref
+        return (self.amplitude * homogeneous_solution(self.degree, self.space.node_x, e).u).T.ravel()
 
     def reference_field(self, eps: float) -> np.ndarray:
         """``A(eps) X + S F_degree(X)``, ``p = p0`` (exact data on the arc, a guess inside)."""
         z = super().reference_field(eps)
-        z[: self.space.n_u] += self._extra
+        z[: self.space.n_u] += self._extra(eps)
         return z
+
+    def eps_direction(self, eps: float, active=None) -> np.ndarray:
+        """``d state / d eps`` including the added field's own ``eps``-dependence."""
+        d = super().eps_direction(eps, active)
+        if self.eps_ref is None:
+            de = 1e-6
+            extra = (self._extra(eps + de) - self._extra(eps - de)) / (2 * de)
+            extra[1] = 0.0
+            if active is not None:
+                extra[2 * self.contact_nodes[active]] = 0.0
+            d[: self.space.n_u] += extra
+        return d
 
     def surface_shift(self) -> float:
         """``u2`` of the added field at the origin (the translation the tip depth is measured
         from: ``S`` for ``degree = 0``, zero for ``degree >= 1``)."""
-        return float(self._extra[1])
+        return float(self._extra(0.35 if self.eps_ref is None else self.eps_ref)[1])
 
 
 def degree2_coupling(eps: float, d: float = 1e-3) -> float:
@@ -97,7 +117,7 @@ class ResponseBranches:
 
 
 def response_branches(spec, amplitudes, depths=(0.04, 0.03, 0.02, 0.015, 0.01), degree: int = 2,
-                      eps_ref: float = 0.3525, seed_spec=None, progress=None) -> ResponseBranches:
+                      eps_ref: float | None = 0.3525, seed_spec=None, progress=None) -> ResponseBranches:
     """Depth-controlled branches of the sulcus in the far fields ``S F_degree`` for ``S`` in
     ``amplitudes`` (both signs of each are run). For ``degree = 0`` the depth is measured from
     the translated surface (the prescribed ``-u2(0)`` is ``h - S``, reported as ``h``).

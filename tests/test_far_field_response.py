@@ -33,19 +33,20 @@ def test_driven_domain_carries_the_field_on_the_arc():
 def test_threshold_shift_in_a_degree2_field_has_the_quadrupole_slope():
     # reason: E(h) = h^2 [m a delta + m_q b c_2 S h] predicts that the branch moves by
     # k1 S h with k1 = -(3/2) m_q b c_2 / (m a) = -0.088 for b = -0.38 (+0.28 for the paper's
-    # b = +1.21). Measured on this coarse mesh (4 sectors; odd part in S removes the S^2 response
-    # of the flat disc): k1 = -0.130 (S = 0.02), -0.102 (S = 0.01), the point-to-point scatter of
-    # the contact front (~5e-5 in eps) being the error. Tolerance 0.06 on k1 (about +-0.25 in b):
-    # the sign and size of the inner b, and far from the paper's value. ~3 CPU-minutes.
+    # b = +1.21). The arc field follows the strain (F_2(X; eps): a fixed F_2(X; eps_c) leaves a
+    # mismatch whose strain mimics the signal, measured -0.2 instead). Odd part in S (removes the
+    # S^2 response of the flat disc), fitted as k1 + k2 h over h = 0.02..0.05 (the finite domain
+    # adds O(S h^2)). Measured on 6 sectors, S = 0.03 (2026-12-15): k1 = -0.100, k2 = +1.2, i.e.
+    # b = -0.44. Tolerance 0.035 on k1 (+-0.15 in b, the h-trend's extrapolation): confirms the
+    # size and sign of the inner b and the 3/2 of the derivation, and excludes the paper's value.
+    # ~4 CPU-minutes.
     from inner.far_field_response import response_branches
     from sulcasym.constants import load_cached_constants
 
     c = load_cached_constants()
-    spec = QuarterDiscSpec(R=1.0, r_min=1e-5, n_theta=4, aspect=1.5)
-    br = response_branches(spec, [0.02], depths=(0.04, 0.03, 0.02, 0.015, 0.01), eps_ref=c.eps_c)
-    h = np.array(br.depths)
-    y = br.odd_shift(0.02) / 0.02
-    k1 = float(np.sum(h * y) / np.sum(h * h))
+    spec = QuarterDiscSpec(R=1.0, r_min=1e-5, n_theta=6, aspect=1.5)
+    br = response_branches(spec, [0.03], depths=(0.05, 0.04, 0.03, 0.025, 0.02), eps_ref=None)
+    k1, k2 = br.slope(0.03)
     pred = degree2_threshold_slope(c.a, c.b, c.eps_c)
     assert k1 < 0
-    assert abs(k1 - pred) < 0.06
+    assert abs(k1 - pred) < 0.035
