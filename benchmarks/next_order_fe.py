@@ -52,6 +52,8 @@ def load_runs(dirs) -> dict:
             rec = json.load(open(f))
         except (json.JSONDecodeError, UnicodeDecodeError, OSError):
             continue
+        if isinstance(rec, dict) and isinstance(rec.get("record"), dict):  # sweep cache entries
+            rec = rec["record"]
         if not isinstance(rec, dict) or "branch" not in rec or rec.get("l_r", 0) != 0:
             continue
         key = (rec["support"], round(float(rec["L"]), 4), rec["faces"], bool(rec["quick"]))

@@ -179,7 +179,8 @@ class NextOrderResult:
         aR = 0.5 * self.kappa_depth * self.alpha  # a R
         if aR == 0.0:
             return h
-        return (1.0 - np.sqrt(1.0 - 4.0 * aR * h)) / (2.0 * aR)
+        disc = 1.0 - 4.0 * aR * h  # < 0: no real root, the expansion has broken down (NaN)
+        return (1.0 - np.sqrt(np.where(disc >= 0, disc, np.nan))) / (2.0 * aR)
 
     def branch_strain(self, h, eps_c: float, resummed: bool = False,
                       strain_dependence: bool = False) -> np.ndarray:
