@@ -87,3 +87,17 @@ def test_missing_b_leaves_only_the_depth_term():
     c = InnerConstants(eps_c=0.3525, a=-1.058)
     r = next_order(2.0, "sliding", constants=c)
     assert np.isfinite(r.kappa_depth) and np.isnan(r.kappa_quadrupole) and np.isnan(r.kappa)
+
+
+def test_alpha_json_carries_kappa(capsys, constants):
+    # reason: `sulcasym alpha --json` gives kappa per L, the library's value (same numbers)
+    import json
+
+    from sulcasym.cli import main
+
+    assert main(["alpha", "--support", "bonded", "--L", "2", "--json"]) == 0
+    row = json.loads(capsys.readouterr().out)["results"][0]
+    r = next_order(2.0, "bonded", constants=constants)
+    assert row["kappa"] == pytest.approx(r.kappa, rel=1e-12)
+    assert row["kappa_energy_route"] == pytest.approx(r.kappa_energy_route, rel=1e-12)
+    assert "x_r" in row["depth_gauge"]
