@@ -52,6 +52,7 @@ __all__ = [
     "regular_at_source",
     "interaction_matrix",
     "regular_surface_strain",
+    "regular_surface_strains",
     "COMPONENTS",
 ]
 
@@ -302,8 +303,20 @@ def regular_at_source(source: Source, slab: Slab, eps: float, L: float | None = 
     that are odd about the source vanish by symmetry.
     """
     lam, L = _check(slab, eps, L)
+    return {name: float(v[0]) for name, v in _regular_parts(source, slab, lam, [L]).items()}
+
+
+def _regular_parts(source: Source, slab: Slab, lam: float, Ls: list) -> dict[str, np.ndarray]:
+    """Every component of :func:`regular_at_source` for each period in ``Ls`` (validated).
+
+    The modes of all periods are solved in one batched system and summed period by period.
+    """
+    H = min(ly.thickness for ly in slab.layers)
+    quad = [_quadrature(L, H) for L in Ls]
+    k = np.concatenate([q[0] for q in quad])
+    wk = np.concatenate([q[1] for q in quad])
+    owner = np.repeat(np.arange(len(Ls)), [q[0].size for q in quad])
     X2 = slab.face_X2(source.face)
-    k, wk = _quadrature(L, min(ly.thickness for ly in slab.layers))
     c = _modal_difference(k, lam, slab, source.face, source.kind)
     m = basis_exponents(k, lam)
     n_lay = len(slab.layers)
@@ -318,15 +331,17 @@ def regular_at_source(source: Source, slab: Slab, eps: float, L: float | None = 
     out = {}
     for name, trig in COMPONENTS.items():
         if trig == "sin":
-            out[name] = 0.0
+            out[name] = np.zeros(len(Ls))
             continue
         comp = comps[name]
-        modal = float(np.sum(wk * np.sum(c[:, 4 * i:4 * i + 4] * comp * phi, axis=1)))
+        per_k = wk * np.sum(c[:, 4 * i:4 * i + 4] * comp * phi, axis=1)
+        modal = np.bincount(owner, weights=per_k, minlength=len(Ls))
         p = _POWER[name] + w - 2
         sign = -1.0 if (source.face == "bottom" and name in _ODD_UNDER_REFLECTION) else 1.0
         hs = sign * float(np.sum(_halfspace_component(lam, source.kind, name)))
+        lattice = np.array([regular_lattice_sum(p, trig, L) for L in Ls])
         scale = mu_s if name == "q" else 1.0
-        out[name] = P * scale * (modal + hs * regular_lattice_sum(p, trig, L) / mu_s)
+        out[name] = P * scale * (modal + hs * lattice / mu_s)
     return out
 
 
@@ -355,3 +370,17 @@ def regular_surface_strain(slab: Slab, eps: float, L: float | None = None,
                            face: str = "top", kind: str = "dipole") -> float:
     """Regular surface-parallel strain ``u1,1`` at a periodic row of unit sources on ``face``."""
     return regular_at_source(Source(0.0, face, kind, 1.0), slab, eps, L)["u11"]
+
+
+def regular_surface_strains(slab: Slab, eps: float, Ls, face: str = "top",
+                            kind: str = "dipole") -> np.ndarray:
+    """:func:`regular_surface_strain` for every period in ``Ls``, in one batched modal solve.
+
+    Equal to the one-period function to round-off (tested); use it for sweeps over ``L``.
+    """
+    checked = [_check(slab, eps, L) for L in np.atleast_1d(np.asarray(Ls, dtype=float))]
+    lam = checked[0][0] if checked else 1.0 - check_strain(eps)
+    Ls = [L for _, L in checked]
+    if not Ls:
+        return np.zeros(0)
+    return _regular_parts(Source(0.0, face, kind, 1.0), slab, lam, Ls)["u11"]

@@ -28,6 +28,12 @@ boundary-value system well conditioned at large ``k``. Per basis function (``phi
 
 The odd family is the even one translated by a quarter wave, so sources at arbitrary ``X1`` are
 translates of sources at ``X1 = 0`` (see :mod:`outer.layer`).
+
+**Half-space bottom.** With ``bottom='halfspace'`` the last layer extends to ``X2 -> -inf``:
+only its two downward-decaying functions (``m = k, k/lam**2``, top-referred) are admitted, and
+the two bottom rows of the system set the amplitudes of its growing (bottom-referred) functions
+to zero. This is exact (no truncation depth); the last layer's ``thickness`` then only bounds
+the points where :mod:`outer.layer` evaluates fields.
 """
 
 from __future__ import annotations
@@ -38,9 +44,12 @@ import numpy as np
 
 from .errors import ParameterError
 
-__all__ = ["Layer", "Slab", "SUPPORTS", "basis_exponents", "component_factors", "bc_matrix"]
+__all__ = ["Layer", "Slab", "SUPPORTS", "BOTTOM_SUPPORTS", "basis_exponents",
+           "component_factors", "bc_matrix"]
 
 SUPPORTS = ("free", "sliding", "bonded")
+#: Bottom conditions: a support of the bottom face, or a semi-infinite last layer.
+BOTTOM_SUPPORTS = SUPPORTS + ("halfspace",)
 
 
 @dataclass(frozen=True)
@@ -67,6 +76,8 @@ class Slab:
         ``'free'`` (traction-free), ``'sliding'`` (``u2 = 0``, no shear traction) or
         ``'bonded'`` (``u = 0``). The paper's "supported, freely sliding" slab is
         ``Slab(bottom='sliding')``; its "unsupported" slab is ``Slab(bottom='free')``.
+        ``bottom`` may also be ``'halfspace'``: the last layer is semi-infinite (decaying
+        modes only; its ``thickness`` only bounds where fields are evaluated).
     layers
         Top to bottom. The default is one layer of thickness 1.
     """
@@ -76,11 +87,11 @@ class Slab:
     layers: tuple[Layer, ...] = (Layer(),)
 
     def __post_init__(self):
-        for name in ("bottom", "top"):
+        for name, allowed in (("bottom", BOTTOM_SUPPORTS), ("top", SUPPORTS)):
             value = getattr(self, name)
-            if value not in SUPPORTS:
+            if value not in allowed:
                 raise ParameterError(
-                    f"support {name} = {value!r} is not one of {', '.join(SUPPORTS)}"
+                    f"support {name} = {value!r} is not one of {', '.join(allowed)}"
                 )
         if not self.layers:
             raise ParameterError("Slab.layers must hold at least one Layer")
@@ -193,6 +204,10 @@ def bc_matrix(k: np.ndarray, lam, slab: Slab) -> np.ndarray:
     kk = k[:, None]
     for face, row, layer, sign in (("top", 0, 0, 1.0), ("bottom", 4 * n - 2, n - 1, -1.0)):
         X2 = z[0] if face == "top" else z[-1]
+        if slab.support(face) == "halfspace":  # no growing functions in the last layer
+            M[:, row, 4 * layer + 2] = 1.0
+            M[:, row + 1, 4 * layer + 3] = 1.0
+            continue
         rows, _ = _face_rows(k, lam, slab.support(face), sign, slab.layers[layer].modulus)
         cols = slice(4 * layer, 4 * layer + 4)
         M[:, row, cols] = rows[0] * phi(layer, X2)

@@ -24,12 +24,21 @@ from .errors import ParameterError
 from .modes import Slab, basis_exponents, bc_matrix, component_factors
 from .prestress import check_period
 
-__all__ = ["mode_determinant", "family_determinants", "mode_thresholds", "Threshold", "buckling_strain",
+__all__ = ["degeneracy_order", "mode_determinant", "family_determinants", "mode_thresholds", "Threshold", "buckling_strain",
            "check_flat_stable"]
 
 _GRID = 400
 _EPS_REF = 1e-7  # reference strain at which every mode of period <= 1e3 is stable
 _RESOLUTION = 1e-11  # roots closer than this to eps_max are not resolved
+
+
+def degeneracy_order(slab: Slab) -> int:
+    """Order of the zero of ``det bc_matrix`` at ``eps = 0``: one per coinciding pair.
+
+    Each layer has two pairs of exponents that coincide at ``eps = 0``; a semi-infinite last
+    layer (``bottom='halfspace'``) admits only one of its pairs.
+    """
+    return 2 * len(slab.layers) - (1 if slab.bottom == "halfspace" else 0)
 
 
 def mode_determinant(k: float, eps, slab: Slab) -> np.ndarray:
@@ -39,9 +48,8 @@ def mode_determinant(k: float, eps, slab: Slab) -> np.ndarray:
     """
     eps = np.atleast_1d(np.asarray(eps, dtype=float))
     lam = 1.0 - eps.ravel()
-    nl = len(slab.layers)
     M = bc_matrix(np.full(lam.shape, float(k)), lam, slab)
-    out = np.linalg.det(M) / (lam**-2 - 1.0) ** (2 * nl)
+    out = np.linalg.det(M) / (lam**-2 - 1.0) ** degeneracy_order(slab)
     return out.reshape(eps.shape)
 
 

@@ -1,0 +1,322 @@
+"""A film bonded to a compliant substrate: geometry and the wrinkling thresholds of the bilayer.
+
+Scaling: lengths by the reference film thickness, stresses by the film's shear modulus. The
+film occupies ``-1 < X2 < 0`` (top face traction-free); the substrate below it has shear
+modulus ``R = mu_substrate / mu_film`` and is either a half-space (``depth=None``) or a layer
+of reference depth ``D`` bonded to a rigid base. ``L`` is the reference period.
+
+Notes
+-----
+**Base state.** Both materials are incompressible neo-Hookean and compressed together by the
+same nominal stretch ``lam = 1 - eps``. Each carries its own base pressure ``mu_i lam**-2``, so
+``S22 = 0`` in both and the interface is in equilibrium; the incremental problem of each layer
+is that of :mod:`outer.modes` with its own modulus (``dS = mu_i (...)``), and displacement and
+traction are continuous across the bonded interface. The half-space substrate keeps only its
+two decaying functions (``Slab(bottom='halfspace')``): it is exact, not a thick layer.
+
+**Wrinkling.** The flat bilayer has a nontrivial mode of wavenumber ``k`` at the strain where
+the boundary-value determinant vanishes (:func:`outer.thresholds.mode_determinant`);
+``eps_w(k)`` is the smallest such strain (:func:`wrinkling_curve`), and the wrinkling strain of
+a period ``L`` is its minimum over the harmonics ``k_n = 2 pi n / L``. Limits:
+
+- ``k -> inf``: the mode lives in the film's skin, ``eps_w -> eps_B`` (Biot's threshold on the
+  film surface); for a half-space substrate also ``k -> 0`` gives ``eps_B`` (Biot's strain is
+  independent of the modulus), so for ``R = 1`` the bilayer *is* a half-space and
+  ``eps_w = eps_B`` at every ``k``. A substrate at least as stiff as the film
+  (``R >= 1``) has no mode below ``eps_B``: its first instability is Biot's, at vanishing
+  wavelength (:attr:`WrinklingThreshold.at_biot`).
+- ``R -> 0``: the free film (flexural buckling); ``R -> inf`` with finite ``D``: the film
+  bonded to a rigid base (the ``bonded`` slab), which has no mode below ``eps_B``.
+- Stiff film, ``R -> 0`` (small strain): a plate of bending stiffness ``Eb/12`` (plane-strain
+  modulus ``Eb = 4 mu`` for an incompressible solid) on an incompressible half-space, whose
+  normal stiffness at wavenumber ``k`` is ``Eb_s k / 2`` (for ``nu = 1/2`` the bonded and the
+  shear-free interface give the same stiffness), buckles under the membrane force
+  ``N = Eb k**2 / 12 + Eb_s / (2 k)``. Its minimum over ``k`` is at ``k**3 = 3 Eb_s / Eb =
+  3 R``, i.e. ``eps_w = N / Eb = (3 R)**(2/3) / 4`` and ``L_w = 2 pi (3 R)**(-1/3)``
+  (:func:`classical_wrinkling`; tested as the ``R -> 0`` limit of the exact thresholds).
+
+Each function states its cost; :func:`critical_wrinkling` takes about 0.1 s.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .biot import eps_biot
+from .errors import ConvergenceError, ParameterError
+from .modes import Layer, Slab, bc_matrix
+from .prestress import check_period
+from .thresholds import degeneracy_order
+
+__all__ = ["Substrate", "WrinklingThreshold", "wrinkling_curve", "wrinkling_strain",
+           "critical_wrinkling", "unstable_band", "stable_periods", "critical_modulus_ratio",
+           "classical_wrinkling"]
+
+#: Reference depth to which fields may be evaluated in a half-space substrate (the solution
+#: itself is that of the semi-infinite substrate).
+HALFSPACE_FIELD_DEPTH = 20.0
+#: Wavenumbers scanned for the minimum and the unstable band: ``K_MIN .. K_MAX``. Above
+#: ``K_MAX`` the film's skin is a half-space to ``exp(-2 K_MAX)``, so ``eps_w = eps_B``.
+K_MIN, K_MAX, N_K = 1e-3, 60.0, 43
+#: Strain grid on which the first sign change of the determinant is bracketed (spacing 0.005
+#: above 0.02; ``tests/test_substrate.py`` checks the first roots against the 4x finer grid of
+#: :func:`outer.thresholds.mode_thresholds`).
+_EPS_GRID = np.concatenate([np.geomspace(1e-6, 0.02, 30), np.linspace(0.02, 1.0, 197)[1:]])
+_MAX_ILLINOIS, _ROOT_TOL = 100, 1e-14  # root polishing: bound and bracket width
+_RESOLUTION = 1e-11  # as outer.thresholds: roots this close to eps_B are not resolved
+
+
+def _positive(value, name: str) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ParameterError(f"{name} must be a number, got {value!r}") from None
+    if not (math.isfinite(v) and v > 0):
+        raise ParameterError(f"{name} = {value!r} is invalid: it must be a finite number > 0")
+    return v
+
+
+@dataclass(frozen=True)
+class Substrate:
+    """A film (thickness 1, modulus 1) on a substrate of modulus ratio ``modulus``.
+
+    Parameters
+    ----------
+    modulus
+        ``R = mu_substrate / mu_film``, a finite number ``> 0``.
+    depth
+        Reference depth ``D`` of a substrate layer on a rigid base; ``None`` (default): a
+        half-space substrate.
+    """
+
+    modulus: float
+    depth: float | None = None
+
+    def __post_init__(self):
+        object.__setattr__(self, "modulus", _positive(self.modulus, "substrate modulus ratio R"))
+        if self.depth is not None:
+            object.__setattr__(self, "depth", _positive(self.depth, "substrate depth D"))
+
+    @property
+    def slab(self) -> Slab:
+        """The bilayer as a :class:`outer.modes.Slab` (film on top, traction-free top face)."""
+        if self.depth is None:
+            return Slab(bottom="halfspace",
+                        layers=(Layer(1.0, 1.0), Layer(HALFSPACE_FIELD_DEPTH, self.modulus)))
+        return Slab(bottom="bonded", layers=(Layer(1.0, 1.0), Layer(self.depth, self.modulus)))
+
+    def describe(self) -> str:
+        """A short phrase: ``'film on a half-space of modulus ratio R = 0.5'``."""
+        base = "a half-space" if self.depth is None else f"a layer of depth D = {self.depth:g}"
+        return f"film on {base} of modulus ratio R = {self.modulus:g}"
+
+
+def _determinants(k: np.ndarray, eps: np.ndarray, slab: Slab) -> np.ndarray:
+    """Scaled mode determinants at the pairs ``(k, eps)`` (equal shapes), one batched call."""
+    k, eps = np.broadcast_arrays(np.asarray(k, float), np.asarray(eps, float))
+    lam = 1.0 - eps.ravel()
+    M = bc_matrix(np.ascontiguousarray(k.ravel()), lam, slab)
+    return (np.linalg.det(M) / (lam**-2 - 1.0) ** degeneracy_order(slab)).reshape(k.shape)
+
+
+def wrinkling_curve(substrate: Substrate, k, eps_max: float | None = None) -> np.ndarray:
+    """``eps_w(k)``: the smallest strain ``< eps_max`` (default ``eps_B``) with a mode ``k``.
+
+    ``NaN`` where mode ``k`` has no threshold below ``eps_max``. Vectorised: the determinant
+    is bracketed on the strain grid of :func:`outer.thresholds.mode_thresholds` (first sign
+    change) and the root halved to round-off, all wavenumbers at once (~20 ms for 100).
+    """
+    k = np.atleast_1d(np.asarray(k, dtype=float))
+    if not np.all(np.isfinite(k) & (k > 0)):
+        raise ParameterError("wavenumbers k must be finite numbers > 0")
+    top = eps_biot() if eps_max is None else float(eps_max)
+    if not (0.0 < top < 1.0):
+        raise ParameterError(f"eps_max = {eps_max!r} must satisfy 0 < eps_max < 1")
+    top = min(top, eps_biot() - _RESOLUTION)
+    grid = np.append(_EPS_GRID[_EPS_GRID < top], top)
+    slab = substrate.slab
+    d = _determinants(k[:, None], grid[None, :], slab)
+    change = np.sign(d[:, 1:]) != np.sign(d[:, :-1])
+    has = np.any(change, axis=1)
+    j = np.argmax(change, axis=1)
+    rows = np.arange(k.size)
+    root = _illinois(k[has], grid[j][has], grid[j + 1][has], d[rows, j][has],
+                     d[rows, j + 1][has], slab)
+    out = np.full(k.shape, np.nan)
+    out[has] = root
+    return out
+
+
+def _illinois(k, a, b, fa, fb, slab):
+    """Roots in the brackets ``[a, b]`` (``fa fb <= 0``) by the Illinois method, all at once.
+
+    Stops when every bracket is narrower than ``1e-14`` (typically ~10 iterations); raises
+    :class:`ConvergenceError` after ``_MAX_ILLINOIS``.
+    """
+    history = []
+    for _ in range(_MAX_ILLINOIS):
+        width = np.abs(b - a)
+        history.append(float(width.max(initial=0.0)))
+        if history[-1] < _ROOT_TOL:
+            return 0.5 * (a + b)
+        c = np.where(fb != fa, b - fb * (b - a) / np.where(fb != fa, fb - fa, 1.0), 0.5 * (a + b))
+        c = np.where((c - a) * (c - b) < 0, c, 0.5 * (a + b))  # stay inside the bracket
+        fc = _determinants(k, c, slab)
+        flip = np.sign(fc) != np.sign(fb)
+        a, fa = np.where(flip, b, a), np.where(flip, fb, 0.5 * fa)
+        b, fb = c, fc
+        done = fc == 0
+        a = np.where(done, c, a)
+    raise ConvergenceError(f"wrinkling roots did not converge in {_MAX_ILLINOIS} Illinois "
+                           "steps (bracket widths in history)", history)
+
+
+@dataclass(frozen=True)
+class WrinklingThreshold:
+    """The lowest linear instability of the flat bilayer over all periods.
+
+    ``eps`` the strain, ``k`` the critical wavenumber and ``L = 2 pi / k`` the critical
+    reference period. ``at_biot``: no mode below Biot's threshold; the first instability is
+    then Biot's on the film surface at vanishing wavelength (``eps = eps_B``, ``k = inf``,
+    ``L = 0``).
+    """
+
+    substrate: Substrate
+    eps: float
+    k: float
+    L: float
+    at_biot: bool
+
+
+def wrinkling_strain(substrate: Substrate, L: float, n_max: int | None = None) -> float:
+    """Wrinkling strain of period ``L``: ``min_n eps_w(2 pi n / L)``, ``NaN`` if none < ``eps_B``.
+
+    ``n_max`` defaults to ``ceil(L K_MAX / (2 pi))``: every harmonic up to ``K_MAX``.
+    """
+    L = check_period(L)
+    n_max = int(math.ceil(L * K_MAX / (2 * np.pi))) if n_max is None else int(n_max)
+    e = wrinkling_curve(substrate, 2 * np.pi * np.arange(1, n_max + 1) / L)
+    return float(np.nanmin(e)) if np.any(np.isfinite(e)) else float("nan")
+
+
+def critical_wrinkling(substrate: Substrate) -> WrinklingThreshold:
+    """Minimum of ``eps_w(k)`` over ``k`` (log grid ``K_MIN..K_MAX``, then bounded Brent).
+
+    Raises :class:`ConvergenceError` if the minimum sits on the edge of the scanned range
+    (a substrate so soft that the critical period exceeds ``2 pi / K_MIN``).
+    """
+    from scipy.optimize import minimize_scalar  # lazy import (CLI start-up)
+
+    ks = np.geomspace(K_MIN, K_MAX, N_K)
+    e = wrinkling_curve(substrate, ks)
+    if not np.any(np.isfinite(e)):
+        return WrinklingThreshold(substrate, eps_biot(), float("inf"), 0.0, True)
+    i = int(np.nanargmin(e))
+    if i in (0, N_K - 1):
+        raise ConvergenceError(
+            f"the wrinkling minimum of the {substrate.describe()} lies at the edge k = "
+            f"{ks[i]:.3g} of the scanned range {K_MIN:g} <= k <= {K_MAX:g}", history=e)
+
+    def f(logk):
+        v = wrinkling_curve(substrate, [math.exp(logk)])[0]
+        return v if np.isfinite(v) else eps_biot()
+
+    res = minimize_scalar(f, bounds=(math.log(ks[i - 1]), math.log(ks[i + 1])),
+                          method="bounded", options={"xatol": 1e-7, "maxiter": 200})
+    if not res.success:
+        raise ConvergenceError(f"wrinkling minimum: {res.message}", history=e)
+    k = math.exp(float(res.x))
+    return WrinklingThreshold(substrate, float(res.fun), k, 2 * np.pi / k, False)
+
+
+def unstable_band(substrate: Substrate, eps: float, k_min: float = K_MIN) -> list:
+    """Wavenumber intervals ``(k1, k2)`` in ``[k_min, K_MAX]`` where ``eps_w(k) < eps``.
+
+    An interval that reaches ``k_min`` is cut there (it may extend below). Edges are halved
+    solved (Brent, ``eps_w(k) = eps``) to ``1e-13`` in ``log k``.
+    """
+    k_min = _positive(k_min, "k_min")
+    ks = np.geomspace(k_min, K_MAX, N_K)
+    unstable = np.isfinite(wrinkling_curve(substrate, ks, eps_max=eps))
+
+    def excess(logk):
+        v = wrinkling_curve(substrate, [math.exp(logk)])[0]
+        return (v if np.isfinite(v) else eps_biot()) - eps
+
+    def edge(a, b):  # a, b bracket a change of stability: eps_w(k) = eps between them
+        from scipy.optimize import brentq  # lazy import
+
+        return math.exp(brentq(excess, math.log(a), math.log(b), xtol=1e-13, rtol=1e-13,
+                               maxiter=100))
+
+    bands, start = [], (k_min if unstable[0] else None)
+    for i in range(1, N_K):
+        if unstable[i] and not unstable[i - 1]:
+            start = edge(ks[i - 1], ks[i])
+        elif unstable[i - 1] and not unstable[i]:
+            bands.append((start, edge(ks[i - 1], ks[i])))
+            start = None
+    if start is not None:  # eps_w < eps up to K_MAX cannot happen below eps_B
+        raise ParameterError(
+            f"eps = {eps!r} is at or beyond Biot's threshold of the film surface "
+            f"eps_B = {eps_biot():.6f}: every short wavelength is unstable")
+    return bands
+
+
+def stable_periods(substrate: Substrate, eps: float, L_min: float, L_max: float) -> list:
+    """Period windows ``(La, Lb)`` within ``[L_min, L_max]`` where the flat bilayer is stable.
+
+    A period is unstable when a harmonic ``2 pi n / L`` lies in an :func:`unstable_band`,
+    i.e. ``L`` in ``(2 pi n / k2, 2 pi n / k1)`` for some ``n >= 1``.
+    """
+    L_min, L_max = check_period(L_min, name="L_min"), check_period(L_max, name="L_max")
+    if not L_min < L_max:
+        raise ParameterError(f"empty period range L_min = {L_min:g} >= L_max = {L_max:g}")
+    bad = []
+    for k1, k2 in unstable_band(substrate, eps, k_min=2 * np.pi / L_max):
+        for n in range(1, int(math.ceil(L_max * k2 / (2 * np.pi))) + 1):
+            bad.append((2 * np.pi * n / k2, 2 * np.pi * n / k1))
+    windows, lo = [], L_min
+    for a, b in sorted(bad):
+        if a > lo:
+            windows.append((lo, min(a, L_max)))
+        lo = max(lo, b)
+        if lo >= L_max:
+            break
+    if lo < L_max:
+        windows.append((lo, L_max))
+    return [(a, b) for a, b in windows if b > a]
+
+
+def critical_modulus_ratio(eps: float, depth: float | None = None) -> float:
+    """``R*``: the modulus ratio at which the minimal wrinkling strain equals ``eps``.
+
+    Below ``R*`` the flat bilayer wrinkles before ``eps``. Brent's method in ``log R`` on
+    ``[1e-3, 0.999]`` (``eps_w`` rises to ``eps_B`` as ``R -> 1``), to ``1e-10`` in ``log R``.
+    """
+    from scipy.optimize import brentq  # lazy import
+
+    if not (0.0 < eps < eps_biot()):
+        raise ParameterError(f"eps = {eps!r} must satisfy 0 < eps < eps_B = {eps_biot():.6f}")
+
+    def excess(logR):
+        return critical_wrinkling(Substrate(math.exp(logR), depth)).eps - eps
+
+    lo, hi = math.log(1e-3), math.log(0.999)
+    if excess(lo) > 0 or excess(hi) < 0:
+        raise ParameterError(f"no modulus ratio in [1e-3, 0.999] has minimal wrinkling strain "
+                             f"eps = {eps:g}")
+    return math.exp(brentq(excess, lo, hi, xtol=1e-10, rtol=1e-12, maxiter=100))
+
+
+def classical_wrinkling(R: float) -> tuple[float, float]:
+    """Small-strain stiff-film limit ``(eps_w, L_w) = ((3R)**(2/3) / 4, 2 pi (3R)**(-1/3))``.
+
+    The plate-on-foundation formulas of the module notes (plane strain, incompressible,
+    half-space substrate); the exact thresholds tend to them as ``R -> 0``.
+    """
+    R = _positive(R, "substrate modulus ratio R")
+    return (3 * R) ** (2 / 3) / 4, 2 * np.pi * (3 * R) ** (-1 / 3)
