@@ -115,10 +115,15 @@ class LayerField:
 
 def _check(slab: Slab, eps: float, L: float | None) -> tuple[float, float | None]:
     eps = check_strain(eps)
-    if L is not None:
-        L = check_period(L, allow_inf=True)
-        L = None if np.isinf(L) else L
-    return 1.0 - eps, L
+    return 1.0 - eps, _check_period_or_none(L)
+
+
+def _check_period_or_none(L: float | None) -> float | None:
+    """A validated finite period, or ``None`` for an isolated source (``None`` or ``inf``)."""
+    if L is None:
+        return None
+    L = check_period(L, allow_inf=True)
+    return None if np.isinf(L) else L
 
 
 @lru_cache(maxsize=256)
@@ -378,9 +383,8 @@ def regular_surface_strains(slab: Slab, eps: float, Ls, face: str = "top",
 
     Equal to the one-period function to round-off (tested); use it for sweeps over ``L``.
     """
-    checked = [_check(slab, eps, L) for L in np.atleast_1d(np.asarray(Ls, dtype=float))]
-    lam = checked[0][0] if checked else 1.0 - check_strain(eps)
-    Ls = [L for _, L in checked]
+    lam = 1.0 - check_strain(eps)
+    Ls = [_check_period_or_none(L) for L in np.atleast_1d(np.asarray(Ls, dtype=float))]
     if not Ls:
         return np.zeros(0)
     return _regular_parts(Source(0.0, face, kind, 1.0), slab, lam, Ls)["u11"]

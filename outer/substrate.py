@@ -42,6 +42,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -66,7 +67,18 @@ K_MIN, K_MAX, N_K = 1e-3, 60.0, 43
 #: :func:`outer.thresholds.mode_thresholds`).
 _EPS_GRID = np.concatenate([np.geomspace(1e-6, 0.02, 30), np.linspace(0.02, 1.0, 197)[1:]])
 _MAX_ILLINOIS, _ROOT_TOL = 100, 1e-14  # root polishing: bound and bracket width
+#: Half-width of the strain bracket about the grid minimum used while refining the minimum
+#: (the stable sign at its bottom and a sign change across it are checked, else a full scan).
+_LOCAL_WIDTH = 0.05
+#: Coarser wavenumber grid that brackets the minimum of ``eps_w(k)`` (ratio ~1.7 per step;
+#: the minimum is broad, and refined by Brent's method).
+N_K_MINIMUM = 22
 _RESOLUTION = 1e-11  # as outer.thresholds: roots this close to eps_B are not resolved
+
+
+@lru_cache(maxsize=1)
+def _eps_b() -> float:
+    return eps_biot()
 
 
 def _positive(value, name: str) -> float:
@@ -132,10 +144,10 @@ def wrinkling_curve(substrate: Substrate, k, eps_max: float | None = None) -> np
     k = np.atleast_1d(np.asarray(k, dtype=float))
     if not np.all(np.isfinite(k) & (k > 0)):
         raise ParameterError("wavenumbers k must be finite numbers > 0")
-    top = eps_biot() if eps_max is None else float(eps_max)
+    top = _eps_b() if eps_max is None else float(eps_max)
     if not (0.0 < top < 1.0):
         raise ParameterError(f"eps_max = {eps_max!r} must satisfy 0 < eps_max < 1")
-    top = min(top, eps_biot() - _RESOLUTION)
+    top = min(top, _eps_b() - _RESOLUTION)
     grid = np.append(_EPS_GRID[_EPS_GRID < top], top)
     slab = substrate.slab
     d = _determinants(k[:, None], grid[None, :], slab)
@@ -210,22 +222,32 @@ def critical_wrinkling(substrate: Substrate) -> WrinklingThreshold:
     """
     from scipy.optimize import minimize_scalar  # lazy import (CLI start-up)
 
-    ks = np.geomspace(K_MIN, K_MAX, N_K)
+    ks = np.geomspace(K_MIN, K_MAX, N_K_MINIMUM)
     e = wrinkling_curve(substrate, ks)
     if not np.any(np.isfinite(e)):
-        return WrinklingThreshold(substrate, eps_biot(), float("inf"), 0.0, True)
+        return WrinklingThreshold(substrate, _eps_b(), float("inf"), 0.0, True)
     i = int(np.nanargmin(e))
-    if i in (0, N_K - 1):
+    if i in (0, N_K_MINIMUM - 1):
         raise ConvergenceError(
             f"the wrinkling minimum of the {substrate.describe()} lies at the edge k = "
             f"{ks[i]:.3g} of the scanned range {K_MIN:g} <= k <= {K_MAX:g}", history=e)
 
-    def f(logk):
-        v = wrinkling_curve(substrate, [math.exp(logk)])[0]
-        return v if np.isfinite(v) else eps_biot()
+    slab = substrate.slab
+    e_lo = max(1e-6, float(e[i]) - _LOCAL_WIDTH)
+    e_hi = min(float(e[i]) + _LOCAL_WIDTH, _eps_b() - _RESOLUTION)
+    s_stable = np.sign(_determinants(np.array([ks[i]]), np.array([1e-6]), slab)[0])
+
+    def f(logk):  # eps_w near the grid minimum: one bracket [e_lo, e_hi] instead of a scan
+        k = np.array([math.exp(logk)])
+        d = _determinants(np.repeat(k, 2), np.array([e_lo, e_hi]), slab)
+        if np.sign(d[0]) == s_stable and np.sign(d[1]) != s_stable:
+            return float(_illinois(k, np.array([e_lo]), np.array([e_hi]), d[:1], d[1:],
+                                   slab)[0])
+        v = wrinkling_curve(substrate, k)[0]  # no single root in the bracket: scan
+        return v if np.isfinite(v) else _eps_b()
 
     res = minimize_scalar(f, bounds=(math.log(ks[i - 1]), math.log(ks[i + 1])),
-                          method="bounded", options={"xatol": 1e-7, "maxiter": 200})
+                          method="bounded", options={"xatol": 1e-5, "maxiter": 200})
     if not res.success:
         raise ConvergenceError(f"wrinkling minimum: {res.message}", history=e)
     k = math.exp(float(res.x))
@@ -233,25 +255,48 @@ def critical_wrinkling(substrate: Substrate) -> WrinklingThreshold:
 
 
 def unstable_band(substrate: Substrate, eps: float, k_min: float = K_MIN) -> list:
-    """Wavenumber intervals ``(k1, k2)`` in ``[k_min, K_MAX]`` where ``eps_w(k) < eps``.
+    """Wavenumber intervals ``(k1, k2)`` in ``[k_min, K_MAX]`` where mode ``k`` is unstable.
 
-    An interval that reaches ``k_min`` is cut there (it may extend below). Edges are halved
-    solved (Brent, ``eps_w(k) = eps``) to ``1e-13`` in ``log k``.
+    Mode ``k`` is unstable at ``eps`` when its scaled determinant has changed sign since
+    ``eps = 1e-6`` (an odd number of thresholds below ``eps``, the criterion of
+    :func:`outer.thresholds.check_flat_stable`): ``g(k) = -sign(det(k, 1e-6)) det(k, eps) >
+    0``. ``g`` is scanned on a log grid of ``N_K`` wavenumbers; with no unstable grid point
+    its maximum is refined (a band narrower than the grid, near ``R*``). Edges are zeros of
+    ``g``, solved by Brent's method to ``1e-13`` in ``log k``. An interval that reaches
+    ``k_min`` is cut there (it may extend below).
     """
+    from scipy.optimize import brentq, minimize_scalar  # lazy import
+
     k_min = _positive(k_min, "k_min")
+    eps = float(eps)
+    if not (0.0 < eps < _eps_b()):
+        raise ParameterError(f"eps = {eps!r} must satisfy 0 < eps < eps_B = {_eps_b():.6f}")
+    slab = substrate.slab
+
+    def g(logk):
+        k = np.full(2, math.exp(logk))
+        d = _determinants(k, np.array([1e-6, eps]), slab)
+        return float(-np.sign(d[0]) * d[1])
+
     ks = np.geomspace(k_min, K_MAX, N_K)
-    unstable = np.isfinite(wrinkling_curve(substrate, ks, eps_max=eps))
+    d = _determinants(np.repeat(ks, 2), np.tile([1e-6, eps], N_K), slab).reshape(N_K, 2)
+    gs = -np.sign(d[:, 0]) * d[:, 1]
+    if not np.any(gs > 0):
+        i = int(np.argmax(gs))
+        lo, hi = math.log(ks[max(i - 1, 0)]), math.log(ks[min(i + 1, N_K - 1)])
+        res = minimize_scalar(lambda x: -g(x), bounds=(lo, hi), method="bounded",
+                              options={"xatol": 1e-10, "maxiter": 200})
+        if -res.fun <= 0:
+            return []
+        x = float(res.x)
+        return [(math.exp(brentq(g, lo, x, xtol=1e-13, rtol=1e-13, maxiter=100)),
+                 math.exp(brentq(g, x, hi, xtol=1e-13, rtol=1e-13, maxiter=100)))]
 
-    def excess(logk):
-        v = wrinkling_curve(substrate, [math.exp(logk)])[0]
-        return (v if np.isfinite(v) else eps_biot()) - eps
-
-    def edge(a, b):  # a, b bracket a change of stability: eps_w(k) = eps between them
-        from scipy.optimize import brentq  # lazy import
-
-        return math.exp(brentq(excess, math.log(a), math.log(b), xtol=1e-13, rtol=1e-13,
+    def edge(a, b):
+        return math.exp(brentq(g, math.log(a), math.log(b), xtol=1e-13, rtol=1e-13,
                                maxiter=100))
 
+    unstable = gs > 0
     bands, start = [], (k_min if unstable[0] else None)
     for i in range(1, N_K):
         if unstable[i] and not unstable[i - 1]:
@@ -259,10 +304,10 @@ def unstable_band(substrate: Substrate, eps: float, k_min: float = K_MIN) -> lis
         elif unstable[i - 1] and not unstable[i]:
             bands.append((start, edge(ks[i - 1], ks[i])))
             start = None
-    if start is not None:  # eps_w < eps up to K_MAX cannot happen below eps_B
+    if start is not None:  # unstable up to K_MAX, where the film's skin is a half-space
         raise ParameterError(
             f"eps = {eps!r} is at or beyond Biot's threshold of the film surface "
-            f"eps_B = {eps_biot():.6f}: every short wavelength is unstable")
+            f"eps_B = {_eps_b():.6f}: every short wavelength is unstable")
     return bands
 
 
@@ -291,25 +336,57 @@ def stable_periods(substrate: Substrate, eps: float, L_min: float, L_max: float)
     return [(a, b) for a, b in windows if b > a]
 
 
-def critical_modulus_ratio(eps: float, depth: float | None = None) -> float:
+def critical_modulus_ratio(eps: float, depth: float | None = None,
+                           bracket: tuple[float, float] | None = None) -> float:
     """``R*``: the modulus ratio at which the minimal wrinkling strain equals ``eps``.
 
     Below ``R*`` the flat bilayer wrinkles before ``eps``. Brent's method in ``log R`` on
-    ``[1e-3, 0.999]`` (``eps_w`` rises to ``eps_B`` as ``R -> 1``), to ``1e-10`` in ``log R``.
+    ``bracket`` (default ``[1e-3, 0.999]``: ``eps_w`` rises to ``eps_B`` as ``R -> 1``) on
+    the margin ``max_k (-s0 det(k, eps))`` (:func:`_instability_margin`), to ``1e-11`` in
+    ``log R``; the result is checked against :func:`critical_wrinkling` (to ``1e-7``).
     """
     from scipy.optimize import brentq  # lazy import
 
-    if not (0.0 < eps < eps_biot()):
-        raise ParameterError(f"eps = {eps!r} must satisfy 0 < eps < eps_B = {eps_biot():.6f}")
+    if not (0.0 < eps < _eps_b()):
+        raise ParameterError(f"eps = {eps!r} must satisfy 0 < eps < eps_B = {_eps_b():.6f}")
+    R_lo, R_hi = (1e-3, 0.999) if bracket is None else bracket
+    lo, hi = math.log(_positive(R_lo, "bracket")), math.log(_positive(R_hi, "bracket"))
+    g_lo, g_hi = _instability_margin(R_lo, depth, eps), _instability_margin(R_hi, depth, eps)
+    if not (g_lo > 0 > g_hi):
+        raise ParameterError(f"no modulus ratio in [{R_lo:g}, {R_hi:g}] has minimal wrinkling "
+                             f"strain eps = {eps:g}")
+    R_star = math.exp(brentq(lambda x: _instability_margin(math.exp(x), depth, eps), lo, hi,
+                             xtol=1e-11, rtol=1e-12, maxiter=100))
+    check = critical_wrinkling(Substrate(R_star, depth)).eps
+    if abs(check - eps) > 1e-7:
+        raise ConvergenceError(f"R* = {R_star:.10g}: the minimal wrinkling strain there is "
+                               f"{check:.10f}, not eps = {eps:.10f}", history=[R_star, check])
+    return R_star
 
-    def excess(logR):
-        return critical_wrinkling(Substrate(math.exp(logR), depth)).eps - eps
 
-    lo, hi = math.log(1e-3), math.log(0.999)
-    if excess(lo) > 0 or excess(hi) < 0:
-        raise ParameterError(f"no modulus ratio in [1e-3, 0.999] has minimal wrinkling strain "
-                             f"eps = {eps:g}")
-    return math.exp(brentq(excess, lo, hi, xtol=1e-10, rtol=1e-12, maxiter=100))
+def _instability_margin(R: float, depth: float | None, eps: float) -> float:
+    """``max_k (-s0 det(k, eps))``: positive iff some mode ``k`` is unstable at ``eps``.
+
+    ``s0`` is the sign of the scaled determinant of the stable modes (that of ``k = K_MAX``,
+    whose threshold is Biot's). Its zero in ``R`` is where the unstable band at ``eps``
+    closes, i.e. ``R*``: one determinant per evaluation instead of a threshold per mode.
+    """
+    from scipy.optimize import minimize_scalar  # lazy import
+
+    slab = Substrate(R, depth).slab
+    ks = np.geomspace(K_MIN, K_MAX, N_K)
+    d = _determinants(ks, np.full(ks.shape, eps), slab)
+    s0 = np.sign(d[-1])
+    i = int(np.argmax(-s0 * d))
+    if i in (0, N_K - 1):
+        return float(-s0 * d[i])
+
+    def f(logk):
+        return float(s0 * _determinants(np.array([math.exp(logk)]), np.array([eps]), slab)[0])
+
+    res = minimize_scalar(f, bounds=(math.log(ks[i - 1]), math.log(ks[i + 1])),
+                          method="bounded", options={"xatol": 1e-9, "maxiter": 200})
+    return float(-res.fun)
 
 
 def classical_wrinkling(R: float) -> tuple[float, float]:
