@@ -12,7 +12,8 @@ import sys
 
 from outer.errors import SulcasymError
 
-from . import __version__, cli_inner, cli_phase, cli_simulate, cli_theory, cli_thresholds
+from . import __version__, cli_inner, cli_simulate, cli_theory, cli_thresholds
+from . import cli_phase, cli_substrate
 
 __all__ = ["main", "build_parser"]
 
@@ -38,7 +39,7 @@ def build_parser() -> argparse.ArgumentParser:
     for name, (module, help_text) in COMMANDS.items():
         p = sub.add_parser(name, help=help_text, description=help_text)
         module.add_args(p)
-        p.set_defaults(handler=module.run)
+        p.set_defaults(handler=cli_substrate.handler(name, module.run))
     return parser
 
 

@@ -25,9 +25,11 @@ def period(text: str) -> float:
 
 def add_support(parser: argparse.ArgumentParser) -> None:
     """``--support {sliding,bonded,free}`` (required)."""
-    parser.add_argument("--support", required=True, choices=SUPPORTS,
+    parser.add_argument("--support", required=True, choices=SUPPORTS + ("substrate",),
                         help="bottom support: sliding (u2 = 0, shear-free), bonded (u = 0), "
-                             "free (unsupported)")
+                             "free (unsupported), substrate (film on --substrate-modulus R)")
+    from .cli_substrate import add_substrate_args  # lazy: cli_substrate imports this module
+    add_substrate_args(parser)
 
 
 def add_faces(parser: argparse.ArgumentParser) -> None:

@@ -13,7 +13,7 @@ import numpy as np  # noqa: E402
 
 from outer.biot import eps_biot  # noqa: E402
 
-__all__ = ["plot_phase_diagram"]
+__all__ = ["plot_phase_diagram", "plot_crease_curve"]
 
 _NATURE_STYLE = {
     "supercritical": dict(marker="o", color="tab:blue", mfc="tab:blue"),
@@ -86,4 +86,21 @@ def plot_phase_diagram(diagram):
     ax2.set_xlabel(r"modulus ratio $R = \mu_{substrate} / \mu_{film}$")
     ax2.set_ylabel("reference period / film thickness")
     ax2.legend(frameon=False, fontsize=7, loc="lower right")
+    return fig
+
+
+def plot_crease_curve(L, alpha, energy, what: str, title: str):
+    """``alpha(L)`` or ``Delta E~(L)`` of creases on a substrate; returns the figure."""
+    fig, ax = plt.subplots(figsize=(5.5, 3.8))
+    y = alpha if what == "alpha" else energy
+    ax.plot(L, y, color="tab:blue")
+    ax.axhline(0.0, color="0.7", lw=0.8)
+    if what == "energy":
+        i = int(np.argmin(energy))
+        ax.plot(L[i], energy[i], "o", color="tab:green", label=f"min at L = {L[i]:.3g}")
+        ax.legend(frameon=False)
+    ax.set_xlabel("L (reference period / film thickness)")
+    ax.set_ylabel(r"$\alpha = h^2 / (\epsilon - \epsilon_c)$" if what == "alpha"
+                  else r"$\Delta\tilde E$")
+    ax.set_title(title, fontsize=9)
     return fig

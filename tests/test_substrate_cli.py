@@ -1,0 +1,83 @@
+"""CLI ``--support substrate``: JSON equal to the library's numbers, refusals with exit 2.
+
+Scaling: film thickness 1, film modulus 1. The inner-constant cache is replaced by a temporary
+file with test constants (plumbing tests, not the inner FE).
+"""
+
+import json
+
+import pytest
+
+from outer.substrate import Substrate, wrinkling_strain
+from sulcasym import constants as constants_module
+from sulcasym.cli import main
+from sulcasym.constants import InnerConstants
+from sulcasym.substrate import crease_alpha, select_crease_period
+
+C = InnerConstants(eps_c=0.3525, a=-1.06)
+
+
+@pytest.fixture
+def cache(tmp_path, monkeypatch):
+    path = tmp_path / "inner_constants.json"
+    path.write_text(json.dumps({"eps_c": C.eps_c, "a": C.a, "b": 1.0, "uncertainty": {}}))
+    monkeypatch.setattr(constants_module, "cache_path", lambda: path)
+    return C
+
+
+def _json(capsys, argv):
+    assert main(argv) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_thresholds_substrate_reports_the_wrinkling_strain_of_the_period(capsys):
+    # buckling_strain is the wrinkling strain at L over the 8 harmonics the command searches
+    d = _json(capsys, ["thresholds", "--support", "substrate", "--substrate-modulus", "0.5",
+                       "--L", "10", "--json"])
+    assert d["buckling_strain"] == wrinkling_strain(Substrate(0.5), 10.0, n_max=8)
+    assert d["minimal_wrinkling"]["eps"] <= d["buckling_strain"]  # the minimum over all L
+
+
+def test_alpha_and_wavelength_substrate_equal_the_library(cache, capsys):
+    # same computation through the CLI: exact equality of the JSON floats
+    s = Substrate(5.0, 3.0)
+    d = _json(capsys, ["alpha", "--support", "substrate", "--substrate-modulus", "5",
+                       "--substrate-depth", "3", "--L", "2", "--json"])
+    r = crease_alpha(2.0, s, C)
+    assert d["results"][0]["alpha"] == r.alpha
+    assert d["results"][0]["reduced_energy"] == r.reduced_energy
+    w = _json(capsys, ["wavelength", "--support", "substrate", "--substrate-modulus", "5",
+                       "--substrate-depth", "3", "--json"])
+    assert w["L"] == select_crease_period(s, C).L
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["alpha", "--support", "substrate", "--L", "2"], "needs --substrate-modulus"),
+    (["alpha", "--support", "sliding", "--substrate-modulus", "2", "--L", "2"],
+     "need --support substrate"),
+    (["alpha", "--support", "substrate", "--substrate-modulus", "0.3", "--L", "6"],
+     "wrinkles at eps"),
+    (["wavelength", "--support", "substrate", "--substrate-modulus", "0.5"],
+     "alpha changes sign"),
+    (["alpha", "--support", "substrate", "--substrate-modulus", "2", "--faces", "both",
+      "--L", "2"], "top face only"),
+    (["simulate", "--support", "substrate", "--substrate-modulus", "2", "--L", "2",
+      "--quick", "--out", "unused"], "not available"),
+])
+def test_substrate_refusals_exit_2_with_a_sentence(cache, capsys, argv, words):
+    # the library's ParameterError becomes one line on stderr and exit status 2
+    assert main(argv) == 2
+    assert words in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("flag, value, name", [
+    ("--substrate-modulus", "-1", "substrate modulus ratio R"),
+    ("--substrate-modulus", "nan", "substrate modulus ratio R"),
+    ("--substrate-depth", "0", "substrate depth D"),
+])
+def test_invalid_substrate_parameters_exit_2_naming_them(cache, capsys, flag, value, name):
+    argv = ["alpha", "--support", "substrate", "--substrate-modulus", "2", "--L", "2"]
+    with pytest.raises(SystemExit) as exc:
+        main(argv + [flag, value])
+    assert exc.value.code == 2
+    assert name in capsys.readouterr().err
