@@ -144,14 +144,21 @@ class RegularFEResult:
 
 
 # ----------------------------------------------------------------------------- assembly
-def saddle_matrix(space: MixedSpace, pattern: FixedPattern, eps: float) -> sp.csr_matrix:
-    """``[[K, Bp], [Bp^T, 0]]`` of the incremental problem (see the module notes)."""
+def saddle_matrix(space: MixedSpace, pattern: FixedPattern, eps: float,
+                  modulus: np.ndarray | None = None) -> sp.csr_matrix:
+    """``[[K, Bp], [Bp^T, 0]]`` of the incremental problem (see the module notes).
+
+    ``modulus``: optional shear modulus per element (layers of different materials, each with
+    its own base pressure ``mu lam**-2``): ``K`` scales with it, ``Bp`` does not (the pressure
+    unknown is then ``mu q``).
+    """
     lam = HomogeneousState(eps).lam
     C = incremental_moduli(eps)
     cofA = np.array([1.0 / lam, lam])
     dphi, dx, psi = space.dphi, space.dx, space.psi
     nel = dx.shape[0]
-    K = np.einsum("ijkl,eajq,eblq,eq->eaibk", C, dphi, dphi, dx, optimize=True)
+    dx_k = dx if modulus is None else dx * np.asarray(modulus, dtype=float)[:, None]
+    K = np.einsum("ijkl,eajq,eblq,eq->eaibk", C, dphi, dphi, dx_k, optimize=True)
     Bp = -np.einsum("i,eaiq,emq,eq->eaim", cofA, dphi, psi, dx, optimize=True)
     ke = np.zeros((nel, 21, 21))
     ke[:, :18, :18] = K.reshape(nel, 18, 18)
@@ -324,12 +331,12 @@ def _extraction_field(space: MixedSpace, z: np.ndarray, eta: Cutoff, intorder: i
 
 
 def _solve_once(spec: CellSpec, eps: float, cutoff: Cutoff, eta: Cutoff, form: str,
-                intorder: int, backend: str, load_order: int = 14):
+                intorder: int, backend: str, load_order: int = 14, mesh=None, modulus=None):
     t0 = time.perf_counter()
-    mesh = cell_mesh(spec)
+    mesh = cell_mesh(spec) if mesh is None else mesh
     space = MixedSpace(mesh, intorder=intorder)
     pattern = FixedPattern(space.dofs, space.n)
-    A = saddle_matrix(space, pattern, eps)
+    A = saddle_matrix(space, pattern, eps, modulus)
     b = regular_load(space, eps, cutoff, form, mesh.boundaries["top"], load_order)
     fixed = dirichlet_dofs(space, spec)
     b[fixed] = 0.0
@@ -347,7 +354,8 @@ def _solve_once(spec: CellSpec, eps: float, cutoff: Cutoff, eta: Cutoff, form: s
 
 def solve_regular(spec: CellSpec, eps: float, cutoff: Cutoff | None = None,
                   eta: Cutoff | None = None, *, load_form: str = "volume", intorder: int = 5,
-                  estimate_error: bool = False, backend: str = "superlu") -> RegularFEResult:
+                  estimate_error: bool = False, backend: str = "superlu", mesh=None,
+                  modulus: np.ndarray | None = None) -> RegularFEResult:
     """Regular surface strain at a unit surface dipole on the top face of a periodic cell.
 
     Parameters
@@ -372,6 +380,11 @@ def solve_regular(spec: CellSpec, eps: float, cutoff: Cutoff | None = None,
         Linear solver (:class:`outer.fe.LinearSolver`). ``'superlu'`` by default: on this
         saddle-point matrix (zero pressure block) PARDISO's perturbed pivots need the shared
         solver's refinement or fallback, and SuperLU is as fast at these sizes (3e4 dofs).
+    mesh, modulus
+        Optional: a mesh of the cell other than :func:`outer.cell_mesh.cell_mesh` of ``spec``
+        (same boundary names; e.g. a film on a substrate, :mod:`outer.substrate_fe`) and a
+        shear modulus per element (:func:`saddle_matrix`). The dipole and the annuli must
+        lie in material of modulus 1. Not with ``estimate_error``.
 
     Returns
     -------
@@ -393,8 +406,10 @@ def solve_regular(spec: CellSpec, eps: float, cutoff: Cutoff | None = None,
     if not eta.r1 <= cutoff.r0 + 1e-12:
         raise ParameterError(f"extraction radius eta.r1 = {eta.r1} must be <= cutoff.r0 = "
                              f"{cutoff.r0}: the regular field is source-free only inside r0")
+    if mesh is not None and estimate_error:
+        raise ParameterError("estimate_error needs the mesh of spec (no custom mesh)")
     u11, grad, s, n_dofs, res, sec = _solve_once(spec, eps, cutoff, eta, load_form, intorder,
-                                                 backend)
+                                                 backend, mesh=mesh, modulus=modulus)
     est = math.nan
     if estimate_error:
         coarse = replace(spec, n=max(2, spec.n // 2))

@@ -67,12 +67,10 @@ K_MIN, K_MAX, N_K = 1e-3, 60.0, 43
 #: :func:`outer.thresholds.mode_thresholds`).
 _EPS_GRID = np.concatenate([np.geomspace(1e-6, 0.02, 30), np.linspace(0.02, 1.0, 197)[1:]])
 _MAX_ILLINOIS, _ROOT_TOL = 100, 1e-14  # root polishing: bound and bracket width
-#: Half-width of the strain bracket about the grid minimum used while refining the minimum
-#: (the stable sign at its bottom and a sign change across it are checked, else a full scan).
-_LOCAL_WIDTH = 0.05
 #: Coarser wavenumber grid that brackets the minimum of ``eps_w(k)`` (ratio ~1.7 per step;
 #: the minimum is broad, and refined by Brent's method).
 N_K_MINIMUM = 22
+_REFINE_ROUNDS, _REFINE_POINTS = 7, 9  # bracket of the minimum: 2.9x in k -> ~1e-4
 _RESOLUTION = 1e-11  # as outer.thresholds: roots this close to eps_B are not resolved
 
 
@@ -215,13 +213,11 @@ def wrinkling_strain(substrate: Substrate, L: float, n_max: int | None = None) -
 
 
 def critical_wrinkling(substrate: Substrate) -> WrinklingThreshold:
-    """Minimum of ``eps_w(k)`` over ``k`` (log grid ``K_MIN..K_MAX``, then bounded Brent).
+    """Minimum of ``eps_w(k)`` over ``k``: a log grid ``K_MIN..K_MAX``, batched refinement.
 
     Raises :class:`ConvergenceError` if the minimum sits on the edge of the scanned range
     (a substrate so soft that the critical period exceeds ``2 pi / K_MIN``).
     """
-    from scipy.optimize import minimize_scalar  # lazy import (CLI start-up)
-
     ks = np.geomspace(K_MIN, K_MAX, N_K_MINIMUM)
     e = wrinkling_curve(substrate, ks)
     if not np.any(np.isfinite(e)):
@@ -233,25 +229,46 @@ def critical_wrinkling(substrate: Substrate) -> WrinklingThreshold:
             f"{ks[i]:.3g} of the scanned range {K_MIN:g} <= k <= {K_MAX:g}", history=e)
 
     slab = substrate.slab
-    e_lo = max(1e-6, float(e[i]) - _LOCAL_WIDTH)
-    e_hi = min(float(e[i]) + _LOCAL_WIDTH, _eps_b() - _RESOLUTION)
-    s_stable = np.sign(_determinants(np.array([ks[i]]), np.array([1e-6]), slab)[0])
 
-    def f(logk):  # eps_w near the grid minimum: one bracket [e_lo, e_hi] instead of a scan
-        k = np.array([math.exp(logk)])
-        d = _determinants(np.repeat(k, 2), np.array([e_lo, e_hi]), slab)
-        if np.sign(d[0]) == s_stable and np.sign(d[1]) != s_stable:
-            return float(_illinois(k, np.array([e_lo]), np.array([e_hi]), d[:1], d[1:],
-                                   slab)[0])
-        v = wrinkling_curve(substrate, k)[0]  # no single root in the bracket: scan
-        return v if np.isfinite(v) else _eps_b()
+    def local(k, e_lo, e_hi):  # eps_w near the minimum: one bracket instead of a scan
+        n = k.size
+        d = _determinants(np.concatenate([k, k, k]),
+                          np.repeat([1e-6, e_lo, e_hi], n), slab).reshape(3, n)
+        ok = (np.sign(d[1]) == np.sign(d[0])) & (np.sign(d[2]) != np.sign(d[0]))
+        out = np.empty(n)
+        out[ok] = _illinois(k[ok], np.full(ok.sum(), e_lo), np.full(ok.sum(), e_hi),
+                            d[1, ok], d[2, ok], slab)
+        if not np.all(ok):  # no single root in the bracket: full scan
+            v = wrinkling_curve(substrate, k[~ok])
+            out[~ok] = np.where(np.isfinite(v), v, _eps_b())
+        return out
 
-    res = minimize_scalar(f, bounds=(math.log(ks[i - 1]), math.log(ks[i + 1])),
-                          method="bounded", options={"xatol": 1e-5, "maxiter": 200})
-    if not res.success:
-        raise ConvergenceError(f"wrinkling minimum: {res.message}", history=e)
-    k = math.exp(float(res.x))
-    return WrinklingThreshold(substrate, float(res.fun), k, 2 * np.pi / k, False)
+    # batched refinement: each round samples the bracket around the current minimum at
+    # _REFINE_POINTS points (bracket shrinks ~4x per round); a parabola in log k through the
+    # three best points gives the final minimum
+    x = np.log(ks[i - 1:i + 2])
+    fx = np.array([e[i - 1], e[i], e[i + 1]])
+    history = [float(e[i])]
+    for _ in range(_REFINE_ROUNDS):
+        # unimodal on the bracket: eps_w there lies in [min fx - spread, max fx]
+        spread = float(fx.max() - fx.min())
+        e_lo = max(1e-6, float(fx.min()) - spread - 1e-9)
+        e_hi = min(float(fx.max()) + 1e-9, _eps_b() - _RESOLUTION)
+        xs = np.linspace(x[0], x[2], _REFINE_POINTS)
+        fs = local(np.exp(xs), e_lo, e_hi)
+        j = int(np.clip(np.argmin(fs), 1, _REFINE_POINTS - 2))
+        x, fx = xs[j - 1:j + 2], fs[j - 1:j + 2]
+        history.append(float(fx[1]))
+    a, b, c0 = np.polyfit(x - x[1], fx, 2)
+    if not a > 0:
+        raise ConvergenceError(f"wrinkling minimum of the {substrate.describe()}: no "
+                               "curvature at the refined minimum", history=history)
+    xv = x[1] - b / (2 * a)
+    ev = float(local(np.array([math.exp(xv)]), e_lo, e_hi)[0])
+    if ev > fx[1]:  # the parabola did not improve on the best sample (round-off level)
+        xv, ev = float(x[1]), float(fx[1])
+    k = math.exp(xv)
+    return WrinklingThreshold(substrate, ev, k, 2 * np.pi / k, False)
 
 
 def unstable_band(substrate: Substrate, eps: float, k_min: float = K_MIN) -> list:
