@@ -59,12 +59,15 @@ class NeoHookeMixed:
 
     space: MixedSpace
     bending: SurfaceBending | None = None
+    modulus: np.ndarray | None = None  # shear modulus per element (default 1 everywhere)
     pattern: FixedPattern = field(init=False, repr=False)
+    mu: np.ndarray = field(init=False, repr=False)  # the per-element modulus used
 
     def __post_init__(self):
         s = self.space
         self.pattern = FixedPattern(s.dofs, s.n, None if self.bending is None else self.bending.matrix)
         self._D = np.einsum("eajq,ebjq,eq->eab", s.dphi, s.dphi, s.dx)
+        self.mu = np.ones(s.dx.shape[0]) if self.modulus is None else np.asarray(self.modulus, float)
         self._cross = (
             np.einsum("eaq,ebq->eabq", s.dphi[:, :, 0], s.dphi[:, :, 1])
             - np.einsum("eaq,ebq->eabq", s.dphi[:, :, 1], s.dphi[:, :, 0])
@@ -81,7 +84,7 @@ class NeoHookeMixed:
     def energy_density(self, z: np.ndarray) -> np.ndarray:
         """``W(F) - p (J - 1)`` at quadrature points."""
         F, p = self.fields(z)
-        return 0.5 * (np.einsum("ijeq,ijeq->eq", F, F) - 2.0) - p * (det2(F) - 1.0)
+        return 0.5 * self.mu[:, None] * (np.einsum("ijeq,ijeq->eq", F, F) - 2.0) - p * (det2(F) - 1.0)
 
     def energy(self, z: np.ndarray) -> float:
         """Mixed energy ``Pi(u, p)`` (with the surface bending energy, if any)."""
@@ -111,7 +114,7 @@ class NeoHookeMixed:
         """Gradient of ``Pi``: ``[int S : grad du ; -int (J - 1) dp]``."""
         s = self.space
         F, p = self.fields(z)
-        S = F - p * cof2(F)
+        S = self.mu[:, None] * F - p * cof2(F)
         ru = np.einsum("ijeq,eajq,eq->eai", S, s.dphi, s.dx).reshape(-1, 18)
         rp = -np.einsum("eq,ekq,eq->ek", det2(F) - 1.0, s.psi, s.dx)
         r = self.pattern.assemble_vector(np.hstack([ru, rp]))
@@ -123,7 +126,8 @@ class NeoHookeMixed:
         F, p = self.fields(z)
         nel = F.shape[2]
         cp = np.einsum("eabq,eq->eab", self._cross, p * s.dx)
-        kuu = np.einsum("ik,eab->eaibk", np.eye(2), self._D) - np.einsum("ik,eab->eaibk", _E, cp)
+        kuu = np.einsum("ik,eab->eaibk", np.eye(2), self.mu[:, None, None] * self._D) - np.einsum(
+            "ik,eab->eaibk", _E, cp)
         kup = -np.einsum("ijeq,eajq,emq,eq->eaim", cof2(F), s.dphi, s.psi, s.dx)
         ke = np.zeros((nel, 21, 21))
         ke[:, :18, :18] = kuu.reshape(nel, 18, 18)

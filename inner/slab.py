@@ -82,6 +82,7 @@ class SlabCell:
     faces: str = "one"
     contact_reach: float = 0.5
     l_r: float = 0.0
+    substrate: tuple | None = None  # (R, D): the slab is a film on a substrate, bonded base
     space: MixedSpace = field(init=False, repr=False)
 
     def __post_init__(self):
@@ -92,6 +93,14 @@ class SlabCell:
         self.L = float(self.mesh.L)
         self.w = 0.5 * self.L
         self.fe_mesh = slab_cell_mesh(self.mesh)
+        modulus = None
+        if self.substrate is not None:  # film on a substrate layer (outer.substrate_fe)
+            from outer.substrate_fe import element_modulus, with_substrate
+
+            if self.support != "bonded" or self.faces != "one":
+                raise ParameterError("a substrate needs support='bonded' (its base) and faces='one'")
+            self.fe_mesh = with_substrate(self.fe_mesh, self.substrate[1])
+            modulus = element_modulus(self.fe_mesh, self.substrate[0])
         self.space = s = MixedSpace(self.fe_mesh)
         X = s.node_x
         nodes = {k: s.boundary_nodes(k) for k in ("mirror0", "mirror1", "top", "bottom")}
@@ -103,7 +112,7 @@ class SlabCell:
             free = ["top"] + (["bottom"] if self.support == "free" else [])
             faces = tuple(nodes[k][np.argsort(X[0, nodes[k]])] for k in free)
             bending = SurfaceBending(self.l_r, faces, X, s.n)
-        self.model = NeoHookeMixed(s, bending)
+        self.model = NeoHookeMixed(s, bending, modulus)
         self.solver = LinearSolver()
         self.laplacian = self.model.laplacian()
         tip = np.flatnonzero((np.abs(X[0]) < 1e-14) & (np.abs(X[1]) < 1e-14))
@@ -155,7 +164,7 @@ class SlabCell:
         z = np.zeros(s.n)
         X = s.node_x
         z[: s.n_u] = np.column_stack([(lam - 1.0) * X[0], (1.0 / lam - 1.0) * X[1]]).ravel()
-        z[s.p_dofs[:, 0]] = lam**-2
+        z[s.p_dofs[:, 0]] = lam**-2 * self.model.mu  # each material its own base pressure
         return z
 
     def direction(self, eps: float) -> np.ndarray:
@@ -165,7 +174,7 @@ class SlabCell:
         d = np.zeros(s.n)
         X = s.node_x
         d[: s.n_u] = np.column_stack([-X[0], X[1] / lam**2]).ravel()
-        d[s.p_dofs[:, 0]] = 2.0 / lam**3
+        d[s.p_dofs[:, 0]] = 2.0 / lam**3 * self.model.mu
         return d
 
     def constraints(self, load: np.ndarray | None = None) -> CellConstraints:

@@ -71,6 +71,7 @@ class SimulationSpec:
     aspect: float = 1.0
     stability_every: int = 0
     l_r: float = 0.0
+    substrate: tuple | None = None  # (R, D): a film on a substrate (support 'bonded')
 
     def __post_init__(self):
         if not (np.isfinite(self.L) and self.L > 0):
@@ -161,10 +162,12 @@ def _switch_on_bending(spec: SimulationSpec, st: CellState, h0: float, fine: Sla
     opt = NewtonOptions(max_iter=40)
     if spec.l_r == 0:
         return fine.solve(st, depth=h0, options=opt)
-    st = SlabCell(spec.support, spec.fine_mesh(), spec.faces).solve(st, depth=h0, options=opt)
+    st = SlabCell(spec.support, spec.fine_mesh(), spec.faces, substrate=spec.substrate).solve(
+        st, depth=h0, options=opt)
     n = max(0, int(np.floor(np.log2(spec.l_r / (3 * fine.space.elem_h.min())))))
     for l_r in spec.l_r * 2.0 ** -np.arange(n, 0, -1):
-        st = _settle(SlabCell(spec.support, spec.fine_mesh(), spec.faces, l_r=float(l_r)), st, depth=h0)
+        st = _settle(SlabCell(spec.support, spec.fine_mesh(), spec.faces, l_r=float(l_r),
+                              substrate=spec.substrate), st, depth=h0)
         say(f"bending switched on: l_r = {l_r:.2e}, eps = {st.eps:.6f}")
     return _settle(fine, st, depth=h0)
 
@@ -173,12 +176,12 @@ def simulate(spec: SimulationSpec, progress=None) -> SimulationResult:
     """Run the branch of ``spec``; ``progress(message)`` is called after each stage/point."""
     t_start = time.perf_counter()
     say = progress or (lambda m: None)
-    coarse = SlabCell(spec.support, spec.nucleation_mesh(), spec.faces)
+    coarse = SlabCell(spec.support, spec.nucleation_mesh(), spec.faces, substrate=spec.substrate)
     say(f"nucleating on the coarse mesh ({coarse.n_dofs} dofs) at eps = {spec.eps_nuc}")
     st = nucleate(coarse, spec.eps_nuc, ell=0.08, n_push=10, n_hold=2, n_release=6, n_relax=4)
     st = _settle(coarse, st)
     h0 = coarse.h(st)
-    fine = SlabCell(spec.support, spec.fine_mesh(), spec.faces, l_r=spec.l_r)
+    fine = SlabCell(spec.support, spec.fine_mesh(), spec.faces, l_r=spec.l_r, substrate=spec.substrate)
     say(f"creased: h = {h0:.4f}, eps = {st.eps:.5f}; transfer to the fine mesh ({fine.n_dofs} dofs, "
         f"smallest element {fine.space.elem_h.min():.2e})")
     grid = spec.depth_grid()

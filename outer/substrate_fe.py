@@ -38,24 +38,10 @@ from .linear_fe import dirichlet_dofs, saddle_matrix, solve_regular
 from .prestress import check_period
 from .substrate import Substrate
 
-__all__ = ["bilayer_cell_mesh", "element_modulus", "unstable_mode_counts",
+__all__ = ["bilayer_cell_mesh", "with_substrate", "element_modulus", "unstable_mode_counts",
            "regular_surface_strain_fe"]
 
 _GROWTH = 1.25  # row-height ratio in the substrate
-
-
-def _substrate_rows(depth: float, h0: float, h_max: float) -> np.ndarray:
-    """Row boundaries from ``-1`` down to ``-1 - depth``: heights ``h0 * GROWTH**i <= h_max``."""
-    heights, total = [], 0.0
-    h = h0
-    while total + h < depth - 1e-12:
-        heights.append(h)
-        total += h
-        h = min(h * _GROWTH, h_max)
-    heights = np.array(heights + [depth - total])
-    if heights.size > 1 and heights[-1] < 0.5 * heights[-2]:  # merge a sliver into its row
-        heights = np.append(heights[:-2], heights[-2] + heights[-1])
-    return -1.0 - np.concatenate([[0.0], np.cumsum(heights)])
 
 
 def bilayer_cell_mesh(L: float, depth: float, n: int, aspect: float = 4.0) -> MeshQuad:
@@ -68,8 +54,7 @@ def bilayer_cell_mesh(L: float, depth: float, n: int, aspect: float = 4.0) -> Me
     h0 = 1.0 / n
     nx = max(1, int(math.ceil(n * L / (2 * aspect) - 1e-9)))
     x = np.linspace(0.0, 0.5 * L, nx + 1)
-    y = np.concatenate([_substrate_rows(D, h0, 0.5 * L / nx)[::-1], np.linspace(-1.0, 0.0,
-                                                                                  n + 1)[1:]])
+    y = np.concatenate([_rows(D, h0, 0.5 * L / nx, _GROWTH)[::-1], np.linspace(-1.0, 0.0, n + 1)[1:]])
     mesh = MeshQuad.init_tensor(x, y)
     tol = 1e-10
     fac = mesh.boundary_facets()
@@ -112,3 +97,48 @@ def regular_surface_strain_fe(substrate: Substrate, eps: float, L: float, n: int
     spec = CellSpec(L, "bonded", n, aspect)
     return solve_regular(spec, eps, mesh=mesh, modulus=element_modulus(mesh, substrate.modulus)
                          ).u11
+
+
+def with_substrate(mesh: MeshQuad, depth: float, growth: float = _GROWTH,
+                   h_max: float | None = None) -> MeshQuad:
+    """``mesh`` of a film cell (bottom face ``X2 = -1``) with a substrate of depth ``D`` below.
+
+    The substrate is a tensor-product block whose columns are the film's bottom-face nodes
+    (so the meshes conform on the interface) and whose rows grow from the smallest bottom edge
+    by ``growth`` up to ``h_max`` (default the largest bottom edge). Boundaries keep their
+    names: ``mirror0``, ``mirror1``, ``top`` and ``bottom`` (now the base ``X2 = -1 - D``).
+    """
+    D = Substrate(1.0, depth).depth
+    tol = 1e-12
+    on_bottom = np.abs(mesh.p[1] + 1.0) < tol
+    xb = np.unique(mesh.p[0, on_bottom])
+    w = float(mesh.p[0].max())
+    edges = np.diff(xb)
+    rows = _rows(D, float(edges.min()), float(edges.max()) if h_max is None else h_max, growth)
+    block = MeshQuad.init_tensor(xb, rows[::-1])
+    pts = np.hstack([mesh.p, block.p])
+    t = np.hstack([mesh.t, block.t + mesh.p.shape[1]])
+    key = np.round(pts.T / 1e-11).astype(np.int64)
+    _, first, inv = np.unique(key, axis=0, return_index=True, return_inverse=True)
+    joined = MeshQuad(pts[:, first].copy(), inv.ravel()[t].copy())
+    fac = joined.boundary_facets()
+    ends = joined.p[:, joined.facets[:, fac]]
+
+    def on(coord: int, value: float) -> np.ndarray:
+        return fac[np.all(np.abs(ends[coord] - value) < 1e-10, axis=0)]
+
+    return joined.with_boundaries({"mirror0": on(0, 0.0), "mirror1": on(0, w),
+                                   "top": on(1, 0.0), "bottom": on(1, -1.0 - D)})
+
+
+def _rows(depth: float, h0: float, h_max: float, growth: float) -> np.ndarray:
+    """Row boundaries from ``-1`` to ``-1 - depth``, heights ``h0 growth**i`` capped at ``h_max``."""
+    heights, total, h = [], 0.0, h0
+    while total + h < depth - 1e-12:
+        heights.append(h)
+        total += h
+        h = min(h * growth, h_max)
+    heights = np.array(heights + [depth - total])
+    if heights.size > 1 and heights[-1] < 0.5 * heights[-2]:
+        heights = np.append(heights[:-2], heights[-2] + heights[-1])
+    return -1.0 - np.concatenate([[0.0], np.cumsum(heights)])
