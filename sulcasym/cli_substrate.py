@@ -146,9 +146,60 @@ def plot(args) -> int:
 
 
 def simulate(args) -> int:
-    raise ParameterError(
-        "simulate --support substrate is not available: the nonlinear slab FE has no second "
-        "material region yet (docs/substrate.md); use alpha / wavelength for the theory")
+    """The nonlinear slab FE of the film on a substrate layer (``inner.slab_run.simulate`` with
+    ``substrate=(R, D)``, bonded base) against the substrate theory; same outputs as
+    ``sulcasym simulate``."""
+    import json
+    import pathlib
+    import time
+
+    from inner.slab_run import SimulationSpec
+
+    from . import sim_plots
+    from .cli_common import json_safe
+    from .constants import InnerConstants
+    from .simulation import run_comparison
+    from .substrate import crease_alpha
+
+    s = _substrate(args)
+    if s.depth is None:
+        raise ParameterError("simulate --support substrate needs --substrate-depth D (the FE "
+                             "meshes a substrate layer on a rigid base, not a half-space)")
+    c = load_cached_constants()
+    if args.eps_c is not None or args.a is not None:
+        c = InnerConstants(eps_c=c.eps_c if args.eps_c is None else args.eps_c,
+                           a=c.a if args.a is None else args.a, source="command line + cache")
+    theory = crease_alpha(args.L, s, c)  # refuses a period already wrinkled at eps_c
+    spec = SimulationSpec(support="bonded", L=args.L, faces="one", quick=args.quick,
+                          stability_every=args.stability_every, l_r=args.l_r,
+                          substrate=(s.modulus, s.depth))
+    out = pathlib.Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+
+    def progress(msg):
+        print(f"[simulate {time.perf_counter() - t0:7.1f}s] {msg}", file=sys.stderr, flush=True)
+
+    result, record = run_comparison(spec, c, progress)
+    a = theory.alpha
+    record.update(_substrate_json(s), alpha_theory=a, reduced_energy_theory=theory.reduced_energy,
+                  alpha_rel_error=(record["alpha_fe"] - a) / a,
+                  alpha_energy_rel_error=(record["alpha_fe_energy"] - a) / a,
+                  theory_note=f"theory of the {s.describe()} (sulcasym.substrate)")
+    record = json_safe(record)
+    (out / "result.json").write_text(json.dumps(record, indent=2))
+    sim_plots.write_branch_csv(record, out / "branch.csv")
+    sim_plots.plot_bifurcation(record, out / "bifurcation.png")
+    sim_plots.plot_deformed(result.cell, result.states, out / "deformed.png")
+    sim_plots.write_vtu(result.cell, result.states[max(result.states)], out / "sulcus.vtu")
+    progress(f"wrote {out}/result.json, branch.csv, bifurcation.png, deformed.png, sulcus.vtu")
+    if args.json:
+        emit_json(record)
+    else:
+        print(f"{s.describe()}, L = {args.L:g}: alpha_fe = {record['alpha_fe']:.4f} (energy "
+              f"route {record['alpha_fe_energy']:.4f}), alpha_theory = {a:.4f}; eps_c_fe = "
+              f"{record['eps_c_fe']:.5f}, eps_c = {c.eps_c:.5f}")
+    return 0
 
 
 RUNS = {"thresholds": thresholds, "alpha": alpha, "wavelength": wavelength, "plot": plot,

@@ -62,7 +62,9 @@ def test_alpha_and_wavelength_substrate_equal_the_library(cache, capsys):
     (["alpha", "--support", "substrate", "--substrate-modulus", "2", "--faces", "both",
       "--L", "2"], "top face only"),
     (["simulate", "--support", "substrate", "--substrate-modulus", "2", "--L", "2",
-      "--quick", "--out", "unused"], "not available"),
+      "--quick", "--out", "unused"], "needs --substrate-depth"),
+    (["simulate", "--support", "substrate", "--substrate-modulus", "0.3", "--substrate-depth",
+      "3", "--L", "6", "--quick", "--out", "unused"], "wrinkles at eps"),
 ])
 def test_substrate_refusals_exit_2_with_a_sentence(cache, capsys, argv, words):
     # the library's ParameterError becomes one line on stderr and exit status 2
