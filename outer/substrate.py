@@ -68,7 +68,7 @@ K_MIN, K_MAX, N_K = 1e-3, 60.0, 43
 _EPS_GRID = np.concatenate([np.geomspace(1e-6, 0.02, 30), np.linspace(0.02, 1.0, 197)[1:]])
 _MAX_ILLINOIS, _ROOT_TOL = 100, 1e-14  # root polishing: bound and bracket width
 #: Coarser wavenumber grid that brackets the minimum of ``eps_w(k)`` (ratio ~1.7 per step;
-#: the minimum is broad, and refined by Brent's method).
+#: the minimum is broad), refined by batched rounds of ``_REFINE_POINTS`` samples.
 N_K_MINIMUM = 22
 _REFINE_ROUNDS, _REFINE_POINTS = 7, 9  # bracket of the minimum: 2.9x in k -> ~1e-4
 _RESOLUTION = 1e-11  # as outer.thresholds: roots this close to eps_B are not resolved
@@ -135,9 +135,9 @@ def _determinants(k: np.ndarray, eps: np.ndarray, slab: Slab) -> np.ndarray:
 def wrinkling_curve(substrate: Substrate, k, eps_max: float | None = None) -> np.ndarray:
     """``eps_w(k)``: the smallest strain ``< eps_max`` (default ``eps_B``) with a mode ``k``.
 
-    ``NaN`` where mode ``k`` has no threshold below ``eps_max``. Vectorised: the determinant
-    is bracketed on the strain grid of :func:`outer.thresholds.mode_thresholds` (first sign
-    change) and the root halved to round-off, all wavenumbers at once (~20 ms for 100).
+    ``NaN`` where mode ``k`` has no threshold below ``eps_max``. Vectorised: the first sign
+    change of the determinant is bracketed on ``_EPS_GRID`` and polished by the Illinois
+    method, all wavenumbers at once (one batched determinant per step).
     """
     k = np.atleast_1d(np.asarray(k, dtype=float))
     if not np.all(np.isfinite(k) & (k > 0)):
