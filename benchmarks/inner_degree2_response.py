@@ -1,6 +1,6 @@
 """The isolated sulcus in a degree-2 far field: threshold shift against the quadrupole prediction.
 
-Runs :func:`inner.far_field_response.response_branches` (arc data ``A(eps) X + S F_2(X)``,
+Runs :func:`inner.sulcus.far_field_response.response_branches` (arc data ``A(eps) X + S F_2(X)``,
 ``S = +-0.01, +-0.02``) and compares the measured slope ``d eps / d(S h)`` with
 ``-(3/2) m_q b c_2 / (m a)`` for the cached ``a``, ``b``; prints the ``b`` the slope implies.
 With ``--translation`` also a degree-0 field (rigid translation): the branch, with ``h`` from

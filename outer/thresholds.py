@@ -24,8 +24,8 @@ from .errors import ParameterError
 from .modes import Slab, basis_exponents, bc_matrix, component_factors
 from .validate import L_MAX, L_MIN, check_int, check_period, check_real, check_strain
 
-__all__ = ["mode_determinant", "family_determinants", "mode_thresholds", "Threshold", "buckling_strain",
-           "check_flat_stable", "longest_stable_period"]
+__all__ = ["degeneracy_order", "mode_determinant", "family_determinants", "mode_thresholds", "Threshold",
+           "buckling_strain", "check_flat_stable", "longest_stable_period"]
 
 _GRID = 400
 _EPS_REF = 1e-7  # reference strain at which every mode of period <= L_MAX = 1e3 is stable
@@ -41,6 +41,15 @@ def _lowest_grid_strain(k: float) -> float:
     return min(1e-6, 0.1 * k * k / 12.0)
 
 
+def degeneracy_order(slab: Slab) -> int:
+    """Order of the zero of ``det bc_matrix`` at ``eps = 0``: one per coinciding pair.
+
+    Each layer has two pairs of exponents that coincide at ``eps = 0``; a semi-infinite last
+    layer (``bottom='halfspace'``) admits only one of its pairs.
+    """
+    return 2 * len(slab.layers) - (1 if slab.bottom == "halfspace" else 0)
+
+
 def mode_determinant(k: float, eps, slab: Slab) -> np.ndarray:
     """Scaled determinant of the homogeneous boundary-value problem at wavenumber ``k``.
 
@@ -49,9 +58,8 @@ def mode_determinant(k: float, eps, slab: Slab) -> np.ndarray:
     """
     k, eps = np.broadcast_arrays(np.asarray(k, dtype=float), np.atleast_1d(np.asarray(eps, dtype=float)))
     lam = 1.0 - eps.ravel()
-    nl = len(slab.layers)
     M = bc_matrix(k.ravel().copy(), lam, slab)
-    out = np.linalg.det(M) / (lam**-2 - 1.0) ** (2 * nl)
+    out = np.linalg.det(M) / (lam**-2 - 1.0) ** degeneracy_order(slab)
     return out.reshape(eps.shape)
 
 

@@ -24,6 +24,7 @@ from outer.fe.threads import single_threaded
 
 from . import __version__, cli_inner, cli_simulate, cli_theory, cli_thresholds
 from .cli_common import CliUsageError, Parser, emit_error
+from . import cli_phase, cli_substrate
 
 __all__ = ["main", "build_parser", "COMMANDS"]
 
@@ -31,7 +32,7 @@ log = logging.getLogger("sulcasym.cli")
 
 # the subcommands, in the order of the help text; a new one is one more entry here
 COMMANDS = [cli_thresholds, cli_theory.Alpha, cli_theory.Wavelength, cli_theory.Plot, cli_inner,
-            cli_simulate]
+            cli_simulate, cli_phase]
 
 VERBOSE_HELP = "log progress to stderr (also accepted after the subcommand)"
 
@@ -49,7 +50,7 @@ def build_parser() -> Parser:
         p.add_argument("-v", "--verbose", action="store_true", default=argparse.SUPPRESS,
                        help=VERBOSE_HELP)
         module.add_args(p)
-        p.set_defaults(handler=module.run)
+        p.set_defaults(handler=cli_substrate.handler(module.NAME, module.run))
     return parser
 
 

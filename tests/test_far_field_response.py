@@ -1,4 +1,4 @@
-"""The isolated sulcus in a prescribed degree-2 far field (inner.far_field_response): the
+"""The isolated sulcus in a prescribed degree-2 far field (inner.sulcus.far_field_response): the
 threshold shift that the quadrupole b predicts (sulcasym.next_order, term (ii))."""
 
 import numpy as np

@@ -71,12 +71,15 @@ class NeoHookeMixed:
 
     space: MixedSpace
     bending: SurfaceEnergy | None = None
+    modulus: np.ndarray | None = None  # shear modulus per element (default 1 everywhere)
     pattern: FixedPattern = field(init=False, repr=False)
+    mu: np.ndarray = field(init=False, repr=False)  # the per-element modulus used
 
     def __post_init__(self):
         s = self.space
         self.pattern = FixedPattern(s.dofs, s.n, None if self.bending is None else self.bending.matrix)
         self._D = np.einsum("eajq,ebjq,eq->eab", s.dphi, s.dphi, s.dx)
+        self.mu = np.ones(s.dx.shape[0]) if self.modulus is None else np.asarray(self.modulus, float)
         self._cross = (
             np.einsum("eaq,ebq->eabq", s.dphi[:, :, 0], s.dphi[:, :, 1])
             - np.einsum("eaq,ebq->eabq", s.dphi[:, :, 1], s.dphi[:, :, 0])
@@ -93,7 +96,7 @@ class NeoHookeMixed:
     def energy_density(self, z: np.ndarray) -> np.ndarray:
         """``W(F) - p (J - 1)`` at quadrature points."""
         F, p = self.fields(z)
-        return 0.5 * (np.einsum("ijeq,ijeq->eq", F, F) - 2.0) - p * (det2(F) - 1.0)
+        return 0.5 * self.mu[:, None] * (np.einsum("ijeq,ijeq->eq", F, F) - 2.0) - p * (det2(F) - 1.0)
 
     def energy(self, z: np.ndarray) -> float:
         """Mixed energy ``Pi(u, p)`` (with the surface bending energy, if any)."""
@@ -123,7 +126,7 @@ class NeoHookeMixed:
         """Gradient of ``Pi``: ``[int S : grad du ; -int (J - 1) dp]``."""
         s = self.space
         F, p = self.fields(z)
-        S = F - p * cof2(F)
+        S = self.mu[:, None] * F - p * cof2(F)
         ru = np.einsum("ijeq,eajq,eq->eai", S, s.dphi, s.dx).reshape(-1, 18)
         rp = -np.einsum("eq,ekq,eq->ek", det2(F) - 1.0, s.psi, s.dx)
         r = self.pattern.assemble_vector(np.hstack([ru, rp]))
@@ -144,8 +147,9 @@ class NeoHookeMixed:
         wt = (s.psi * s.dx[:, None, :]).transpose(0, 2, 1)  # (nel, nq, 3)
         d1, d2 = s.dphi[:, :, 0], s.dphi[:, :, 1]  # (nel, 9, nq)
         ke = np.empty((nel, 21, 21))
-        ke[:, 0:18:2, 0:18:2] = self._D  # e_00 = e_11 = 0
-        ke[:, 1:18:2, 1:18:2] = self._D
+        muD = self._D if self.modulus is None else self.mu[:, None, None] * self._D
+        ke[:, 0:18:2, 0:18:2] = muD  # e_00 = e_11 = 0
+        ke[:, 1:18:2, 1:18:2] = muD
         ke[:, 0:18:2, 1:18:2] = -cp  # e_01 = 1
         ke[:, 1:18:2, 0:18:2] = cp  # e_10 = -1
         # cof F = [[F11, -F10], [-F01, F00]]

@@ -77,6 +77,7 @@ class SlabCell:
     faces: str = "one"
     contact_reach: float = 0.5
     l_r: float = 0.0
+    substrate: tuple | None = None  # (R, D): the slab is a film on a substrate, bonded base
     space: MixedSpace = field(init=False, repr=False)
 
     def __post_init__(self):
@@ -84,6 +85,14 @@ class SlabCell:
         self.L = float(self.mesh.L)
         self.w = 0.5 * self.L
         self.fe_mesh = slab_cell_mesh(self.mesh)
+        modulus = None
+        if self.substrate is not None:  # film on a substrate layer (outer.substrate_fe)
+            from outer.substrate_fe import element_modulus, with_substrate
+
+            if self.support != "bonded" or self.faces != "one":
+                raise ParameterError("a substrate needs support='bonded' (its base) and faces='one'")
+            self.fe_mesh = with_substrate(self.fe_mesh, self.substrate[1])
+            modulus = element_modulus(self.fe_mesh, self.substrate[0])
         self.space = s = MixedSpace(self.fe_mesh)
         X = s.node_x
         nodes = {k: s.boundary_nodes(k) for k in ("mirror0", "mirror1", "top", "bottom")}
@@ -95,7 +104,7 @@ class SlabCell:
             free = ["top"] + (["bottom"] if self.support == "free" else [])
             faces = tuple(nodes[k][np.argsort(X[0, nodes[k]])] for k in free)
             bending = SurfaceBending(self.l_r, faces, X, s.n)
-        self.model = NeoHookeMixed(s, bending)
+        self.model = NeoHookeMixed(s, bending, modulus)
         self.solver = LinearSolver()
         self.laplacian = self.model.laplacian()
         tip = np.flatnonzero((np.abs(X[0]) < 1e-14) & (np.abs(X[1]) < 1e-14))
@@ -133,11 +142,15 @@ class SlabCell:
 
     def reference_field(self, eps: float) -> np.ndarray:
         """The homogeneous state ``x_r = A X``, ``p = lam**-2``."""
-        return homogeneous_field(self.space, eps)
+        z = homogeneous_field(self.space, eps)
+        z[self.space.p_dofs[:, 0]] *= self.model.mu  # each material its own base pressure
+        return z
 
     def direction(self, eps: float) -> np.ndarray:
         """``d z_r / d eps``."""
-        return homogeneous_direction(self.space, eps)
+        d = homogeneous_direction(self.space, eps)
+        d[self.space.p_dofs[:, 0]] *= self.model.mu
+        return d
 
     def constraints(self, load: np.ndarray | None = None) -> Constraints:
         """Boundary conditions (values exact in ``eps``) and the contact set."""
