@@ -13,6 +13,7 @@ import sys
 from outer.errors import SulcasymError
 
 from . import __version__, cli_inner, cli_simulate, cli_theory, cli_thresholds
+from . import cli_sweep
 
 __all__ = ["main", "build_parser"]
 
@@ -23,6 +24,7 @@ COMMANDS = {
     "plot": (cli_theory.Plot, "plot alpha(L) or the reduced energy"),
     "inner": (cli_inner, "the inner constants eps_c, a, b (cached; --recompute)"),
     "simulate": (cli_simulate, "full nonlinear FE of a slab cell: branch vs theory"),
+    "sweep": (cli_sweep, "a grid of simulations on Dask: stored, one table, Fig. 1c"),
 }
 
 

@@ -1,0 +1,130 @@
+"""``sulcasym sweep``: a grid of slab simulations on Dask, stored, tabled and plotted.
+
+Writes to ``--out``: ``table.csv`` and ``table.parquet`` (one row per task), ``alpha_L.png``
+with ``--plot``, and (unless ``--store`` names another directory) the task results under
+``results/<key>.json``. A progress bar goes to stderr when it is a terminal.
+"""
+
+from __future__ import annotations
+
+import argparse
+import pathlib
+import sys
+import time
+
+from outer.errors import ParameterError
+from outer.modes import SUPPORTS
+
+from .cli_common import emit_json
+from .patterns import FACES
+
+
+def add_args(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--spec", metavar="FILE", help="TOML sweep file (keys support, faces, L, resolution, "
+                        "l_r); options given on the command line replace its values")
+    parser.add_argument("--support", nargs="+", choices=SUPPORTS, help="bottom supports (required without --spec)")
+    parser.add_argument("--faces", nargs="+", choices=FACES, help="faces (default: one)")
+    parser.add_argument("--L", nargs="+", metavar="L", help="periods: numbers and/or start:stop:step ranges, "
+                        "scheduled in the order given (required without --spec)")
+    res = parser.add_mutually_exclusive_group()
+    res.add_argument("--quick", action="store_true", help="coarse meshes (same as --resolution quick)")
+    res.add_argument("--resolution", nargs="+", choices=("quick", "full"), help="mesh levels (default: full)")
+    parser.add_argument("--l-r", nargs="+", type=float, help="surface bending regularisation lengths (default 0)")
+    parser.add_argument("--workers", type=int, default=None,
+                        help="single-threaded workers of the embedded LocalCluster (default: one per core)")
+    parser.add_argument("--scheduler", metavar="ADDRESS", help="connect to this Dask scheduler instead "
+                        "(e.g. tcp://host:8786; start its workers with --nthreads 1)")
+    parser.add_argument("--out", required=True, help="output directory (created)")
+    parser.add_argument("--store", help="result store directory (default: OUT/results; share it between sweeps)")
+    parser.add_argument("--retry-failed", action="store_true", help="recompute tasks stored as failed")
+    parser.add_argument("--plot", action="store_true", help="draw alpha(L): theory and FE points (OUT/alpha_L.png)")
+    parser.add_argument("--json", action="store_true", help="print tasks, ran, cached, failed, table as JSON")
+
+
+def grids_from_args(args) -> list:
+    """The :class:`sulcasym.sweep.SweepGrid` list of the ``--spec`` file (one grid without it),
+    each with the axes given on the command line replaced."""
+    from .sweep import SweepGrid, load_grid_file, parse_periods
+
+    cli = {}
+    if args.support:
+        cli["support"] = tuple(args.support)
+    if args.faces:
+        cli["faces"] = tuple(args.faces)
+    if args.L:
+        cli["L"] = tuple(parse_periods(args.L))
+    if args.quick or args.resolution:
+        cli["resolution"] = ("quick",) if args.quick else tuple(args.resolution)
+    if args.l_r:
+        cli["l_r"] = tuple(args.l_r)
+    grids = []
+    for axes in load_grid_file(args.spec) if args.spec else [{}]:
+        axes = axes | cli
+        for name in ("support", "L"):
+            if name not in axes:
+                raise ParameterError(f"--{name} is required (or give it in the --spec file)")
+        grids.append(SweepGrid(**axes))
+    return grids
+
+
+def _progress_bar(n: int):
+    """A tqdm bar on a terminal; otherwise nothing (the log says what finished)."""
+    if not sys.stderr.isatty():
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=n, unit="task", file=sys.stderr, dynamic_ncols=True)
+
+
+def run(args) -> int:
+    from . import sweep
+    from .constants import load_cached_constants
+
+    if args.workers is not None and args.workers < 1:
+        raise ParameterError(f"--workers {args.workers} must be >= 1")
+    if args.workers is not None and args.scheduler:
+        raise ParameterError("--workers sets the embedded cluster; with --scheduler the cluster has its own")
+    specs = list(dict.fromkeys(s for grid in grids_from_args(args) for s in grid.specs()))
+    constants = load_cached_constants()
+    out = pathlib.Path(args.out)
+    store = sweep.ResultStore(args.store or out / "results")
+    t0 = time.perf_counter()
+    bar = _progress_bar(len(specs))
+
+    def on_result(entry, cached):
+        if bar is not None:
+            bar.update(1)
+            bar.set_postfix_str(f"{entry['spec']['support']} L={entry['spec']['L']:g} "
+                                f"{'cached' if cached else entry['status']}")
+
+    from distributed import Client
+
+    client = Client(args.scheduler, set_as_default=False) if args.scheduler else sweep.local_client(args.workers)
+    try:
+        report = sweep.run_sweep(specs, constants, store, client, retry_failed=args.retry_failed,
+                                 on_result=on_result)
+    finally:
+        if bar is not None:
+            bar.close()
+        cluster = client.cluster
+        client.close()
+        if cluster is not None and not args.scheduler:
+            cluster.close()
+    table = sweep.sweep_table(report.entries)
+    csv, parquet = sweep.write_table(table, out)
+    if args.plot:
+        from .sweep_plots import plot_alpha_sweep
+
+        plot_alpha_sweep(table, out / "alpha_L.png", constants)
+    summary = {"tasks": report.tasks, "ran": report.ran, "cached": report.cached, "failed": report.failed,
+               "table": str(csv), "parquet": str(parquet), "store": str(store.root),
+               "seconds": time.perf_counter() - t0}
+    if args.json:
+        emit_json(summary)
+    else:
+        print(f"{report.tasks} tasks: {report.ran} ran, {report.cached} cached, {report.failed} failed "
+              f"({summary['seconds']:.1f} s)\ntable: {csv}")
+        for e in report.entries:
+            if e["status"] != "ok":
+                print(f"failed: {e['spec']['support']} L={e['spec']['L']:g}: {e['error']}")
+    return 0
