@@ -137,3 +137,25 @@ fig.tight_layout()
 fig.savefig(OUT / "fig1c.png", dpi=130)
 summary = {L: (records[L]["alpha_fe"], records[L]["alpha_fe_energy"], records[L]["alpha_theory"]) for L in periods}
 print(summary)
+
+# %% [markdown]
+# ## (c) from a sweep table: `alpha(L)` at many periods
+#
+# `sulcasym sweep` (docs/sweep.md) runs the simulations of many periods on a Dask cluster and
+# writes one table; the committed full-resolution table is `docs/data/fig1c_sweep.csv`
+# (`SWEEP_TABLE` names another). Drawn in full mode, or in quick mode when `SWEEP_TABLE` is given.
+
+# %%
+import pandas as pd
+
+from sulcasym.sweep_plots import draw_alpha_sweep
+
+SWEEP_TABLE = globals().get("SWEEP_TABLE")
+if SWEEP_TABLE is None and not QUICK:
+    SWEEP_TABLE = pathlib.Path(theory.__file__).resolve().parents[1] / "docs" / "data" / "fig1c_sweep.csv"
+if SWEEP_TABLE is not None and pathlib.Path(SWEEP_TABLE).is_file():
+    table = pd.read_csv(SWEEP_TABLE, comment="#")
+    fig, ax = plt.subplots(figsize=(5, 4))
+    draw_alpha_sweep(ax, table, constants, "sliding")
+    fig.tight_layout()
+    fig.savefig(OUT / "fig1c_sweep.png", dpi=130)

@@ -1,6 +1,7 @@
 """``sulcasym sweep``: a grid of slab simulations on Dask, stored, tabled and plotted.
 
-Writes to ``--out``: ``table.csv`` and ``table.parquet`` (one row per task), ``alpha_L.png``
+Writes to ``--out``: ``table.csv`` and ``table.parquet`` (one row per task), ``provenance.json``
+(command, version, git commit, date, inner constants), ``alpha_L.png``
 with ``--plot``, and (unless ``--store`` names another directory) the task results under
 ``results/<key>.json``. A progress bar goes to stderr when it is a terminal.
 """
@@ -8,6 +9,7 @@ with ``--plot``, and (unless ``--store`` names another directory) the task resul
 from __future__ import annotations
 
 import argparse
+import json
 import pathlib
 import sys
 import time
@@ -76,6 +78,27 @@ def _progress_bar(n: int):
     return tqdm(total=n, unit="task", file=sys.stderr, dynamic_ncols=True)
 
 
+def _git_commit() -> str | None:
+    """The commit of the package's checkout, if it is one (provenance only)."""
+    import subprocess
+
+    try:
+        return subprocess.run(["git", "rev-parse", "HEAD"], cwd=pathlib.Path(__file__).parent, capture_output=True,
+                              text=True, timeout=10, check=True).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return None
+
+
+def _provenance(args, constants, report) -> dict:
+    from . import __version__
+
+    return {"command": "sulcasym " + " ".join(sys.argv[1:]) if sys.argv[0].endswith("sulcasym") else None,
+            "argv": sys.argv, "version": __version__, "git_commit": _git_commit(),
+            "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), "store": str(report.store),
+            "constants": {"eps_c": constants.eps_c, "a": constants.a, "source": constants.source},
+            "tasks": report.tasks, "failed": report.failed}
+
+
 def run(args) -> int:
     from . import sweep
     from .constants import load_cached_constants
@@ -112,6 +135,7 @@ def run(args) -> int:
             cluster.close()
     table = sweep.sweep_table(report.entries)
     csv, parquet = sweep.write_table(table, out)
+    (out / "provenance.json").write_text(json.dumps(_provenance(args, constants, report), indent=2))
     if args.plot:
         from .sweep_plots import plot_alpha_sweep
 

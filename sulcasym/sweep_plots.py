@@ -21,7 +21,7 @@ def _bars(values, lo, hi):
     return np.vstack([np.clip(v - lo, 0, None), np.clip(hi - v, 0, None)])
 
 
-def draw_alpha_sweep(ax, table, constants, support: str, faces: str = "one", n_curve: int = 120):
+def draw_alpha_sweep(ax, table, constants, support: str, faces: str = "one", n_curve: int = 40):
     """Draw the theory ``alpha(L)`` and the table's successful FE rows of ``support``/``faces``
     on ``ax``; returns the rows drawn."""
     from .theory import alpha
@@ -48,8 +48,9 @@ def draw_alpha_sweep(ax, table, constants, support: str, faces: str = "one", n_c
     return rows
 
 
-def plot_alpha_sweep(table, path, constants, dpi: int = 110) -> None:
-    """Fig. 1c for every (support, faces) of ``table``: one panel each, written to ``path``."""
+def plot_alpha_sweep(table, path, constants, dpi: int = 110, n_curve: int = 40) -> None:
+    """Fig. 1c for every (support, faces) of ``table``: one panel each, written to ``path``
+    (the theory at ``n_curve`` periods, ~0.2 s each)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -58,7 +59,7 @@ def plot_alpha_sweep(table, path, constants, dpi: int = 110) -> None:
     groups = list(dict.fromkeys(zip(table["support"], table["faces"])))
     fig, axes = plt.subplots(1, len(groups), figsize=(4.6 * len(groups), 3.8), squeeze=False)
     for ax, (support, faces) in zip(axes[0], groups):
-        draw_alpha_sweep(ax, table, constants, support, faces)
+        draw_alpha_sweep(ax, table, constants, support, faces, n_curve)
     fig.tight_layout()
     fig.savefig(path, dpi=dpi)
     plt.close(fig)

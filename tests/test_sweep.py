@@ -48,6 +48,43 @@ def killing_task(spec, constants):
     return fake_task(spec, constants)
 
 
+def test_grid_from_ranges_and_toml(tmp_path):
+    # reason: a range includes its stop, lists keep their order (the scheduling order), repeats go
+    assert sweep.parse_periods(["2", "0.5:2:0.5"]) == [2.0, 0.5, 1.0, 1.5]
+    f = tmp_path / "s.toml"
+    f.write_text('[[grid]]\nsupport = "sliding"\nL = [4.29, "1:2:1"]\n[[grid]]\nsupport = ["bonded"]\n'
+                 'L = [2]\nresolution = ["quick", "full"]\n')
+    specs = [s for axes in sweep.load_grid_file(f) for s in sweep.SweepGrid(**axes).specs()]
+    # reason: grids in file order, each the product of its axes (2 + 1 x 2 resolutions)
+    assert [(s.support, s.L, s.quick) for s in specs] == [("sliding", 4.29, False), ("sliding", 1.0, False),
+                                                           ("sliding", 2.0, False), ("bonded", 2.0, True),
+                                                           ("bonded", 2.0, False)]
+
+
+@pytest.mark.parametrize("argv, word", [(["--L", "0:1:0.5"], "L = 0.0"), (["--L", "1", "--workers", "0"], "--workers"),
+                                        (["--L", "x"], "L = 'x'")])
+def test_cli_refuses_bad_input(tmp_path, capsys, argv, word):
+    from sulcasym.cli import main
+
+    # reason: invalid input is one sentence naming the parameter, exit status 2, before any cluster
+    assert main(["sweep", "--support", "sliding", "--out", str(tmp_path), *argv]) == 2
+    assert word in capsys.readouterr().err
+
+
+def test_plot_from_a_table(tmp_path):
+    import pandas as pd
+
+    from sulcasym.sweep_plots import plot_alpha_sweep
+
+    table = pd.DataFrame({"support": ["sliding"] * 3, "faces": ["one"] * 3, "status": ["ok", "ok", "failed"],
+                          "L": [1.0, 2.0, 3.0], "alpha_fe": [2.0, 2.2, None], "alpha_fe_spread_lo": [1.9, 2.1, None],
+                          "alpha_fe_spread_hi": [2.1, 2.3, None], "alpha_fe_energy": [2.1, 2.25, None],
+                          "alpha_fe_energy_spread_lo": [2.0, 2.2, None], "alpha_fe_energy_spread_hi": [2.2, 2.3, None]})
+    plot_alpha_sweep(table, tmp_path / "a.png", load_cached_constants(), n_curve=5)
+    # reason: a figure was drawn (a blank 500x400 PNG is ~5 kB)
+    assert (tmp_path / "a.png").stat().st_size > 10_000
+
+
 @pytest.fixture(scope="module")
 def client(tmp_path_factory):
     markers = tmp_path_factory.mktemp("markers")
@@ -110,22 +147,6 @@ def test_a_failing_task_is_a_row(client, tmp_path):
     assert sweep.run_sweep(_specs(3.0), CONSTANTS, store, client, task=failing_task, retry_failed=True).ran == 1
 
 
-def test_killed_worker_is_retried_or_recorded(client, tmp_path):
-    store = sweep.ResultStore(tmp_path)
-    # separate sweeps: the scheduler charges a death to every task assigned to the dead worker,
-    # and with three tasks on two workers (too few to be queued) a bystander may be assigned
-    # there, so each sweep holds a single killer
-    once = sweep.run_sweep(_specs(0.5, 1.0), CONSTANTS, store, client, task=killing_task)
-    always = sweep.run_sweep(_specs(2.0), CONSTANTS, store, client, task=killing_task)
-    rows = sweep.sweep_table(once.entries + always.entries)
-    # reason: no lost and no duplicate rows: one per task, each key once
-    assert sorted(rows["L"]) == [0.5, 1.0, 2.0] and rows["key"].is_unique
-    status = dict(zip(rows["L"], rows["status"]))
-    # reason: L = 1 died once and was retried on a fresh worker; L = 2 died twice and is failed
-    assert status == {0.5: "ok", 1.0: "ok", 2.0: "failed"}
-    assert "KilledWorker" in rows.set_index("L").loc[2.0, "error"]
-
-
 def test_workers_are_single_threaded(client):
     def threads(spec, constants):
         import numpy as np
@@ -161,3 +182,23 @@ def test_one_real_coarse_task(client, tmp_path):
     assert len(rec["branch"]) >= 5
     assert rec["alpha_fe"] == pytest.approx(rec["alpha_theory"], rel=0.25)
     assert abs(rec["eps_c_fe"] - rec["eps_c"]) < 3e-3
+
+
+def test_killed_worker_is_retried(client, tmp_path):
+    # last in this module: the nanny restarts the killed worker, which takes a few seconds
+    report = sweep.run_sweep(_specs(0.5, 1.0), CONSTANTS, sweep.ResultStore(tmp_path), client, task=killing_task)
+    rows = sweep.sweep_table(report.entries)
+    # reason: no lost and no duplicate rows: one per task, each key once
+    assert sorted(rows["L"]) == [0.5, 1.0] and rows["key"].is_unique
+    # reason: L = 1 killed its worker once and was retried on another (allowed-failures = 1)
+    assert list(rows["status"]) == ["ok", "ok"]
+
+
+@pytest.mark.slow
+def test_killed_worker_is_recorded(client, tmp_path):
+    # slow: two worker restarts (~10-50 s on a loaded machine)
+    report = sweep.run_sweep(_specs(2.0), CONSTANTS, sweep.ResultStore(tmp_path), client, task=killing_task)
+    rows = sweep.sweep_table(report.entries)
+    # reason: L = 2 kills every worker it runs on: after the second death it is a failed row
+    assert len(rows) == 1 and rows["status"][0] == "failed"
+    assert "KilledWorker" in rows["error"][0]

@@ -1,0 +1,88 @@
+"""Benchmark: the sweep engine's speed-up on 2 workers against 1, and its per-task overhead.
+
+All in one run (so the ratios share the machine's load):
+
+1. ``--n-tasks`` coarse FE tasks (periods ``L0, L0 + 0.25, ...``; the cheap spec of
+   ``tests/test_sweep.py`` unless ``--quick``) on a ``LocalCluster`` of 1 worker, then of 2
+   workers, each into a fresh store: the speed-up is the ratio of the two sweeps' wall times.
+2. The same sweep again on the 2-worker store: the resume's wall time and its ``ran`` count.
+3. The engine's overhead: one of those tasks as a plain in-process ``simulate`` call against
+   its ``task_seconds`` in the worker, and ``--n-noop`` no-op tasks through the engine
+   (submit, pickle, gather, atomic store write) per task.
+
+Usage (about 10 minutes on an idle 2-core machine)::
+
+    python benchmarks/sweep_scaling.py --out /tmp/sweep_bench.json
+"""
+
+import argparse
+import json
+import logging
+import os
+import tempfile
+import time
+
+from sulcasym import sweep
+from sulcasym.constants import load_cached_constants
+from sulcasym.sweep import SimulationSpec
+
+
+def noop_task(spec, constants):
+    return {"L": spec.L}
+
+
+def _sweep(specs, constants, n_workers, store_dir, task=None):
+    t0 = time.perf_counter()
+    client = sweep.local_client(n_workers)
+    t_up = time.perf_counter() - t0
+    try:
+        report = sweep.run_sweep(specs, constants, sweep.ResultStore(store_dir), client, task=task)
+    finally:
+        cluster = client.cluster
+        client.close()
+        cluster.close()
+    return report, t_up
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--n-tasks", type=int, default=4)
+    p.add_argument("--n-noop", type=int, default=40)
+    p.add_argument("--L0", type=float, default=1.0)
+    p.add_argument("--quick", action="store_true", help="the --quick spec instead of the cheap test spec")
+    p.add_argument("--out", help="write the measurements as JSON")
+    args = p.parse_args(argv)
+    logging.basicConfig(level=logging.WARNING)
+    constants = load_cached_constants()
+    cheap = {} if args.quick else dict(r_min=3e-3, n_seg=4, h_max=0.07, h_fit=(0.03, 0.07))
+    specs = [SimulationSpec("sliding", args.L0 + 0.25 * k, quick=True, **cheap) for k in range(args.n_tasks)]
+    root = tempfile.mkdtemp(prefix="sweep_bench_")
+    out = {"load_before": os.getloadavg(), "n_tasks": args.n_tasks, "spec": repr(specs[0])}
+
+    one, up1 = _sweep(specs, constants, 1, f"{root}/w1")
+    two, up2 = _sweep(specs, constants, 2, f"{root}/w2")
+    again, _ = _sweep(specs, constants, 2, f"{root}/w2")
+    out |= {"seconds_1_worker": one.seconds, "seconds_2_workers": two.seconds, "speedup": one.seconds / two.seconds,
+            "cluster_startup_seconds": [up1, up2], "failed": [one.failed, two.failed],
+            "resume_seconds": again.seconds, "resume_ran": again.ran, "resume_cached": again.cached}
+
+    t0 = time.perf_counter()
+    sweep.simulate_task(specs[0], constants)
+    plain = time.perf_counter() - t0
+    in_worker = one.entries[0]["task_seconds"]
+    noop, _ = _sweep([SimulationSpec("sliding", 1.0 + 0.01 * k) for k in range(args.n_noop)], constants, 1,
+                     f"{root}/noop", task=noop_task)
+    out |= {"plain_simulate_seconds": plain, "task_seconds_in_worker": in_worker,
+            "in_worker_over_plain": in_worker / plain,
+            "engine_seconds_per_noop_task": noop.seconds / args.n_noop,
+            "sum_task_seconds_1_worker": sum(e["task_seconds"] for e in one.entries),
+            "load_after": os.getloadavg()}
+    print(json.dumps(out, indent=2))
+    if args.out:
+        with open(args.out, "w") as f:
+            json.dump(out, f, indent=2)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
