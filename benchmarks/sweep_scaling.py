@@ -10,9 +10,10 @@ All in one run (so the ratios share the machine's load):
    its ``task_seconds`` in the worker, and ``--n-noop`` no-op tasks through the engine
    (submit, pickle, gather, atomic store write) per task.
 
-Usage (about 10 minutes on an idle 2-core machine)::
+Usage (about 10 minutes on an idle 2-core machine; ``--task cpu`` about 1 minute)::
 
     python benchmarks/sweep_scaling.py --out /tmp/sweep_bench.json
+    python benchmarks/sweep_scaling.py --task cpu --out /tmp/sweep_bench_cpu.json
 """
 
 import argparse
@@ -29,6 +30,19 @@ from sulcasym.sweep import SimulationSpec
 
 def noop_task(spec, constants):
     return {"L": spec.L}
+
+
+def cpu_task(spec, constants):
+    """Fixed single-threaded work (dense LU solves, ~2-3 s on an idle core): the engine's
+    scaling without the FE's memory traffic."""
+    import numpy as np
+
+    rng = np.random.default_rng(int(100 * spec.L))
+    A = rng.standard_normal((300, 300)) + 300 * np.eye(300)
+    x = np.ones(300)
+    for _ in range(1500):
+        x = np.linalg.solve(A, x) * 300
+    return {"L": spec.L, "x0": float(x[0])}
 
 
 def _sweep(specs, constants, n_workers, store_dir, task=None):
@@ -50,6 +64,7 @@ def main(argv=None) -> int:
     p.add_argument("--n-noop", type=int, default=40)
     p.add_argument("--L0", type=float, default=1.0)
     p.add_argument("--quick", action="store_true", help="the --quick spec instead of the cheap test spec")
+    p.add_argument("--task", choices=("fe", "cpu"), default="fe", help="FE tasks, or fixed dense-LU work")
     p.add_argument("--out", help="write the measurements as JSON")
     args = p.parse_args(argv)
     logging.basicConfig(level=logging.WARNING)
@@ -59,15 +74,17 @@ def main(argv=None) -> int:
     root = tempfile.mkdtemp(prefix="sweep_bench_")
     out = {"load_before": os.getloadavg(), "n_tasks": args.n_tasks, "spec": repr(specs[0])}
 
-    one, up1 = _sweep(specs, constants, 1, f"{root}/w1")
-    two, up2 = _sweep(specs, constants, 2, f"{root}/w2")
-    again, _ = _sweep(specs, constants, 2, f"{root}/w2")
+    task = cpu_task if args.task == "cpu" else None
+    out["task"] = args.task
+    one, up1 = _sweep(specs, constants, 1, f"{root}/w1", task)
+    two, up2 = _sweep(specs, constants, 2, f"{root}/w2", task)
+    again, _ = _sweep(specs, constants, 2, f"{root}/w2", task)
     out |= {"seconds_1_worker": one.seconds, "seconds_2_workers": two.seconds, "speedup": one.seconds / two.seconds,
             "cluster_startup_seconds": [up1, up2], "failed": [one.failed, two.failed],
             "resume_seconds": again.seconds, "resume_ran": again.ran, "resume_cached": again.cached}
 
     t0 = time.perf_counter()
-    sweep.simulate_task(specs[0], constants)
+    (task or sweep.simulate_task)(specs[0], constants)
     plain = time.perf_counter() - t0
     in_worker = one.entries[0]["task_seconds"]
     noop, _ = _sweep([SimulationSpec("sliding", 1.0 + 0.01 * k) for k in range(args.n_noop)], constants, 1,

@@ -303,16 +303,23 @@ def _gather(client, task, todo, by_key, entries, cached, keys, constants, store,
                        seconds=time.perf_counter() - t0, store=store.root)
 
 
+# Tasks run for minutes: no statistical profiler in the workers (a stack sample every 10 ms by
+# default) and slower memory/system polling, which cost CPU the simulations share.
+_QUIET_CLUSTER = {"distributed.worker.profile.enabled": False, "distributed.worker.memory.monitor-interval": "1s",
+                  "distributed.admin.system-monitor.interval": "2s"}
+
+
 def local_client(n_workers: int | None = None):
     """A ``Client`` on an embedded ``LocalCluster``: ``n_workers`` (default: one per core)
-    single-threaded worker processes with :data:`SINGLE_THREAD_ENV`, no dashboard."""
+    single-threaded worker processes with :data:`SINGLE_THREAD_ENV`, no dashboard, no worker
+    profiler."""
     import dask
     from distributed import Client, LocalCluster
 
     n = n_workers or os.cpu_count() or 1
     if n < 1:
         raise ParameterError(f"workers = {n} must be >= 1")
-    with dask.config.set({"distributed.nanny.pre-spawn-environ": SINGLE_THREAD_ENV}):
+    with dask.config.set(_QUIET_CLUSTER | {"distributed.nanny.pre-spawn-environ": SINGLE_THREAD_ENV}):
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
                                scheduler_port=0, env=SINGLE_THREAD_ENV, silence_logs=logging.ERROR)
     return Client(cluster, set_as_default=False)
