@@ -39,6 +39,8 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", required=True, help="output directory (created)")
     parser.add_argument("--store", help="result store directory (default: OUT/results; share it between sweeps)")
     parser.add_argument("--retry-failed", action="store_true", help="recompute tasks stored as failed")
+    parser.add_argument("--collect", action="store_true", help="run nothing: write the table (and plot) of what "
+                        "the store holds now (tasks not stored yet are rows with status 'pending')")
     parser.add_argument("--plot", action="store_true", help="draw alpha(L): theory and FE points (OUT/alpha_L.png)")
     parser.add_argument("--json", action="store_true", help="print tasks, ran, cached, failed, table as JSON")
 
@@ -99,6 +101,29 @@ def _provenance(args, constants, report) -> dict:
             "tasks": report.tasks, "failed": report.failed}
 
 
+def _run(args, specs, constants, store, bar):
+    from distributed import Client
+
+    from . import sweep
+
+    def on_result(entry, cached):
+        if bar is not None:
+            bar.update(1)
+            bar.set_postfix_str(f"{entry['spec']['support']} L={entry['spec']['L']:g} "
+                                f"{'cached' if cached else entry['status']}")
+
+    client = Client(args.scheduler, set_as_default=False) if args.scheduler else sweep.local_client(args.workers)
+    try:
+        return sweep.run_sweep(specs, constants, store, client, retry_failed=args.retry_failed, on_result=on_result)
+    finally:
+        if bar is not None:
+            bar.close()
+        cluster = client.cluster
+        client.close()
+        if cluster is not None and not args.scheduler:
+            cluster.close()
+
+
 def run(args) -> int:
     from . import sweep
     from .constants import load_cached_constants
@@ -112,27 +137,11 @@ def run(args) -> int:
     out = pathlib.Path(args.out)
     store = sweep.ResultStore(args.store or out / "results")
     t0 = time.perf_counter()
-    bar = _progress_bar(len(specs))
-
-    def on_result(entry, cached):
-        if bar is not None:
-            bar.update(1)
-            bar.set_postfix_str(f"{entry['spec']['support']} L={entry['spec']['L']:g} "
-                                f"{'cached' if cached else entry['status']}")
-
-    from distributed import Client
-
-    client = Client(args.scheduler, set_as_default=False) if args.scheduler else sweep.local_client(args.workers)
-    try:
-        report = sweep.run_sweep(specs, constants, store, client, retry_failed=args.retry_failed,
-                                 on_result=on_result)
-    finally:
-        if bar is not None:
-            bar.close()
-        cluster = client.cluster
-        client.close()
-        if cluster is not None and not args.scheduler:
-            cluster.close()
+    bar = None if args.collect else _progress_bar(len(specs))
+    if args.collect:
+        report = sweep.collect(specs, constants, store)
+    else:
+        report = _run(args, specs, constants, store, bar)
     table = sweep.sweep_table(report.entries)
     csv, parquet = sweep.write_table(table, out)
     (out / "provenance.json").write_text(json.dumps(_provenance(args, constants, report), indent=2))
@@ -149,6 +158,6 @@ def run(args) -> int:
         print(f"{report.tasks} tasks: {report.ran} ran, {report.cached} cached, {report.failed} failed "
               f"({summary['seconds']:.1f} s)\ntable: {csv}")
         for e in report.entries:
-            if e["status"] != "ok":
+            if e["status"] == "failed":
                 print(f"failed: {e['spec']['support']} L={e['spec']['L']:g}: {e['error']}")
     return 0

@@ -49,7 +49,7 @@ from .constants import InnerConstants
 from .patterns import FACES
 
 __all__ = ["SweepGrid", "ResultStore", "SweepReport", "SINGLE_THREAD_ENV", "parse_periods", "load_grid_file",
-           "task_key", "simulate_task", "run_sweep", "local_client", "sweep_table", "write_table"]
+           "task_key", "simulate_task", "run_sweep", "collect", "local_client", "sweep_table", "write_table"]
 
 log = logging.getLogger(__name__)
 
@@ -242,7 +242,7 @@ class SweepReport:
 
     @property
     def failed(self) -> int:
-        return sum(e["status"] != "ok" for e in self.entries)
+        return sum(e["status"] == "failed" for e in self.entries)
 
 
 def run_sweep(specs, constants: InnerConstants, store: ResultStore, client, task=None, retry_failed: bool = False,
@@ -307,6 +307,19 @@ def _gather(client, task, todo, by_key, entries, cached, keys, constants, store,
 # default) and slower memory/system polling, which cost CPU the simulations share.
 _QUIET_CLUSTER = {"distributed.worker.profile.enabled": False, "distributed.worker.memory.monitor-interval": "1s",
                   "distributed.admin.system-monitor.interval": "2s"}
+
+
+def collect(specs, constants: InnerConstants, store: ResultStore, task=None) -> SweepReport:
+    """The report of what ``store`` holds for ``specs``, computing nothing: tasks not stored
+    yet (e.g. of a sweep still running) are entries with ``status = 'pending'``."""
+    task = task or simulate_task
+    t0 = time.perf_counter()
+    by_key = {task_key(s, constants, task): s for s in specs}
+    entries = [store.get(k) or {"key": k, "spec": asdict(s), "status": "pending", "error": None, "record": None}
+               for k, s in by_key.items()]
+    return SweepReport(keys=list(by_key), entries=entries, ran=0,
+                       cached=sum(e["status"] != "pending" for e in entries), seconds=time.perf_counter() - t0,
+                       store=store.root)
 
 
 def local_client(n_workers: int | None = None):

@@ -120,6 +120,9 @@ def test_tiny_sweep_and_resume(client, tmp_path):
     # reason: resume: everything is in the store, nothing is computed the second time
     assert (second.ran, second.cached) == (0, 4)
     assert [e["record"] for e in second.entries] == [e["record"] for e in first.entries]
+    peek = sweep.collect(specs + _specs(9.0), CONSTANTS, store, task=fake_task)
+    # reason: collect reads the store only: the four stored, the new period pending
+    assert [e["status"] for e in peek.entries] == ["ok"] * 4 + ["pending"] and peek.ran == 0
     # reason: other constants are another content address: recomputed
     other = sweep.run_sweep(specs[:1], InnerConstants(eps_c=0.35, a=-1.0), store, client, task=fake_task)
     assert other.ran == 1
