@@ -46,22 +46,26 @@ def cpu_task(spec, constants):
 
 
 def _sweep(specs, constants, n_workers, store_dir, task=None):
+    """One sweep on a fresh LocalCluster: its report, the cluster's start-up seconds, and the
+    CPU seconds of this process (client, scheduler and nannies) during the sweep."""
     t0 = time.perf_counter()
     client = sweep.local_client(n_workers)
     t_up = time.perf_counter() - t0
     try:
+        c0 = time.process_time()
         report = sweep.run_sweep(specs, constants, sweep.ResultStore(store_dir), client, task=task)
+        cpu = time.process_time() - c0
     finally:
         cluster = client.cluster
         client.close()
         cluster.close()
-    return report, t_up
+    return report, t_up, cpu
 
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--n-tasks", type=int, default=4)
-    p.add_argument("--n-noop", type=int, default=40)
+    p.add_argument("--n-noop", type=int, default=20)
     p.add_argument("--L0", type=float, default=1.0)
     p.add_argument("--quick", action="store_true", help="the --quick spec instead of the cheap test spec")
     p.add_argument("--task", choices=("fe", "cpu"), default="fe", help="FE tasks, or fixed dense-LU work")
@@ -76,22 +80,25 @@ def main(argv=None) -> int:
 
     task = cpu_task if args.task == "cpu" else None
     out["task"] = args.task
-    one, up1 = _sweep(specs, constants, 1, f"{root}/w1", task)
-    two, up2 = _sweep(specs, constants, 2, f"{root}/w2", task)
-    again, _ = _sweep(specs, constants, 2, f"{root}/w2", task)
+    one, up1, _ = _sweep(specs, constants, 1, f"{root}/w1", task)
+    two, up2, _ = _sweep(specs, constants, 2, f"{root}/w2", task)
+    again, _, _ = _sweep(specs, constants, 2, f"{root}/w2", task)
     out |= {"seconds_1_worker": one.seconds, "seconds_2_workers": two.seconds, "speedup": one.seconds / two.seconds,
             "cluster_startup_seconds": [up1, up2], "failed": [one.failed, two.failed],
             "resume_seconds": again.seconds, "resume_ran": again.ran, "resume_cached": again.cached}
 
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     (task or sweep.simulate_task)(specs[0], constants)
-    plain = time.perf_counter() - t0
+    plain, plain_cpu = time.perf_counter() - t0, time.process_time() - c0
     in_worker = one.entries[0]["task_seconds"]
-    noop, _ = _sweep([SimulationSpec("sliding", 1.0 + 0.01 * k) for k in range(args.n_noop)], constants, 1,
+    noop, _, noop_cpu = _sweep([SimulationSpec("sliding", 1.0 + 0.01 * k) for k in range(args.n_noop)], constants, 1,
                      f"{root}/noop", task=noop_task)
     out |= {"plain_simulate_seconds": plain, "task_seconds_in_worker": in_worker,
-            "in_worker_over_plain": in_worker / plain,
+            "in_worker_over_plain": in_worker / plain, "plain_cpu_seconds": plain_cpu,
+            "task_cpu_seconds_in_worker": one.entries[0]["task_cpu_seconds"],
+            "in_worker_cpu_over_plain": one.entries[0]["task_cpu_seconds"] / plain_cpu,
             "engine_seconds_per_noop_task": noop.seconds / args.n_noop,
+            "client_cpu_seconds_per_noop_task": noop_cpu / args.n_noop,
             "sum_task_seconds_1_worker": sum(e["task_seconds"] for e in one.entries),
             "load_after": os.getloadavg()}
     print(json.dumps(out, indent=2))

@@ -213,7 +213,7 @@ def _execute(task, spec: SimulationSpec, constants: InnerConstants) -> dict:
         os.environ.setdefault(k, v)
     from threadpoolctl import threadpool_limits
 
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.thread_time()
     outcome = {"status": "ok", "error": None, "record": None, "worker": f"{socket.gethostname()}:{os.getpid()}",
                "started": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
     with threadpool_limits(limits=1):
@@ -221,7 +221,7 @@ def _execute(task, spec: SimulationSpec, constants: InnerConstants) -> dict:
             outcome["record"] = task(spec, constants)
         except Exception as exc:  # recorded, the sweep goes on
             outcome.update(status="failed", error=f"{type(exc).__name__}: {exc}")
-    outcome["task_seconds"] = time.perf_counter() - t0
+    outcome |= {"task_seconds": time.perf_counter() - t0, "task_cpu_seconds": time.thread_time() - c0}
     return outcome
 
 
@@ -363,6 +363,7 @@ def sweep_table(entries):
             lo, hi = rec.get(name) or (None, None)
             row |= {f"{col}_spread_lo": lo, f"{col}_spread_hi": hi}
         row |= {"simulate_seconds": rec.get("seconds"), "task_seconds": e.get("task_seconds"),
+                "task_cpu_seconds": e.get("task_cpu_seconds"),
                 "worker": e.get("worker"), "started": e.get("started"), "version": e.get("version"),
                 "key": e["key"]}
         rows.append(row)
