@@ -25,7 +25,7 @@ CONSTANTS = InnerConstants(eps_c=0.3525, a=-1.058, source="test")
 
 def fake_task(spec, constants):
     """A cheap stand-in for a simulation: a record whose numbers are functions of the spec."""
-    time.sleep(0.05)
+    time.sleep(0.2)
     return {"alpha_fe": 2 * spec.L, "alpha_fe_energy": 2 * spec.L + 0.1, "alpha_theory": 2 * spec.L + 0.05,
             "alpha_fe_window_spread": [2 * spec.L - 0.1, 2 * spec.L + 0.1], "eps_c_fe": constants.eps_c,
             "seconds": 0.05, "branch": [{"h": 0.01, "eps": constants.eps_c}], "pid": os.getpid()}
@@ -172,19 +172,21 @@ def test_workers_are_single_threaded(client):
 
 
 def test_one_real_coarse_task(client, tmp_path):
-    # the cheapest branch worth a fit: coarse tip (r_min 3e-3), 4 rings per decade, branch to
-    # h = 0.07, fitted on 0.03 <= h <= 0.07
-    spec = SimulationSpec("sliding", 1.0, quick=True, r_min=3e-3, n_seg=4, h_max=0.07, h_fit=(0.03, 0.07))
+    # the coarse branch of the Fig. 1 notebook's quick mode (tip ring 1e-3, branch to h = 0.07)
+    # at L = 1: about as costly as one of that notebook test's two simulations
+    spec = SimulationSpec("sliding", 1.0, quick=True, r_min=1e-3, h_max=0.07)
     report = sweep.run_sweep([spec], load_cached_constants(), sweep.ResultStore(tmp_path), client)
     e = report.entries[0]
     assert e["status"] == "ok", e["error"]
     rec = e["record"]
-    # reason: the simulate record with its branch comes back through the store; on this coarse
-    # tip the branch slope agrees with the theory within 25 % (measured: see docs/sweep.md) and
-    # the threshold within 3e-3 of the inner eps_c
-    assert len(rec["branch"]) >= 5
+    # reason: the simulate record with its branch comes back through the store (measured
+    # 2026-12-15 in one process: 8 branch points, alpha_fe +14.9 % and the energy route +6.3 %
+    # of the theory's 0.685, the coarse branch's fit window sitting on the contact front's
+    # strain step); eps_c_fe within the notebook test's 2e-3 of the inner eps_c
+    assert len(rec["branch"]) >= 6
     assert rec["alpha_fe"] == pytest.approx(rec["alpha_theory"], rel=0.25)
-    assert abs(rec["eps_c_fe"] - rec["eps_c"]) < 3e-3
+    assert rec["alpha_fe_energy"] == pytest.approx(rec["alpha_theory"], rel=0.12)
+    assert abs(rec["eps_c_fe"] - rec["eps_c"]) < 2e-3
 
 
 def test_killed_worker_is_retried(client, tmp_path):
