@@ -24,7 +24,7 @@ from outer.fe.threads import single_threaded
 
 from . import __version__, cli_inner, cli_simulate, cli_theory, cli_thresholds
 from .cli_common import CliUsageError, Parser, emit_error
-from . import cli_phase, cli_substrate
+from . import cli_phase, cli_substrate, cli_sweep
 
 __all__ = ["main", "build_parser", "COMMANDS"]
 
@@ -32,7 +32,7 @@ log = logging.getLogger("sulcasym.cli")
 
 # the subcommands, in the order of the help text; a new one is one more entry here
 COMMANDS = [cli_thresholds, cli_theory.Alpha, cli_theory.Wavelength, cli_theory.Plot, cli_inner,
-            cli_simulate, cli_phase]
+            cli_simulate, cli_phase, cli_sweep]
 
 VERBOSE_HELP = "log progress to stderr (also accepted after the subcommand)"
 

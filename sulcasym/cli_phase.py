@@ -14,6 +14,10 @@ from .phase_diagram import DEFAULT_RATIOS, phase_diagram
 __all__ = ["add_args", "run", "substrate_depth", "substrate_modulus"]
 
 
+NAME = "phase-diagram"
+HELP = "film on a substrate: creases or wrinkles first, against R"
+
+
 def substrate_depth(text: str) -> float:
     """argparse type: a substrate depth ``0 < D < inf``."""
     try:
