@@ -34,10 +34,7 @@ from skfem import MeshQuad
 
 from outer.fe import LinearSolver, MixedSpace
 
-try:  # the nonlinear core's module, wherever the layout puts it
-    from inner.core.neohooke import NeoHookeMixed
-except ImportError:  # pragma: no cover - layout before the refactor
-    from inner.neohooke import NeoHookeMixed
+from inner.core.neohooke import NeoHookeMixed
 
 STEPS = (0.1, 0.2, 0.3, 0.4)
 TOL = 1e-9

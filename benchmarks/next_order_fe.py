@@ -39,7 +39,7 @@ from sulcasym.theory import alpha
 CASES = ([("sliding", L, "one") for L in (0.5, 1.0, 2.0, 3.0, 4.29, 8.0)]
          + [("bonded", L, "one") for L in (2.0, 4.0)]
          + [("free", L, f) for L in (1.0, 2.4) for f in ("one", "both")])
-H_LO = {False: 0.005, True: 0.012}  # the default fit windows' lower ends (inner.slab_run)
+H_LO = {False: 0.005, True: 0.012}  # the default fit windows' lower ends (inner.slab.simulation)
 
 
 def load_runs(dirs) -> dict:

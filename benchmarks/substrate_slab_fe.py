@@ -1,7 +1,7 @@
 """Nonlinear slab FE of a film on a substrate layer against the matching theory.
 
 Scaling: film thickness 1 and modulus 1; substrate of modulus ratio R and depth D on a rigid
-base; L the reference period. Runs :func:`inner.slab_run.simulate` with ``substrate=(R, D)``
+base; L the reference period. Runs :func:`inner.slab.simulation.simulate` with ``substrate=(R, D)``
 and compares the energy-route ``alpha_fe`` (and the direct fit) with
 :func:`sulcasym.substrate.crease_alpha` at the package's inner constants.
 
@@ -15,7 +15,7 @@ import platform
 import time
 from datetime import datetime, timezone
 
-from inner.slab_run import SimulationSpec, simulate
+from inner.slab.simulation import SimulationSpec, simulate
 from outer.substrate import Substrate
 from sulcasym import __version__
 from sulcasym.constants import load_cached_constants

@@ -1,6 +1,6 @@
 """The inner-constant cache, its one owner: ``inner/data/inner_constants.json``.
 
-:func:`recompute` runs :func:`inner.compute.compute_inner_constants` (``quick``: two coarse
+:func:`recompute` runs :func:`inner.sulcus.inner_constants.compute_inner_constants` (``quick``: two coarse
 meshes, about a minute; full: three meshes, several minutes on 2 cores) and writes the JSON;
 :func:`load` reads a cache file and validates it against :data:`SCHEMA`. Keys: ``eps_c``,
 ``eps_c_energy``, ``a``, ``b``, ``tip_pressure_log_coefficient``, ``uncertainty`` (same keys),
@@ -223,7 +223,7 @@ def recompute(quick: bool = False, path=None) -> dict:
         Output file; default :func:`output_path` (the package's data file for the full run,
         a temporary file for ``quick``). It is checked before the computation.
     """
-    from .compute import FULL, QUICK, compute_inner_constants  # heavy: only when recomputing
+    from .sulcus.inner_constants import FULL, QUICK, compute_inner_constants  # heavy: only when recomputing
 
     out = check_output_file(output_path(quick, path), "out", suffixes={"json"})
     settings = QUICK if quick else FULL

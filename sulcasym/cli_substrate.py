@@ -146,14 +146,14 @@ def plot(args) -> int:
 
 
 def simulate(args) -> int:
-    """The nonlinear slab FE of the film on a substrate layer (``inner.slab_run.simulate`` with
+    """The nonlinear slab FE of the film on a substrate layer (``inner.slab.simulation.simulate`` with
     ``substrate=(R, D)``, bonded base) against the substrate theory; same outputs as
     ``sulcasym simulate``."""
     import json
     import pathlib
     import time
 
-    from inner.slab_run import SimulationSpec
+    from inner.slab.simulation import SimulationSpec
 
     from . import sim_plots
     from .cli_common import json_safe

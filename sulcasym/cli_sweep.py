@@ -18,7 +18,7 @@ from outer.errors import ParameterError
 from outer.modes import SUPPORTS
 
 from .cli_common import emit_json
-from .patterns import FACES
+from outer.pattern import FACES
 
 
 NAME = "sweep"

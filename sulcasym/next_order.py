@@ -116,7 +116,7 @@ from outer.layer import Source, interaction_matrix, source_field
 from outer.thresholds import check_flat_stable
 
 from .constants import InnerConstants, load_cached_constants
-from .patterns import Pattern
+from outer.pattern import Pattern
 
 __all__ = ["NextOrderResult", "next_order", "DEPTH_GAUGE", "pin_point"]
 

@@ -46,7 +46,7 @@ from inner.slab.simulation import SimulationSpec
 from . import __version__
 from .cli_common import json_safe
 from .constants import InnerConstants
-from .patterns import FACES
+from outer.pattern import FACES
 
 __all__ = ["SweepGrid", "ResultStore", "SweepReport", "SINGLE_THREAD_ENV", "parse_periods", "load_grid_file",
            "task_key", "simulate_task", "run_sweep", "collect", "local_client", "sweep_table", "write_table"]

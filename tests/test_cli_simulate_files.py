@@ -1,7 +1,7 @@
 """``sulcasym simulate`` loses nothing: the branch is written as it grows, an interrupted or
 failed run leaves a readable partial result, and nothing stale from an earlier run survives.
 
-The fast tests replace the FE (``inner.slab_run.simulate``) by a stand-in that reports three
+The fast tests replace the FE (``inner.slab.simulation.simulate``) by a stand-in that reports three
 branch points through the same per-point callback and then is interrupted or fails, so they
 test the files, not the physics; the slow test interrupts a real ``--quick`` run after three
 points.
@@ -12,8 +12,8 @@ import json
 import pytest
 
 from inner import cache as cache_module
-from inner import slab_run
-from inner.slab_branch import SlabBranchPoint
+from inner.slab import simulation as slab_run
+from inner.slab.branch import SlabBranchPoint
 from outer.errors import ConvergenceError
 from sulcasym.cli import main
 from sulcasym.sim_plots import RunFiles, load_run

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from inner.neohooke import NeoHookeMixed, cof2
+from inner.core.neohooke import NeoHookeMixed, cof2
 from outer.fe.mesh import QuarterDiscSpec, graded_quarter_disc
 from outer.fe.space import MixedSpace
 

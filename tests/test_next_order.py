@@ -8,7 +8,7 @@ from outer.halfspace import homogeneous_solution
 from outer.layer import Source, source_field
 from sulcasym.constants import InnerConstants, load_cached_constants
 from sulcasym.next_order import next_order
-from sulcasym.patterns import Pattern
+from outer.pattern import Pattern
 from sulcasym.theory import alpha
 
 

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from inner.slab import SlabCell
-from inner.slab_mesh import SlabMeshSpec
+from inner.slab.mesh import SlabMeshSpec
 from outer.errors import ParameterError
 
 MESH = SlabMeshSpec(L=2.0, r_min=3e-3, r_min_bottom=0.05, n_seg=4)

@@ -20,7 +20,7 @@ from outer.thresholds import buckling_strain, check_flat_stable
 from outer.validate import (A_MAX, A_MIN, L_MAX, L_MIN, check_int, check_output_dir,
                             check_output_file, check_period, check_real)
 from sulcasym.constants import InnerConstants
-from sulcasym.patterns import FACES
+from outer.pattern import FACES
 from sulcasym.theory import alpha, alpha_curve, longest_stable_period, select_wavelength
 
 TEST = InnerConstants(eps_c=0.354, a=-1.0)
