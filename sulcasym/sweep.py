@@ -38,6 +38,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from outer.errors import ParameterError
+from outer.validate import check_simulation_period
 from outer.modes import SUPPORTS
 
 # The one place this module reaches into inner/ (kept together for the package layout change).
@@ -66,20 +67,19 @@ def parse_periods(items) -> list[float]:
             try:
                 start, stop, step = (float(x) for x in item.split(":"))
             except ValueError:
-                raise ParameterError(f"L range {item!r} must read start:stop:step (three numbers)") from None
+                raise ParameterError(f"L range {item!r} must read start:stop:step (three numbers)",
+                                     parameter="L") from None
             if not (step > 0 and stop >= start and math.isfinite(stop)):
-                raise ParameterError(f"L range {item!r} needs step > 0 and stop >= start")
+                raise ParameterError(f"L range {item!r} needs step > 0 and stop >= start", parameter="L")
             n = int(math.floor((stop - start) / step + 1e-9))
             out += [round(start + k * step, 10) for k in range(n + 1)]
         else:
             try:
                 out.append(float(item))
             except ValueError:
-                raise ParameterError(f"L = {item!r} must be a number or a start:stop:step range") from None
-    for L in out:
-        if not (math.isfinite(L) and L > 0):
-            raise ParameterError(f"L = {L!r} must be a finite positive period")
-    return list(dict.fromkeys(out))
+                raise ParameterError(f"L = {item!r} must be a number or a start:stop:step range",
+                                     parameter="L") from None
+    return [check_simulation_period(L) for L in dict.fromkeys(out)]
 
 
 @dataclass(frozen=True)

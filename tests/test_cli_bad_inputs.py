@@ -42,6 +42,11 @@ def files(tmp_path, monkeypatch):
 S = "--support"
 # (argv with {placeholders}, the parameter the message must name)
 ROWS = [
+    (["phase-diagram", "--substrate-depth", "0"], "substrate_depth"),
+    (["phase-diagram", "--ratios", "nan"], "ratios"),
+    (["sweep", S, "sliding", "--L", "abc", "--out", "{d}/sw"], "L"),
+    (["sweep", S, "sliding", "--L", "0", "--out", "{d}/sw"], "L"),
+    (["sweep", S, "glued", "--L", "2", "--out", "{d}/sw"], "support"),
     (["thresholds", S, "free", "--L", "1e5"], "L"),
     (["thresholds", S, "sliding", "--L", "1e12"], "L"),
     (["thresholds", S, "free", "--L", "0"], "L"),

@@ -9,7 +9,6 @@ import json
 import pytest
 
 from outer.substrate import Substrate, wrinkling_strain
-from sulcasym import constants as constants_module
 from sulcasym.cli import main
 from sulcasym.constants import InnerConstants
 from sulcasym.substrate import crease_alpha, select_crease_period
@@ -18,11 +17,8 @@ C = InnerConstants(eps_c=0.3525, a=-1.06)
 
 
 @pytest.fixture
-def cache(tmp_path, monkeypatch):
-    path = tmp_path / "inner_constants.json"
-    path.write_text(json.dumps({"eps_c": C.eps_c, "a": C.a, "b": 1.0, "uncertainty": {}}))
-    monkeypatch.setattr(constants_module, "cache_path", lambda: path)
-    return C
+def cache(cache_file):
+    return cache_file(C)
 
 
 def _json(capsys, argv):
@@ -79,7 +75,5 @@ def test_substrate_refusals_exit_2_with_a_sentence(cache, capsys, argv, words):
 ])
 def test_invalid_substrate_parameters_exit_2_naming_them(cache, capsys, flag, value, name):
     argv = ["alpha", "--support", "substrate", "--substrate-modulus", "2", "--L", "2"]
-    with pytest.raises(SystemExit) as exc:
-        main(argv + [flag, value])
-    assert exc.value.code == 2
+    assert main(argv + [flag, value]) == 2  # exit status 2, no SystemExit and no traceback
     assert name in capsys.readouterr().err

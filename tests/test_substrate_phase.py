@@ -10,7 +10,6 @@ import json
 import pytest
 
 from outer.substrate import Substrate, critical_wrinkling
-from sulcasym import constants as constants_module
 from sulcasym.cli import main
 from sulcasym.constants import InnerConstants
 from sulcasym.phase_diagram import phase_row
@@ -21,11 +20,8 @@ ROW_KEYS = {"R", "first_instability", "strain", "alpha", "L_star", "nature"}
 
 
 @pytest.fixture
-def cache(tmp_path, monkeypatch):
-    path = tmp_path / "inner_constants.json"
-    path.write_text(json.dumps({"eps_c": C.eps_c, "a": C.a, "b": 1.0, "uncertainty": {}}))
-    monkeypatch.setattr(constants_module, "cache_path", lambda: path)
-    return C
+def cache(cache_file):
+    return cache_file(C)
 
 
 def test_stiff_substrate_row_creases_first_at_the_selected_period():
@@ -72,7 +68,5 @@ def test_cli_phase_diagram_json_and_figure(cache, capsys, tmp_path):
 ])
 def test_cli_phase_diagram_rejects_invalid_parameters(cache, capsys, flag, value, name):
     # exit status 2 and one sentence naming the parameter (argparse usage error)
-    with pytest.raises(SystemExit) as exc:
-        main(["phase-diagram", flag, value])
-    assert exc.value.code == 2
+    assert main(["phase-diagram", flag, value]) == 2  # exit status 2, no SystemExit and no traceback
     assert name in capsys.readouterr().err
