@@ -37,6 +37,7 @@ def test_fig1_notebook(tmp_path):
         assert abs(rec["eps_c_fe"] - rec["eps_c"]) < 2e-3, L
 
 
+@pytest.mark.slow  # ~100 s (two free-slab branches and the buckled branch): keeps the default run under 5 min
 def test_fig2_notebook(tmp_path):
     # reason: Fig. 2 must show both sulcus patterns of the free slab L = 2.4 subcritical
     # (alpha_fe < 0, as the theory and the paper say), and the buckled branch starting at the
