@@ -39,11 +39,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from outer.errors import ParameterError
 from outer.layer import moment_per_amplitude
 
 from .bifurcation import BifurcationSystem
 
-__all__ = ["pattern_energy", "energy_gradient", "reduced_energy_of"]
+__all__ = ["pattern_energy", "energy_gradient", "reduced_energy_of", "refuse_sign_change"]
 
 
 def pattern_energy(system: BifurcationSystem, h2, delta: float) -> float:
@@ -66,3 +67,18 @@ def reduced_energy_of(system: BifurcationSystem, L: float) -> float:
     c = system.constants
     m = moment_per_amplitude(c.eps_c)
     return float(m * c.a * np.sum(system.depths_squared_per_delta()) / (2.0 * L))
+
+
+def refuse_sign_change(grid, alphas, what: str, advice: str, parameter: str | None = None) -> None:
+    """Raise :class:`ParameterError` if ``alphas`` (``alpha`` on the period ``grid``) changes
+    sign: between the two signs ``|alpha|`` passes through infinity, the sulci are neither super-
+    nor subcritical at this order and ``Delta E~`` is unbounded, so no period can be selected.
+    ``what`` names the slab, ``advice`` says what to do instead."""
+    signs = np.sign(alphas)
+    if np.any(signs != signs[0]):
+        j = int(np.argmax(signs != signs[0]))
+        raise ParameterError(
+            f"alpha changes sign between L = {grid[j - 1]:.4g} and L = {grid[j]:.4g} for "
+            f"{what}: the sulci there are neither super- nor subcritical at this order "
+            f"(h**2 / delta diverges) and Delta E~ is unbounded, so no period is selected; "
+            f"{advice}", parameter=parameter)

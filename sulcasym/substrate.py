@@ -37,7 +37,7 @@ from outer.substrate import Substrate, stable_periods, wrinkling_strain
 
 from .bifurcation import bifurcation_system
 from .constants import InnerConstants, load_cached_constants
-from .energy import reduced_energy_of
+from .energy import reduced_energy_of, refuse_sign_change
 
 __all__ = ["CreaseResult", "CreaseSelection", "crease_alpha", "crease_alpha_curve",
            "alpha_poles", "select_crease_period", "DEFAULT_L_RANGE"]
@@ -194,15 +194,9 @@ def select_crease_period(substrate: Substrate, constants: InnerConstants | None 
     for a, b in windows:
         grid = _window_grid(a, b, lo, hi, n_grid)
         alpha, energy = crease_alpha_curve(grid, substrate, c)
-        signs = np.sign(alpha)
-        if np.any(signs != signs[0]):
-            j = int(np.argmax(signs != signs[0]))
-            raise ParameterError(
-                f"alpha changes sign between L = {grid[j - 1]:.4g} and L = {grid[j]:.4g} for "
-                f"the {substrate.describe()}: the creases there are neither super- nor "
-                "subcritical at this order (h**2 / delta diverges) and Delta E~ is unbounded, "
-                "so no period is selected (alpha_poles locates the sign change); pass L_range "
-                "on one side of it, or use alpha at one period")
+        refuse_sign_change(grid, alpha, f"the {substrate.describe()}",
+                           "alpha_poles locates the sign change; pass L_range on one side of it, "
+                           "or use alpha at one period")
         i = int(np.argmin(energy))
         if best is None or energy[i] < best[0]:
             best = (energy[i], i, grid, (a, b))

@@ -29,7 +29,7 @@ from outer.validate import check_choice, check_int, check_period, check_periods,
 
 from .bifurcation import bifurcation_system
 from .constants import InnerConstants, load_cached_constants
-from .energy import reduced_energy_of
+from .energy import reduced_energy_of, refuse_sign_change
 from outer.pattern import Pattern
 
 L_RANGE = (0.25, 12.0)  # default wavelength search range, in thicknesses
@@ -165,16 +165,9 @@ def select_wavelength(support: str = "sliding", faces: str = "one",
                              "L_min < L_max", parameter="L_min")
     grid = np.geomspace(lo, hi, n_grid)
     results = [alpha(L, support, faces, c) for L in grid]
-    signs = np.sign([r.alpha for r in results])
-    if np.any(signs != signs[0]):
-        j = int(np.argmax(signs != signs[0]))
-        raise ParameterError(
-            f"alpha changes sign between L = {grid[j - 1]:.4g} and L = {grid[j]:.4g} for "
-            f"support = {support!r}, faces = {faces!r}: the sulci there are neither super- nor "
-            "subcritical at this order (h**2 / delta diverges) and Delta E~ is unbounded, so "
-            "no wavelength is selected; restrict the search range to one side of it "
-            "(L_range in the API, --L-min/--L-max on the command line), or use `alpha`",
-            parameter="L_range")
+    refuse_sign_change(grid, [r.alpha for r in results], f"support = {support!r}, faces = {faces!r}",
+                       "restrict the search range to one side of it (L_range in the API, "
+                       "--L-min/--L-max on the command line), or use `alpha`", parameter="L_range")
     values = np.array([r.reduced_energy for r in results])
     i = int(np.argmin(values))
     at_boundary = i in (0, n_grid - 1)
