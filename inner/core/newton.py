@@ -36,6 +36,11 @@ Convergence: active set unchanged, scaled residual ``max |R_i| / s_i`` (``s`` =
 :meth:`NeoHookeMixed.residual_scale`; in bordered mode also the depth equation) below
 ``tol_res`` and scaled increment ``max |du| / h_node`` below ``tol_inc`` (or the residual a
 thousand times below ``tol_res``).
+
+Redundant work avoided (docs/performance.md): the accepted line-search trial's residual is the
+next iteration's (not recomputed); an iteration taken only for the increment test (residual
+already below ``tol_res``, active set unchanged since the last factorisation) is a chord step
+with the previous tangent and factors.
 """
 
 from __future__ import annotations
@@ -255,8 +260,11 @@ def newton(model: NeoHookeMixed, cons: Constraints, z0: np.ndarray, eps: float,
     z = enforce(z, eps, active)
     last_inc = np.inf
     alpha_last = 0.0
+    r_next = None  # the accepted line-search trial's residual (reused: bit-identical, -7% CPU)
+    K = None
     for it in range(options.max_iter + 1):
-        r = full_residual(z)
+        r = r_next if r_next is not None else full_residual(z)
+        r_next = None
         # active-set update (primal-dual): release tensile, activate penetrating
         new_active = np.where(active, cs.sign * r[cdofs] > 0.0, gap_of(z, eps) < 0.0)
         if np.any(new_active != active):
@@ -279,10 +287,14 @@ def newton(model: NeoHookeMixed, cons: Constraints, z0: np.ndarray, eps: float,
             break
         if it == options.max_iter:
             raise ConvergenceError(f"Newton did not converge in {options.max_iter} iterations (res {res:.2e})", history)
-        K = model.tangent(z)
-        if damp:  # same fixed pattern: add data (a sparse sum would drop explicit zeros)
-            K.data += eta * laplacian.data
-        solver.factorize(model.pattern.constrain(K, fixed))
+        # Only the increment test is left (residual passed, active set unchanged since the last
+        # factorisation: last_inc is finite): a chord step with the previous tangent and factors.
+        # Its error, |dz| |z_k - z_(k-1)|, is far below the tolerances (docs/performance.md, R2).
+        if not (res < options.tol_res and np.isfinite(last_inc) and K is not None):
+            K = model.tangent(z)
+            if damp:  # same fixed pattern: add data (a sparse sum would drop explicit zeros)
+                K.data += eta * laplacian.data
+            solver.factorize(model.pattern.constrain(K, fixed))
         if bordered:  # block elimination: dz = a + (b + d) deps, one factorisation
             dvec = direction(eps, active)
             Kd = K @ dvec
@@ -304,14 +316,21 @@ def newton(model: NeoHookeMixed, cons: Constraints, z0: np.ndarray, eps: float,
             dz, deps = solver.solve(-rf), 0.0
             dz[fixed] = 0.0
 
+        last_trial = {}  # the accepted trial is always the last whose merit was computed
+
         def trial(alpha, z=z, eps=eps, dz=dz, deps=deps, fixed=fixed, active=active):
             et = eps + alpha * deps
             zt = enforce(z + alpha * dz, et, active)
-            return zt, et, model.min_det(zt), lambda: measure(full_residual(zt), fixed, zt, et)[2]
+
+            def merit_of():
+                last_trial["r"] = full_residual(zt)
+                return measure(last_trial["r"], fixed, zt, et)[2]
+            return zt, et, model.min_det(zt), merit_of
 
         alpha, zt, et, det = backtracking(trial, merit, options)
         if det <= options.min_det:
             raise ConvergenceError("state inverts (det F too small) for every step of the line search", history)
+        r_next = last_trial.get("r")
         du = np.abs(zt[: sp_.n_u] - z[: sp_.n_u])
         last_inc = float((du.reshape(-1, 2).max(axis=1) / sp_.node_h).max())
         z, eps = zt, et

@@ -105,7 +105,7 @@ class SlabCell:
             faces = tuple(nodes[k][np.argsort(X[0, nodes[k]])] for k in free)
             bending = SurfaceBending(self.l_r, faces, X, s.n)
         self.model = NeoHookeMixed(s, bending, modulus)
-        self.solver = LinearSolver()
+        self.solver = LinearSolver(matching=True)  # measured faster here (outer.fe.linear)
         self.laplacian = self.model.laplacian()
         tip = np.flatnonzero((np.abs(X[0]) < 1e-14) & (np.abs(X[1]) < 1e-14))
         self.tip = int(tip[0])

@@ -70,7 +70,7 @@ class SulcusDomain:
         self.contact_nodes = np.setdiff1d(surface, np.concatenate([mirror, far]))
         self.contact = ContactSet.mirror(self.contact_nodes)
         self.laplacian = self.model.laplacian()
-        self.solver = LinearSolver(rtol=1e-6)  # inexact Newton: 1e-6 keeps convergence fast
+        self.solver = LinearSolver(rtol=1e-6, matching=True)  # inexact Newton: 1e-6 keeps convergence fast
         self.depth_dof = DEPTH_DOF
         assert np.allclose(X[:, 0], 0.0), "node 0 must be the origin"
 

@@ -95,12 +95,16 @@ def _pardiso_template():
     return ps
 
 
-def pardiso_solver(mtype: int):
+def pardiso_solver(mtype: int, matching: bool = False):
     """A fresh PARDISO handle of matrix type ``mtype`` without a new library search.
 
     A shallow copy of the cached template shares the loaded library and gets its own
     (zeroed) internal pointer, ``iparm`` and ``perm`` arrays, which is what a new
-    ``PyPardisoSolver(mtype)`` holds.
+    ``PyPardisoSolver(mtype)`` holds. ``matching``: symmetric weighted matching and scaling
+    (``iparm[10] = iparm[12] = 1``, MKL's other defaults for ``mtype = -2`` spelled out): on
+    the saddle-point tangents about 9% of the pivots are perturbed without it, so each solve
+    ends near ``1e-8`` and needs a second one; with it about 1 pivot in 5,000 is, and the
+    first solve is at ``1e-14`` (docs/performance.md).
     """
     ps = copy.copy(_pardiso_template())
     ps.pt = np.zeros_like(ps.pt)
@@ -108,6 +112,8 @@ def pardiso_solver(mtype: int):
     ps.perm = np.zeros_like(ps.perm)
     ps.factorized_A = sp.csr_matrix((0, 0))
     ps.set_matrix_type(mtype)
+    if matching:
+        ps.iparm[[0, 1, 9, 10, 12, 17, 20]] = (1, 2, 8, 1, 1, -1, 1)
     return ps
 
 
@@ -175,6 +181,12 @@ class LinearSolver:
         Largest accepted relative residual ``|S(A x - b)| / |S b|`` of the scaled system.
     refinement_steps
         Extra iterative-refinement sweeps with the PARDISO factors before falling back.
+    matching
+        PARDISO's symmetric weighted matching (see :func:`pardiso_solver`). Measured per
+        factorisation + 1.5 solves (the Newton loops' mix), one process: slab-cell tangents
+        (3e4 and 6.3e4 dofs, graded meshes with contact rows) -9% to -29%, isolated-sulcus
+        tangents (1e4) -33%, so :class:`inner.slab.cell.SlabCell` and the sulcus domain use it;
+        the uniform anchor block +29% at 2e5 dofs (factorisation +77%), so it is not the default.
 
     Attributes
     ----------
@@ -194,8 +206,10 @@ class LinearSolver:
     Native libraries run single-threaded during the calls (:mod:`outer.fe.threads`).
     """
 
-    def __init__(self, backend: str = "pardiso", rtol: float = 1e-8, refinement_steps: int = 8):
+    def __init__(self, backend: str = "pardiso", rtol: float = 1e-8, refinement_steps: int = 8,
+                 matching: bool = False):
         self.refinement_steps = refinement_steps
+        self.matching = matching
         self.backend = backend if _pypardiso is not None else "superlu"
         if self.backend == "pardiso":
             _pardiso_template()  # load MKL now, so the thread limit of the first call covers it
@@ -240,7 +254,7 @@ class LinearSolver:
                     if self._ps is not None:
                         self._ps.free_memory(everything=True)
                     self._symmetric = pat.has_diag and pat.is_symmetric(ds)
-                    self._ps = pardiso_solver(-2 if self._symmetric else 11)
+                    self._ps = pardiso_solver(-2 if self._symmetric else 11, self.matching)
                     self._pdata = ds[pat.upper] if self._symmetric else ds
                     self._call(11, np.zeros(A.shape[0]))
                     self.n_analyses += 1
