@@ -18,7 +18,7 @@ the linear solver, so the script keeps working when the package's modules move.
 
 Usage::
 
-    python benchmarks/newton_iteration.py --n 75 [--json]
+    python benchmarks/newton_iteration.py --n 75 [--json] [--matching]
 """
 
 from __future__ import annotations
@@ -41,7 +41,7 @@ TOL = 1e-9
 MAX_ITER = 30
 
 
-def run(n: int) -> dict:
+def run(n: int, matching: bool = False) -> dict:
     """Solve the anchor problem on an ``n x n`` mesh; timings and checks as a dict."""
     t0 = time.perf_counter()
     mesh = MeshQuad.init_tensor(np.linspace(0.0, 1.0, n + 1), np.linspace(-1.0, 0.0, n + 1))
@@ -52,7 +52,7 @@ def run(n: int) -> dict:
     fixed = np.concatenate([2 * left, 2 * right, 2 * bottom + 1])
     z = np.zeros(space.n)
     z[space.n_u :: 3] = 1.0  # p = 1: the constant pressure coefficient of each element
-    solver = LinearSolver()
+    solver = LinearSolver(matching=matching)
     setup = time.perf_counter() - t0
 
     t_asm = t_fac = t_sol = 0.0
@@ -107,6 +107,7 @@ def run(n: int) -> dict:
         "pressure_range": [float(p.min()), float(p.max())],
         "pressure_exact": lam**-2,
         "pardiso_analyses": int(solver.n_analyses),
+        "matching": matching,
         "fallbacks": int(solver.n_fallbacks),
         "setup": round(setup, 3),
         "loadavg": os.getloadavg()[0],
@@ -117,11 +118,13 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=33, help="elements per side (33 / 75 / 135: ~1e4 / 5e4 / 2e5 dofs)")
     ap.add_argument("--json", action="store_true", help="print one JSON line instead of a summary")
+    ap.add_argument("--matching", action="store_true",
+                    help="PARDISO weighted matching, as the slab and sulcus solvers use (slower on this block)")
     a = ap.parse_args(argv)
     if a.n < 2:
         print("--n must be an integer >= 2", file=sys.stderr)
         return 2
-    res = run(a.n)
+    res = run(a.n, a.matching)
     if a.json:
         print(json.dumps(res))
     else:
