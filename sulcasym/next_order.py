@@ -229,22 +229,28 @@ def next_order(L: float, support: str = "sliding", faces: str = "one",
     """
     c = load_cached_constants() if constants is None else constants
     pattern = Pattern(support=support, L=L, faces=faces)
-    slab, eps_c = pattern.slab, c.eps_c
-    check_flat_stable(slab, eps_c, pattern.L)
-    dipoles = pattern.sources()
+    check_flat_stable(pattern.slab, c.eps_c, pattern.L)
+    return expand(pattern, pattern.slab, pattern.sources(), pin_point(pattern), c, alpha)
+
+
+def expand(pattern, slab, dipoles: list, pin: tuple[float, float] | None, c: InnerConstants,
+           alpha: float | None = None) -> NextOrderResult:
+    """The next-order coefficients of equal sulci ``dipoles`` (row 0 represents all) on the
+    layered ``slab`` of period ``pattern.L``; ``pin``: where the rigid vertical translation is
+    fixed (unsupported slabs), else ``None``. Shared by :func:`next_order` and the film on a
+    substrate (:func:`sulcasym.substrate.crease_next_order`); no stability check here."""
+    eps_c, L = c.eps_c, pattern.L
     quads = [Source(s.x1, s.face, "quadrupole", 1.0) for s in dipoles]
-    M = interaction_matrix(dipoles, slab, eps_c, pattern.L, component="u11").sum(axis=1)
-    U2 = interaction_matrix(dipoles, slab, eps_c, pattern.L, component="u2").sum(axis=1)
-    Mq = interaction_matrix(quads, slab, eps_c, pattern.L, component="u11").sum(axis=1)
-    # equal sulci: row 0 (the top sulcus) represents all (the bottom one is its mirror image)
+    M = interaction_matrix(dipoles, slab, eps_c, L, component="u11").sum(axis=1)
+    U2 = interaction_matrix(dipoles, slab, eps_c, L, component="u2").sum(axis=1)
+    Mq = interaction_matrix(quads, slab, eps_c, L, component="u11").sum(axis=1)
     if alpha is None:
         alpha = 1.0 / (c.a * M[0])
-    pin = pin_point(pattern)
-    shift0 = _u2_sum(pin, dipoles, slab, eps_c, pattern.L) if pin else 0.0
+    shift0 = _u2_sum(pin, dipoles, slab, eps_c, L) if pin else 0.0
     R = float(U2[0]) - shift0
-    far = _u2_sum((0.5 * pattern.L, 0.0), dipoles, slab, eps_c, pattern.L) - shift0
+    far = _u2_sum((0.5 * L, 0.0), dipoles, slab, eps_c, L) - shift0
     b = c.b if isinstance(c.b, (int, float)) else float("nan")
-    A_prime = _inverse_alpha_slope(pattern, c)
+    A_prime = _inverse_alpha_slope(dipoles, slab, L, c)
     k_depth = 2.0 * c.a * R / alpha
     k_quad = 2.5 * b * float(Mq[0])
     return NextOrderResult(
@@ -255,7 +261,7 @@ def next_order(L: float, support: str = "sliding", faces: str = "one",
         b=float(b) if not math.isnan(b) else float("nan"), inverse_alpha_strain_derivative=A_prime)
 
 
-def _inverse_alpha_slope(pattern: Pattern, c: InnerConstants, d: float = 2.5e-3) -> float:
+def _inverse_alpha_slope(dipoles: list, slab, L: float, c: InnerConstants, d: float = 2.5e-3) -> float:
     """``A' = d(1/alpha)/d eps`` of the outer problem linearised about ``x_r(eps)`` (centred
     difference; ``1/alpha = a M(eps)`` with ``a`` fixed)."""
     from .bifurcation import bifurcation_system
@@ -263,6 +269,6 @@ def _inverse_alpha_slope(pattern: Pattern, c: InnerConstants, d: float = 2.5e-3)
     vals = []
     for e in (c.eps_c - d, c.eps_c + d):
         ce = InnerConstants(eps_c=e, a=c.a, b=c.b)
-        system = bifurcation_system(pattern.sources(), pattern.slab, ce, pattern.L)
+        system = bifurcation_system(dipoles, slab, ce, L)
         vals.append(1.0 / system.depths_squared_per_delta()[0])
     return float((vals[1] - vals[0]) / (2 * d))

@@ -80,6 +80,31 @@ def _check_flat_stable(substrate: Substrate, L: float, eps_c: float) -> None:
             f"{DEFAULT_L_RANGE[0]:g} <= L <= {DEFAULT_L_RANGE[1]:g}: {where})")
 
 
+@dataclass(frozen=True)
+class FilmPattern:
+    """Creases on the film's top face, period ``L``, on ``substrate`` (the ``pattern`` of a
+    :class:`~sulcasym.next_order.NextOrderResult` for a film)."""
+
+    substrate: Substrate
+    L: float
+    support: str = "substrate"
+    faces: str = "one"
+
+
+def crease_next_order(L: float, substrate: Substrate, constants: InnerConstants | None = None):
+    """The ``O(h)`` corrections (``kappa``, ``kappa_E``, ...) of creases on the film's top, as
+    :func:`sulcasym.next_order.next_order` for the slabs: the same expansion on the bilayer's
+    spectral fields. Depth gauge: below ``x_r`` with the rigid base (``D`` finite) or the deep
+    substrate fixed, like the slab FE's bonded base. Refuses a period whose flat bilayer has
+    wrinkled at ``eps_c``, like :func:`crease_alpha`."""
+    from .next_order import expand  # lazy: next_order is the heavier module
+
+    c = _constants(constants)
+    L = check_period(L)
+    _check_flat_stable(substrate, L, c.eps_c)
+    return expand(FilmPattern(substrate, L), substrate.slab, [Source(0.0, "top")], None, c)
+
+
 def crease_alpha_curve(Ls, substrate: Substrate,
                        constants: InnerConstants | None = None) -> tuple[np.ndarray, np.ndarray]:
     """``(alpha, Delta E~)`` at every period in ``Ls``, one batched modal solve (no checks).
