@@ -51,12 +51,31 @@ def _import_pypardiso():
     the library sits under ``sys.base_prefix``, so PARDISO silently went missing there (every
     solve fell back to SuperLU). The base prefix is searched once and the path handed over by
     pypardiso's documented ``PYPARDISO_MKL_RT`` (only when the user has not set it).
+
+    The variable is also set when ``mkl_rt`` sits directly in ``lib/`` of either prefix (where
+    pip puts it): pypardiso otherwise walks the whole environment's tree for it, once at import
+    (its module-level solver) and again for every solver it builds (2.6 s of a 50 s ``simulate
+    --quick`` under load; 0.2-0.4 s each idle).
     """
+    ours = False
+    if "PYPARDISO_MKL_RT" not in os.environ:
+        hits = [h for prefix in dict.fromkeys((sys.prefix, sys.base_prefix))
+                for h in sorted(glob.glob(f"{prefix}/lib/libmkl_rt.so*"), key=len)]
+        if hits:
+            os.environ["PYPARDISO_MKL_RT"], ours = hits[0], True
     try:
         import pypardiso
 
         return pypardiso
     except ImportError:
+        if ours:
+            del os.environ["PYPARDISO_MKL_RT"]
+            try:
+                import pypardiso
+
+                return pypardiso
+            except Exception:  # noqa: BLE001
+                pass
         if "PYPARDISO_MKL_RT" in os.environ or sys.base_prefix == sys.prefix:
             return None
     except Exception:  # noqa: BLE001
