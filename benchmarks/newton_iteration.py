@@ -34,7 +34,10 @@ from skfem import MeshQuad
 
 from outer.fe import LinearSolver, MixedSpace
 
-from inner.core.neohooke import NeoHookeMixed
+try:
+    from inner.core.neohooke import NeoHookeMixed
+except ImportError:  # a tree from before the layout issue (one nonlinear core)
+    from inner.neohooke import NeoHookeMixed
 
 STEPS = (0.1, 0.2, 0.3, 0.4)
 TOL = 1e-9
@@ -52,7 +55,7 @@ def run(n: int, matching: bool = False) -> dict:
     fixed = np.concatenate([2 * left, 2 * right, 2 * bottom + 1])
     z = np.zeros(space.n)
     z[space.n_u :: 3] = 1.0  # p = 1: the constant pressure coefficient of each element
-    solver = LinearSolver(matching=matching)
+    solver = LinearSolver(matching=True) if matching else LinearSolver()  # older trees: no option
     setup = time.perf_counter() - t0
 
     t_asm = t_fac = t_sol = 0.0

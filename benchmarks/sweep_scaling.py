@@ -73,7 +73,7 @@ def main(argv=None) -> int:
     args = p.parse_args(argv)
     logging.basicConfig(level=logging.WARNING)
     constants = load_cached_constants()
-    cheap = {} if args.quick else dict(r_min=3e-3, n_seg=4, h_max=0.07, h_fit=(0.03, 0.07))
+    cheap = {} if args.quick else dict(r_min=1e-3, h_max=0.07)  # tests/test_sweep.py::test_one_real_coarse_task
     specs = [SimulationSpec("sliding", args.L0 + 0.25 * k, quick=True, **cheap) for k in range(args.n_tasks)]
     root = tempfile.mkdtemp(prefix="sweep_bench_")
     out = {"load_before": os.getloadavg(), "n_tasks": args.n_tasks, "spec": repr(specs[0])}
