@@ -1,8 +1,9 @@
 """FE branches at finite depth against the two-term theory (issue 11, item 3-4): the table.
 
 Reads stored ``sulcasym simulate --json`` records (any ``*.json`` with a ``branch`` under the
-given directories, default ``/work/fe-runs``), or launches the missing ones (``--launch``,
-serially, single-threaded). For each case (support, L, faces) and mesh (full / ``--quick``):
+given directories, default ``runs/sweep-fig1c/results``: the store of the Fig. 1c sweep, which
+``docs/data/next_order_sweep.toml`` adds the unsupported slab and the quick meshes to), or
+launches the missing ones (``--launch``, serially, single-threaded). For each case (support, L, faces) and mesh (full / ``--quick``):
 
 - the worst ``|eps_0 - (eps_c + h^2/(2 alpha) + kappa_E h^3)|`` over the branch points with
   ``h <= 0.05``, in units of ``h^2/|alpha|`` (and the same for the leading-order law alone);
@@ -230,10 +231,10 @@ def print_table(rows, bfit):
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("dirs", nargs="*", default=["/work/fe-runs"])
+    p.add_argument("dirs", nargs="*", default=["runs/sweep-fig1c/results"])
     p.add_argument("--out", default=None, help="write the summary JSON here")
     p.add_argument("--launch", action="store_true", help="run the missing cases first (serially)")
-    p.add_argument("--launch-dir", default="/work/fe-runs/nextorder")
+    p.add_argument("--launch-dir", default="runs/nextorder")
     args = p.parse_args(argv)
     c = load_cached_constants()
     runs = load_runs(args.dirs)
