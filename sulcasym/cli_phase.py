@@ -59,7 +59,7 @@ def run(args) -> int:
         fig = plot_phase_diagram(d)
         fig.savefig(args.out, dpi=200, bbox_inches="tight")
     if args.json:
-        emit_json(d.to_json())
+        emit_json(d.to_json(), args)
         return 0
     where = ("a half-space" if d.depth is None else
              f"a layer of depth D = {d.depth:g} on a rigid base")

@@ -67,7 +67,7 @@ def thresholds(args) -> int:
                                   "at_biot": w.at_biot},
             "searched": {"eps_max": eb, "harmonics": N_HARMONICS}}
     if args.json:
-        emit_json(data)
+        emit_json(data, args)
         return 0
     print(f"Biot's surface instability of the half-space: eps_B = {eb:.10f}")
     if n is None:
@@ -87,9 +87,16 @@ def alpha(args) -> int:
 
     s, c = _substrate(args), load_cached_constants()
     results = [crease_alpha(L, s, c) for L in args.L]
-    rows = [{"L": r.L, "alpha": r.alpha, "reduced_energy": r.reduced_energy} for r in results]
-    if args.json:
-        emit_json({**_constants_json(c), **_substrate_json(s), "faces": "one", "results": rows})
+    rows = [{"L": r.L, "alpha": r.alpha, "reduced_energy": r.reduced_energy,
+             "nature": "supercritical" if r.alpha > 0 else "subcritical"} for r in results]
+    if args.json:  # the next order, as for the slabs (sulcasym.substrate.crease_next_order)
+        from .substrate import crease_next_order
+
+        for row in rows:
+            n = crease_next_order(row["L"], s, c)
+            row.update(kappa=n.kappa, kappa_energy_route=n.kappa_energy_route,
+                       reduced_energy_next_order=n.reduced_energy_coefficient, b=n.b, depth_gauge=n.gauge)
+        emit_json({**_constants_json(c), **_substrate_json(s), "faces": "one", "results": rows}, args)
     elif args.csv:
         w = csv.DictWriter(sys.stdout, fieldnames=["L", "alpha", "reduced_energy"])
         w.writeheader()
@@ -114,7 +121,7 @@ def wavelength(args) -> int:
             "search_range": list(w.search_range), "at_boundary": w.at_boundary,
             "stable_windows": [list(x) for x in w.windows]}
     if args.json:
-        emit_json(data)
+        emit_json(data, args)
         return 0
     edge = {"range": " (at the edge of the search range)",
             "stability": " (at the longest period still flat at eps_c)"}.get(w.at_boundary, "")
@@ -194,7 +201,7 @@ def simulate(args) -> int:
     sim_plots.write_vtu(result.cell, result.states[max(result.states)], out / "sulcus.vtu")
     progress(f"wrote {out}/result.json, branch.csv, bifurcation.png, deformed.png, sulcus.vtu")
     if args.json:
-        emit_json(record)
+        emit_json(record, args)
     else:
         print(f"{s.describe()}, L = {args.L:g}: alpha_fe = {record['alpha_fe']:.4f} (energy "
               f"route {record['alpha_fe_energy']:.4f}), alpha_theory = {a:.4f}; eps_c_fe = "
