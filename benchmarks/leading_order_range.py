@@ -8,22 +8,34 @@ measure). Seconds.
 
     python benchmarks/leading_order_range.py runs/sweep-fig1c/results 0.01
 """
-import json, glob, numpy as np, sys
-from sulcasym.theory import alpha as alpha_of
+
+import sys
+
+import numpy as np
+
+from next_order_fe import load_runs  # benchmarks/ is the script's directory
 from sulcasym.constants import load_cached_constants
-c = load_cached_constants()
-recs = {}
-for f in glob.glob(sys.argv[1] + '/*.json'):
-    d = json.load(open(f)); r = d.get('record')
-    if r and r.get('branch'): recs[(r['support'], r['L'], r['faces'], r['quick'])] = r
-for key in sorted(recs):
-    r = recs[key]; b = r['branch']
-    h = np.array([p['h'] for p in b]); e0 = np.array([p['eps_energy_zero'] for p in b])
-    o = np.argsort(h); h, e0 = h[o], e0[o]
-    al = r['alpha_theory']
-    res = (e0 - c.eps_c - h**2 / (2 * al)) / (h**2 / abs(al))
-    ok = h >= float(sys.argv[2])
-    hh, rr = h[ok], res[ok]
-    bad = np.flatnonzero(np.abs(rr) > 0.05)
-    hmax = hh[-1] if not bad.size else (hh[bad[0] - 1] if bad[0] > 0 else float('nan'))
-    print(f"{key[0]:8s} {key[1]:5} {'quick' if key[3] else 'full'}: |res| <= 5% for {sys.argv[2]} <= h <= {hmax:.3f} (branch to {h.max():.3f}); worst h<=0.05: {np.abs(rr[hh<=0.05]).max():.3f}; at h_max {rr[-1]:+.3f}")
+from sulcasym.finite_depth import relative_residuals
+
+
+def main(store: str, h_lo: float) -> int:
+    c = load_cached_constants()
+    runs = load_runs([store])
+    for key in sorted(runs):
+        r = runs[key]
+        h, e0 = (np.array([p[k] for p in r["branch"]]) for k in ("h", "eps_energy_zero"))
+        o = np.argsort(h)
+        h, e0 = h[o], e0[o]
+        res = relative_residuals(h, e0, c.eps_c, r["alpha_theory"], 0.0, "energy")
+        ok = h >= h_lo
+        hh, rr = h[ok], res[ok]
+        bad = np.flatnonzero(np.abs(rr) > 0.05)
+        hmax = hh[-1] if not bad.size else (hh[bad[0] - 1] if bad[0] > 0 else float("nan"))
+        print(f"{key[0]:8s} {key[1]:5} {'quick' if key[3] else 'full'}: |res| <= 5% for {h_lo:g} <= h <= "
+              f"{hmax:.3f} (branch to {h.max():.3f}); worst h<=0.05: {np.abs(rr[hh <= 0.05]).max():.3f}; "
+              f"at h_max {rr[-1]:+.3f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1], float(sys.argv[2])))

@@ -260,16 +260,15 @@ def critical_wrinkling(substrate: Substrate) -> WrinklingThreshold:
         x, fx = xs[j - 1:j + 2], fs[j - 1:j + 2]
         history.append(float(fx[1]))
     a, b, c0 = np.polyfit(x - x[1], fx, 2)
-    if not a > 0 and float(fx.max() - fx.min()) <= 1e-9:
-        # the samples differ by the roots' round-off only (<= 1e-9, the stated precision of the
-        # minimum; at R = 1e-5 eps_w ~ 2e-4 varies by ~1e-13 over the last bracket and the
-        # roots scatter by ~8e-12, numpy 2.4 / scipy 1.17): the best sample is the minimum,
-        # its period known to the bracket's width (~3e-5 in log k)
-        a, b = 1.0, 0.0
-    if not a > 0:
+    # samples that differ by the roots' round-off only (<= 1e-9, the stated precision of the
+    # minimum; at R = 1e-5 eps_w ~ 2e-4 varies by ~1e-13 over the last bracket and the roots
+    # scatter by ~8e-12, numpy 2.4 / scipy 1.17) carry no curvature: the best sample is the
+    # minimum, its period known to the bracket's width (~3e-5 in log k)
+    flat = float(fx.max() - fx.min()) <= 1e-9
+    if not (a > 0 or flat):
         raise ConvergenceError(f"wrinkling minimum of the {substrate.describe()}: no "
                                "curvature at the refined minimum", history=history)
-    xv = x[1] - b / (2 * a)
+    xv = x[1] - b / (2 * a) if a > 0 else float(x[1])
     ev = float(local(np.array([math.exp(xv)]), e_lo, e_hi)[0])
     if ev > fx[1]:  # the parabola did not improve on the best sample (round-off level)
         xv, ev = float(x[1]), float(fx[1])

@@ -154,6 +154,13 @@ def input_spec(args) -> dict:
     return json_safe({k: v for k, v in vars(args).items() if k not in skip})
 
 
+def next_order_json(n) -> dict:
+    """The next-order keys of an ``alpha --json`` row, from a
+    :class:`~sulcasym.next_order.NextOrderResult` (slab or film)."""
+    return {"kappa": n.kappa, "kappa_energy_route": n.kappa_energy_route,
+            "reduced_energy_next_order": n.reduced_energy_coefficient, "b": n.b, "depth_gauge": n.gauge}
+
+
 def emit_json(data: dict, args=None) -> None:
     """Print ``data`` as JSON (NaN/inf written as null); with ``args``, headed by the
     package version and the input spec."""

@@ -17,7 +17,7 @@ from outer.biot import eps_biot
 from outer.errors import ParameterError
 from outer.substrate import Substrate, critical_wrinkling, stable_periods, wrinkling_curve
 
-from .cli_common import emit_json
+from .cli_common import emit_json, next_order_json
 from .cli_phase import substrate_depth, substrate_modulus
 from .constants import load_cached_constants
 
@@ -93,9 +93,7 @@ def alpha(args) -> int:
         from .substrate import crease_next_order
 
         for row in rows:
-            n = crease_next_order(row["L"], s, c)
-            row.update(kappa=n.kappa, kappa_energy_route=n.kappa_energy_route,
-                       reduced_energy_next_order=n.reduced_energy_coefficient, b=n.b, depth_gauge=n.gauge)
+            row.update(next_order_json(crease_next_order(row["L"], s, c, alpha=row["alpha"])))
         emit_json({**_constants_json(c), **_substrate_json(s), "faces": "one", "results": rows}, args)
     elif args.csv:
         w = csv.DictWriter(sys.stdout, fieldnames=["L", "alpha", "reduced_energy"])

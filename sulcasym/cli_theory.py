@@ -12,7 +12,7 @@ from outer.errors import ParameterError
 from outer.validate import check_output_file
 
 from .cli_common import (PERIOD_RANGE, add_constants, add_faces, add_support, constants_from,
-                         count, emit_json, period)
+                         count, emit_json, next_order_json, period)
 from .theory import L_RANGE, alpha_curve, longest_stable_period, select_wavelength
 
 __all__ = ["Alpha", "Wavelength", "Plot"]
@@ -53,10 +53,7 @@ class Alpha:
                  "nature": r.nature} for r in results]
         if args.json:  # next order (sulcasym.next_order): kappa, kappa_E, e_1
             for row, r in zip(rows, results):
-                n = r.next_order
-                row.update(kappa=n.kappa, kappa_energy_route=n.kappa_energy_route,
-                           reduced_energy_next_order=n.reduced_energy_coefficient, b=n.b,
-                           depth_gauge=n.gauge)
+                row.update(next_order_json(r.next_order))
         if args.json:
             emit_json({**_constants_json(c), "support": args.support, "faces": args.faces,
                        "results": rows}, args)

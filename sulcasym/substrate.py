@@ -91,18 +91,19 @@ class FilmPattern:
     faces: str = "one"
 
 
-def crease_next_order(L: float, substrate: Substrate, constants: InnerConstants | None = None):
+def crease_next_order(L: float, substrate: Substrate, constants: InnerConstants | None = None,
+                      alpha: float | None = None):
     """The ``O(h)`` corrections (``kappa``, ``kappa_E``, ...) of creases on the film's top, as
     :func:`sulcasym.next_order.next_order` for the slabs: the same expansion on the bilayer's
     spectral fields. Depth gauge: below ``x_r`` with the rigid base (``D`` finite) or the deep
     substrate fixed, like the slab FE's bonded base. Refuses a period whose flat bilayer has
-    wrinkled at ``eps_c``, like :func:`crease_alpha`."""
+    wrinkled at ``eps_c``, like :func:`crease_alpha`; ``alpha`` may be passed if already known."""
     from .next_order import expand  # lazy: next_order is the heavier module
 
     c = _constants(constants)
     L = check_period(L)
     _check_flat_stable(substrate, L, c.eps_c)
-    return expand(FilmPattern(substrate, L), substrate.slab, [Source(0.0, "top")], None, c)
+    return expand(FilmPattern(substrate, L), substrate.slab, [Source(0.0, "top")], None, c, alpha)
 
 
 def crease_alpha_curve(Ls, substrate: Substrate,
