@@ -167,6 +167,7 @@ def draw_deformed(ax, cell, state, zoom: float | None = None, lim: float | None 
         verts = np.stack([sgn * x[0][t.T], x[1][t.T]], axis=-1)
         pc = PolyCollection(verts, array=c, cmap="RdBu_r", edgecolors="none")
         pc.set_clim(-lim, lim)
+        pc.set_in_layout(False)  # clipped to the axes anyway; its bbox costs tight_layout ~0.5 s
         ax.add_collection(pc)
     if zoom:
         ax.set_xlim(-zoom, zoom)

@@ -159,3 +159,27 @@ def test_single_threaded_limits_and_restores():
     after = [lib["num_threads"] for lib in threadpoolctl.threadpool_info()]
     assert inside and all(n == 1 for n in inside)
     assert after == before
+
+
+def test_columns_in_one_call_mixed_with_single_columns():
+    # reason: the bordered Newton solves two columns in one PARDISO call and other solves one;
+    # alternating widths on the same factors (and refactorisations in between) must give the
+    # separate solves' answers to round-off (1e-10 relative: the solves' rtol is 1e-8 and the
+    # system is scaled, so a real mix-up of columns would be O(1))
+    A, _ = _saddle(n=400, m=80, seed=3)
+    rng = np.random.default_rng(7)
+    s = LinearSolver()
+    for k in range(6):
+        Ak = A.copy()
+        Ak.data = Ak.data * (1.0 + 0.1 * k)
+        s.factorize(Ak)
+        B = rng.standard_normal((A.shape[0], 3))
+        both = s.solve(B[:, :2])
+        one = s.solve(B[:, 2])
+        three = s.solve(B)
+        sep = np.column_stack([s.solve(B[:, j]) for j in range(3)])
+        scale = np.abs(sep).max()
+        assert np.abs(both - sep[:, :2]).max() < 1e-10 * scale
+        assert np.abs(one - sep[:, 2]).max() < 1e-10 * scale
+        assert np.abs(three - sep).max() < 1e-10 * scale
+        assert np.linalg.norm(Ak @ three - B) / np.linalg.norm(B) < 1e-8

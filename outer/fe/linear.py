@@ -287,15 +287,17 @@ class LinearSolver:
         self._lu = spla.splu(sp.csc_matrix(As))
 
     def _call(self, phase: int, b: np.ndarray) -> np.ndarray:
-        """One PARDISO call on the prepared matrix (``b`` one right-hand side, contiguous).
+        """One PARDISO call on the prepared matrix; ``b`` of shape (n,) or (n, k): all ``k``
+        right-hand sides in one call (column-major, as PARDISO reads them).
 
         The prepared 1-based index arrays are passed directly (pypardiso's own call converts
         and copies them every time).
         """
         ps, pat = self._ps, self._pat
         ia, ja = (pat.ia, pat.ja) if self._symmetric else (pat.ia_full, pat.ja_full)
-        b = np.ascontiguousarray(b, dtype=float)
-        x = np.zeros_like(b)
+        b = np.asfortranarray(b, dtype=float)
+        nrhs = 1 if b.ndim == 1 else b.shape[1]
+        x = np.zeros_like(b, order="F")
         err = ctypes.c_int32(0)
         i32p, f64p = ctypes.POINTER(ctypes.c_int32), ctypes.POINTER(ctypes.c_double)
         ps._mkl_pardiso(
@@ -304,7 +306,7 @@ class LinearSolver:
             ctypes.byref(ctypes.c_int32(ps.mtype)), ctypes.byref(ctypes.c_int32(phase)),
             ctypes.byref(ctypes.c_int32(pat.shape[0])),
             self._pdata.ctypes.data_as(f64p), ia.ctypes.data_as(i32p), ja.ctypes.data_as(i32p),
-            ps.perm.ctypes.data_as(i32p), ctypes.byref(ctypes.c_int32(1)),  # nrhs
+            ps.perm.ctypes.data_as(i32p), ctypes.byref(ctypes.c_int32(nrhs)),
             ps.iparm.ctypes.data_as(i32p), ctypes.byref(ctypes.c_int32(0)),  # msglvl
             b.ctypes.data_as(f64p), x.ctypes.data_as(f64p), ctypes.byref(err),
         )
@@ -313,10 +315,10 @@ class LinearSolver:
         return x
 
     def _pardiso_solve(self, bs: np.ndarray) -> np.ndarray:
-        # one right-hand side per call (mixing nrhs between calls corrupted MKL's memory here)
-        B = bs.reshape(bs.shape[0], -1)
-        cols = [self._call(33, B[:, k]) for k in range(B.shape[1])]
-        return np.column_stack(cols).reshape(bs.shape)
+        # all columns in one call: the bordered Newton's two columns cost 0.65x two calls
+        # (3e4-dof slab tangent); one and two columns alternate on the same factors
+        # (tests/test_linear_solver.py checks it against separate solves)
+        return np.ascontiguousarray(self._call(33, bs))
 
     def _superlu(self, bs: np.ndarray) -> np.ndarray:
         if self._lu is None:
