@@ -13,7 +13,11 @@ launches the missing ones (``--launch``, serially, single-threaded). For each ca
   = the largest deviation over the fit windows and the two meshes;
 - the far-surface shift ``(u2 - u_r2)(L/2, 0) / h^2`` against the theory's (depth-gauge check);
 - the quadrupole strength ``b`` implied by each case's ``kappa_E`` (``kappa_E = kappa_depth/2 +
-  b Mq``), and their weighted mean over the cases with a usable lever arm.
+  b Mq``), and their weighted mean over the cases with a usable lever arm;
+- the *common tip offset* table (:func:`sulcasym.finite_depth.fit_common_offset`): the one-face
+  branches whose top crease sits in the same tip fan (isosceles, ``L/2 < 1`` or ``L/2 = 1`` or
+  ``L/2 > 1.5``, inner/slab/mesh.py) and mesh share one ``eps_c`` error, fitted jointly; per
+  case ``alpha_fe`` with the cubic free and held at the theory's, and one common ``b``.
 
     python benchmarks/next_order_fe.py [DIR ...] [--out summary.json] [--launch]
 
@@ -33,7 +37,8 @@ import numpy as np
 
 from inner.sulcus.multipole import dipole_from_energy_slope
 from sulcasym.constants import load_cached_constants
-from sulcasym.finite_depth import constrained_alpha, cubic_fit, fit_b as fit_b_case, relative_residuals, windows
+from sulcasym.finite_depth import (constrained_alpha, cubic_fit, fit_b as fit_b_case, fit_common_offset,
+                                   relative_residuals, windows)
 from sulcasym.next_order import next_order
 from sulcasym.theory import alpha
 
@@ -229,6 +234,59 @@ def print_table(rows, bfit):
           f"(leave-one-out {bfit.get('leave_one_out')}, chi2/dof {bfit.get('chi2_per_dof', float('nan')):.2f})")
 
 
+def tip_fan(L: float) -> str:
+    """The top crease's fan in :func:`inner.slab.mesh.slab_cell_mesh`: ``"iso"`` (isosceles,
+    legs ``min(L/2, 1)``, all self-similar) or ``"diag:L"`` (a cell half cut by its diagonal)."""
+    w = L / 2
+    return "iso" if (w < 1.0 or w > 1.5 or w == 1.0) else f"diag:{L:g}"
+
+
+# sliding L = 1.5 (iso fan, legs 0.75) is left out of the pool: its smallest points need an
+# offset of ~0.7e-6 where the other iso branches share ~3.6e-6 (not traced; docs/next_order.md)
+POOL_EXCLUDE = {("sliding", 1.5, "one")}
+
+
+def common_offset_table(runs, constants, quick=False, window=(0.003, 0.15), powers=(2,)):
+    """The pooled fits of the one-face iso-fan branches on one mesh resolution."""
+    keys = sorted(k for k in runs if k[3] == quick and k[2] == "one" and tip_fan(k[1]) == "iso"
+                  and (k[0], k[1], k[2]) not in POOL_EXCLUDE and k[0] in ("sliding", "bonded", "free"))
+    ths = [next_order(k[1], k[0], k[2], constants) for k in keys]
+    br = []
+    for k, th in zip(keys, ths):
+        h, _, eps0, _ = arrays(runs[k])
+        br.append((h, eps0, th.alpha, th.kappa_energy_route))
+    ec = constants.eps_c_energy if getattr(constants, "eps_c_energy", None) else constants.eps_c
+    free = fit_common_offset(br, ec, window, powers, "free")
+    held = fit_common_offset(br, ec, window, powers, "theory")
+    bfit = fit_common_offset(br, ec, window, powers, "b",
+                             b_parts=[(th.kappa_depth / 2, th.quadrupole_strain) for th in ths])
+    rows = []
+    for i, (k, th) in enumerate(zip(keys, ths)):
+        rows.append({"support": k[0], "L": k[1], "faces": k[2], "alpha": th.alpha, "kappa_E": th.kappa_energy_route,
+                     "alpha_fe_free": free["alpha_fe"][i], "kappa_E_fe": free["kappa_fe"][i],
+                     "alpha_fe_held": held["alpha_fe"][i], "rms_free": free["rms_per_branch"][i],
+                     "rms_held": held["rms_per_branch"][i], "alpha_fe_b": bfit["alpha_fe"][i],
+                     "kappa_E_b": bfit["kappa_fe"][i], "n": free["n_points"][i]})
+    return {"quick": quick, "window": list(window), "powers": list(powers), "eps_c": ec, "rows": rows,
+            "offset_free": free["offset"], "offset_held": held["offset"], "offset_b": bfit["offset"],
+            "rms_free": free["rms"], "rms_held": held["rms"], "rms_b": bfit["rms"], "b": bfit["b"]}
+
+
+def print_common(t):
+    print(f"\nCommon tip offset, {'quick' if t['quick'] else 'full'} meshes, h in {t['window']}, extra powers "
+          f"{t['powers']}: offset {t['offset_free']:+.2e} (cubic free) / {t['offset_held']:+.2e} (held); "
+          f"rms {t['rms_free']:.1e} / {t['rms_held']:.1e} / {t['rms_b']:.1e} (one b) of h^2/(2 alpha)")
+    print("| case | alpha theory | alpha_fe, cubic free | kappa_E FE / theory | alpha_fe, cubic held | "
+          "rms free / held | alpha_fe, one b | kappa_E, one b |")
+    print("|---|---|---|---|---|---|---|---|")
+    for r in t["rows"]:
+        a = r["alpha"]
+        print(f"| {r['support']} L={r['L']:g} | {a:.4f} | {r['alpha_fe_free'] / a - 1:+.2%} | "
+              f"{r['kappa_E_fe']:.3f} / {r['kappa_E']:.3f} | {r['alpha_fe_held'] / a - 1:+.2%} | "
+              f"{r['rms_free']:.1e} / {r['rms_held']:.1e} | {r['alpha_fe_b'] / a - 1:+.2%} | {r['kappa_E_b']:.3f} |")
+    print(f"one b for all: b = {t['b']:+.3f}")
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("dirs", nargs="*", default=["runs/sweep-fig1c/results"])
@@ -246,9 +304,19 @@ def main(argv=None):
     rows = table(runs, c)
     bfit = fit_b(rows)
     print_table(rows, bfit)
+    common = []
+    for quick in (False, True):
+        for window, powers in (((0.003, 0.1), ()), ((0.003, 0.15), (2,)), ((0.003, 0.2), (2, 3))):
+            try:
+                common.append(common_offset_table(runs, c, quick, window, powers))
+            except ValueError as exc:
+                print(f"common tip offset ({'quick' if quick else 'full'}, {window}): {exc}")
+                continue
+            print_common(common[-1])
     if args.out:
         with open(args.out, "w") as f:
-            json.dump({"rows": rows, "b_fit": bfit, "b_inner": c.b, "eps_c": c.eps_c, "a": c.a}, f, indent=1)
+            json.dump({"rows": rows, "b_fit": bfit, "b_inner": c.b, "eps_c": c.eps_c, "a": c.a,
+                       "common_tip_offset": common}, f, indent=1)
     return rows, bfit
 
 

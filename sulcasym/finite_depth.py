@@ -17,6 +17,12 @@ Fits (uniform weights in strain, over a window ``h_lo <= h <= h_hi``):
 - *constrained*: ``eps_c`` at the inner value and the cubic held at the theory's ``kappa``
   (``kappa_E``), one parameter ``alpha`` (closed-form least squares).
 
+- *common tip offset* (:func:`fit_common_offset`): several branches computed with the same crease
+  tip mesh share one discretisation error of ``eps_c`` (the crease's own, local to the tip fan;
+  on a geometrically graded fan it does not depend on ``h``); fitting it jointly, instead of an
+  ``eps_c`` per branch, separates it from ``alpha`` and the cubic, which a per-branch fit trades
+  against each other (docs/next_order.md, "The tip offset").
+
 The spread of a fit is its range over :func:`windows`; the residual of a branch point against
 a law is reported in units of the leading term's scale ``h**2/|alpha|`` (the issue's measure).
 """
@@ -26,7 +32,7 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = ["windows", "cubic_fit", "constrained_alpha", "fit_b", "relative_residuals", "finite_depth_record",
-           "simulation_keys"]
+           "simulation_keys", "fit_common_offset"]
 
 ROUTES = ("energy", "direct")
 _FACTOR = {"energy": 0.5, "direct": 1.0}  # leading coefficient is FACTOR / alpha
@@ -142,3 +148,80 @@ def simulation_keys(spec, constants, h, eps, eps0) -> dict:
         return {"finite_depth_note": str(exc)}
     return finite_depth_record(h, eps, eps0, theory, constants.eps_c, spec.fit_range[0]) | {
         "finite_depth_note": ""}
+
+
+def fit_common_offset(branches, eps_c: float, window, powers=(2,), kappa="free", b_parts=None) -> dict:
+    """Joint least-squares fit of energy-route branches sharing one ``eps_c`` offset ``Delta``.
+
+    Each branch ``j`` is ``(h, eps0, alpha_j, kappa_E_j)`` (the theory's ``alpha`` and
+    ``kappa_E``); its model, in units of the leading term ``s_j = h**2/(2 alpha_j)``, is
+
+        (eps0 - eps_c - s_j) / s_j = Delta / s_j + r0_j + r1_j h + sum_k c_jk h**k  (k in powers)
+
+    so ``alpha_fe,j = alpha_j / (1 + r0_j)`` and ``kappa_E,fe,j = r1_j / (2 alpha_j)``. With
+    ``kappa="theory"`` the cubic is held at ``kappa_E_j`` (``r1_j = 2 alpha_j kappa_E_j``); with
+    ``kappa="b"`` it is ``kappa_depth_E,j + b Mq_j`` with one ``b`` common to all branches
+    (``b_parts[j] = (kappa_depth_E_j, Mq_j)``). Points with ``window[0] <= h <= window[1]``.
+
+    Returns ``offset``, per-branch ``alpha_fe``, ``kappa_fe`` and relative rms residual ``rms``
+    (units of ``s_j``), the overall ``rms``, and ``b`` (with ``kappa="b"``).
+    """
+    if kappa not in ("free", "theory", "b"):
+        raise ValueError("kappa must be 'free', 'theory' or 'b'")
+    lo, hi = window
+    cols_per = 1 + (kappa == "free") + len(powers)
+    rows, ys, blocks = [], [], []
+    for j, (h, e0, al, kE) in enumerate(branches):
+        h, e0 = np.asarray(h, float), np.asarray(e0, float)
+        m = (h >= lo) & (h <= hi)
+        hm, s2 = h[m], h[m] ** 2 / (2 * al)
+        y = (e0[m] - eps_c - s2) / s2
+        if kappa == "theory":
+            y = y - 2 * al * kE * hm
+        elif kappa == "b":
+            y = y - 2 * al * b_parts[j][0] * hm
+        blocks.append((hm, s2, al))
+        ys.append(y)
+    n, k = sum(len(y) for y in ys), len(blocks)
+    n_par = 1 + k * cols_per + (kappa == "b")
+    if n <= n_par:
+        raise ValueError(f"{n} points cannot fix {n_par} parameters")
+    X = np.zeros((n, n_par))
+    i = 0
+    for j, (hm, s2, al) in enumerate(blocks):
+        sl = slice(i, i + hm.size)
+        X[sl, 0] = 1.0 / s2
+        c0 = 1 + j * cols_per
+        X[sl, c0] = 1.0
+        nxt = c0 + 1
+        if kappa == "free":
+            X[sl, nxt] = hm
+            nxt += 1
+        for q, pw in enumerate(powers):
+            X[sl, nxt + q] = hm**pw
+        if kappa == "b":
+            X[sl, -1] = 2 * al * b_parts[j][1] * hm
+        i += hm.size
+    Y = np.concatenate(ys)
+    c, *_ = np.linalg.lstsq(X, Y, rcond=None)
+    res = X @ c - Y
+    out = {"offset": float(c[0]), "rms": float(np.sqrt(np.mean(res**2))), "alpha_fe": [], "kappa_fe": [],
+           "rms_per_branch": [], "n_points": []}
+    i = 0
+    for j, (hm, s2, al) in enumerate(blocks):
+        c0 = 1 + j * cols_per
+        r0 = c[c0]
+        if kappa == "free":
+            r1 = c[c0 + 1]
+        elif kappa == "theory":
+            r1 = 2 * al * branches[j][3]
+        else:
+            r1 = 2 * al * (b_parts[j][0] + c[-1] * b_parts[j][1])
+        out["alpha_fe"].append(float(al / (1 + r0)))
+        out["kappa_fe"].append(float(r1 / (2 * al)))
+        out["rms_per_branch"].append(float(np.sqrt(np.mean(res[i:i + hm.size] ** 2))))
+        out["n_points"].append(int(hm.size))
+        i += hm.size
+    if kappa == "b":
+        out["b"] = float(c[-1])
+    return out

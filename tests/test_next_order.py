@@ -101,3 +101,31 @@ def test_alpha_json_carries_kappa(capsys, constants):
     assert row["kappa"] == pytest.approx(r.kappa, rel=1e-12)
     assert row["kappa_energy_route"] == pytest.approx(r.kappa_energy_route, rel=1e-12)
     assert "x_r" in row["depth_gauge"]
+
+
+def test_common_offset_fit_recovers_a_shared_tip_offset():
+    # reason: branches on one tip mesh share an eps_c error; the joint fit must recover it and
+    # each branch's alpha and cubic from synthetic data (exact model, no noise: to 1e-6),
+    # where a per-branch fit with its own eps_c cannot tell them apart; held cubic and a common
+    # b reproduce the inputs too
+    from sulcasym.finite_depth import fit_common_offset
+
+    rng = np.random.default_rng(1)
+    delta, ec = 3.0e-6, 0.3525
+    truth = [(2.3, 0.40, 0.30, -0.2), (1.6, 0.85, 0.55, -0.7), (0.7, 2.0, 2.0, 0.0)]  # alpha, kE, depth_E, Mq
+    br, parts = [], []
+    for al, kE, kd, mq in truth:
+        h = np.sort(rng.uniform(0.003, 0.15, 18))
+        e0 = ec + delta + h**2 / (2 * al) * (1 + 2 * al * kE * h - 3.0 * h**2)
+        br.append((h, e0, al, kE))
+        parts.append((kd, (kE - kd) / mq if mq else 0.0))
+    for mode in ("free", "theory"):
+        f = fit_common_offset(br, ec, (0.003, 0.15), powers=(2,), kappa=mode)
+        assert abs(f["offset"] - delta) < 1e-6 * delta
+        for (al, kE, *_), a_fe, k_fe in zip(truth, f["alpha_fe"], f["kappa_fe"]):
+            assert abs(a_fe / al - 1) < 1e-6 and abs(k_fe - kE) < 1e-6
+    # one b for all: kE = kd + b Mq with b = 0.2 for the two branches with a lever
+    br2 = [(h, ec + delta + h**2 / (2 * al) * (1 + 2 * al * (kd + 0.2 * mq) * h), al, 0.0)
+           for (h, _, al, _), (_, _, kd, mq) in zip(br, truth)]
+    f = fit_common_offset(br2, ec, (0.003, 0.15), powers=(), kappa="b", b_parts=[(t[2], t[3]) for t in truth])
+    assert abs(f["b"] - 0.2) < 1e-6 and abs(f["offset"] - delta) < 1e-6 * delta
