@@ -262,7 +262,12 @@ def common_offset_table(runs, constants, quick=False, window=(0.003, 0.15), powe
                              b_parts=[(th.kappa_depth / 2, th.quadrupole_strain) for th in ths])
     rows = []
     for i, (k, th) in enumerate(zip(keys, ths)):
-        rows.append({"support": k[0], "L": k[1], "faces": k[2], "alpha": th.alpha, "kappa_E": th.kappa_energy_route,
+        h, eps0 = br[i][0], br[i][1]
+        m = h <= 0.05  # the measure: every branch point to h = 0.05, the offset removed
+        y = eps0[m] - free["offset"]
+        two = relative_residuals(h[m], y, ec, th.alpha, th.kappa_energy_route, "energy")
+        one = relative_residuals(h[m], y, ec, th.alpha, 0.0, "energy")
+        rows.append({"worst_two_term": float(np.max(np.abs(two))), "worst_leading": float(np.max(np.abs(one))),"support": k[0], "L": k[1], "faces": k[2], "alpha": th.alpha, "kappa_E": th.kappa_energy_route,
                      "alpha_fe_free": free["alpha_fe"][i], "kappa_E_fe": free["kappa_fe"][i],
                      "alpha_fe_held": held["alpha_fe"][i], "rms_free": free["rms_per_branch"][i],
                      "rms_held": held["rms_per_branch"][i], "alpha_fe_b": bfit["alpha_fe"][i],
@@ -277,13 +282,14 @@ def print_common(t):
           f"{t['powers']}: offset {t['offset_free']:+.2e} (cubic free) / {t['offset_held']:+.2e} (held); "
           f"rms {t['rms_free']:.1e} / {t['rms_held']:.1e} / {t['rms_b']:.1e} (one b) of h^2/(2 alpha)")
     print("| case | alpha theory | alpha_fe, cubic free | kappa_E FE / theory | alpha_fe, cubic held | "
-          "rms free / held | alpha_fe, one b | kappa_E, one b |")
-    print("|---|---|---|---|---|---|---|---|")
+          "rms free / held | alpha_fe, one b | kappa_E, one b | worst two-term / leading, h <= 0.05 |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for r in t["rows"]:
         a = r["alpha"]
         print(f"| {r['support']} L={r['L']:g} | {a:.4f} | {r['alpha_fe_free'] / a - 1:+.2%} | "
               f"{r['kappa_E_fe']:.3f} / {r['kappa_E']:.3f} | {r['alpha_fe_held'] / a - 1:+.2%} | "
-              f"{r['rms_free']:.1e} / {r['rms_held']:.1e} | {r['alpha_fe_b'] / a - 1:+.2%} | {r['kappa_E_b']:.3f} |")
+              f"{r['rms_free']:.1e} / {r['rms_held']:.1e} | {r['alpha_fe_b'] / a - 1:+.2%} | {r['kappa_E_b']:.3f} | "
+              f"{r['worst_two_term']:.3f} / {r['worst_leading']:.3f} |")
     print(f"one b for all: b = {t['b']:+.3f}")
 
 
