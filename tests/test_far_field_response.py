@@ -21,12 +21,33 @@ def test_degree2_field_is_quadratic_and_symmetric():
 
 
 def test_driven_domain_carries_the_field_on_the_arc():
-    # reason: the arc data must be A(eps) X + S F_2(X) exactly (Dirichlet values of the solve)
-    dom = DrivenSulcusDomain(QuarterDiscSpec(R=1.0, r_min=1e-2, n_theta=4, aspect=1.5), 0.02, 2, 0.35)
-    far = dom.far_nodes
-    z = dom.reference_field(0.35) - super(DrivenSulcusDomain, dom).reference_field(0.35)
-    F = 0.02 * homogeneous_solution(2, dom.space.node_x[:, far], 0.35).u
-    assert np.allclose(z[2 * far], F[0], atol=1e-14) and np.allclose(z[2 * far + 1], F[1], atol=1e-14)
+    # reason: the arc data must be A(eps) X + S F_2(X) exactly, both in the initial guess and in
+    # the Dirichlet values the Newton solve imposes (the constraints: until 2026-12-20 they held
+    # the homogeneous values only, and the driven branches equalled the undriven ones to 1e-15);
+    # with the field following the strain, its eps-derivative is in dvalues (centred difference
+    # of a smooth field: 1e-8)
+    spec = QuarterDiscSpec(R=1.0, r_min=1e-2, n_theta=4, aspect=1.5)
+    base = super(DrivenSulcusDomain, DrivenSulcusDomain(spec, 0.0, 2, 0.35))
+    for eps_ref in (0.35, None):
+        dom = DrivenSulcusDomain(spec, 0.02, 2, eps_ref)
+        far = dom.far_nodes
+        e = 0.351
+        F = 0.02 * homogeneous_solution(2, dom.space.node_x[:, far], 0.35 if eps_ref else e).u
+        z = dom.reference_field(e) - super(DrivenSulcusDomain, dom).reference_field(e)
+        assert np.allclose(z[2 * far], F[0], atol=1e-14) and np.allclose(z[2 * far + 1], F[1], atol=1e-14)
+        c, c0 = dom.constraints(), base.constraints()
+        imposed = np.zeros(dom.space.n)
+        imposed[c.dirichlet] = c.values(e) - c0.values(e)
+        assert np.allclose(imposed[2 * far], F[0], atol=1e-14) and np.allclose(imposed[2 * far + 1], F[1], atol=1e-14)
+        dF = np.zeros(dom.space.n)
+        dF[c.dirichlet] = c.dvalues(e) - c0.dvalues(e)
+        if eps_ref is None:
+            G = 0.02 * (homogeneous_solution(2, dom.space.node_x[:, far], e + 1e-4).u
+                        - homogeneous_solution(2, dom.space.node_x[:, far], e - 1e-4).u) / 2e-4
+            assert np.allclose(dF[2 * far], G[0], atol=1e-8) and np.allclose(dF[2 * far + 1], G[1], atol=1e-8)
+            assert np.abs(G).max() > 1e-4  # the field does depend on eps
+        else:
+            assert np.abs(dF).max() == 0.0
 
 
 @pytest.mark.slow

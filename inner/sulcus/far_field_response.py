@@ -27,13 +27,14 @@ translation) must leave the branch unchanged when ``h`` is measured from the tra
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from outer.halfspace import homogeneous_solution
 from outer.layer import moment_per_amplitude
 
+from ..core.newton import Constraints
 from .branch import follow_branch, nucleate, relax, transfer
 from .domain import SulcusDomain
 
@@ -64,17 +65,27 @@ class DrivenSulcusDomain(SulcusDomain):
         z[: self.space.n_u] += self._extra(eps)
         return z
 
-    def eps_direction(self, eps: float, active=None) -> np.ndarray:
+    def _dextra(self, eps: float) -> np.ndarray:
+        """``d/d eps`` of the added field (zero when it is held at ``eps_ref``)."""
+        if self.eps_ref is not None:
+            return np.zeros(self.space.n_u)
+        de = 1e-6
+        return (self._extra(eps + de) - self._extra(eps - de)) / (2 * de)
+
+    def direction(self, eps: float) -> np.ndarray:
         """``d state / d eps`` including the added field's own ``eps``-dependence."""
-        d = super().eps_direction(eps, active)
-        if self.eps_ref is None:
-            de = 1e-6
-            extra = (self._extra(eps + de) - self._extra(eps - de)) / (2 * de)
-            extra[1] = 0.0
-            if active is not None:
-                extra[2 * self.contact_nodes[active]] = 0.0
-            d[: self.space.n_u] += extra
+        d = super().direction(eps)
+        d[: self.space.n_u] += self._dextra(eps)
         return d
+
+    def constraints(self, load=None) -> Constraints:
+        """The isolated sulcus' constraints with ``S F_degree(X; e)`` added to the prescribed
+        arc values (and their ``eps``-derivative and the predictor direction)."""
+        c = super().constraints(load)
+        dd = c.dirichlet
+        return replace(c, values=lambda e: c.values(e) + self._extra(e)[dd],
+                       dvalues=lambda e: c.dvalues(e) + self._dextra(e)[dd],
+                       direction=lambda e: self.direction(e))
 
     def surface_shift(self) -> float:
         """``u2`` of the added field at the origin (the translation the tip depth is measured
