@@ -15,8 +15,8 @@ launches the missing ones (``--launch``, serially, single-threaded). For each ca
 - the quadrupole strength ``b`` implied by each case's ``kappa_E`` (``kappa_E = kappa_depth/2 +
   b Mq``), and their weighted mean over the cases with a usable lever arm;
 - the *common tip offset* table (:func:`sulcasym.finite_depth.fit_common_offset`): the one-face
-  branches whose top crease sits in the same tip fan (isosceles, ``L/2 < 1`` or ``L/2 = 1`` or
-  ``L/2 > 1.5``, inner/slab/mesh.py) and mesh share one ``eps_c`` error, fitted jointly; per
+  supported branches whose top crease sits in the same tip mesh (the isosceles fan with legs 1:
+  ``L = 2`` or ``L/2 > 1.5``, inner/slab/mesh.py) share one ``eps_c`` error, fitted jointly; per
   case ``alpha_fe`` with the cubic free and held at the theory's, and one common ``b``.
 
     python benchmarks/next_order_fe.py [DIR ...] [--out summary.json] [--launch]
@@ -235,21 +235,20 @@ def print_table(rows, bfit):
 
 
 def tip_fan(L: float) -> str:
-    """The top crease's fan in :func:`inner.slab.mesh.slab_cell_mesh`: ``"iso"`` (isosceles,
-    legs ``min(L/2, 1)``, all self-similar) or ``"diag:L"`` (a cell half cut by its diagonal)."""
-    w = L / 2
-    return "iso" if (w < 1.0 or w > 1.5 or w == 1.0) else f"diag:{L:g}"
-
-
-# sliding L = 1.5 (iso fan, legs 0.75) is left out of the pool: its smallest points need an
-# offset of ~0.7e-6 where the other iso branches share ~3.6e-6 (not traced; docs/next_order.md)
-POOL_EXCLUDE = {("sliding", 1.5, "one")}
+    """The top crease's fan in :func:`inner.slab.mesh.slab_cell_mesh`: ``"unit"`` when it is
+    the isosceles fan with legs 1 (``L = 2`` or ``L/2 > 1.5``: the same mesh about the tip for
+    every such period), else ``"L=..."`` (a smaller isosceles fan, legs ``L/2 < 1``, or a cell
+    half cut by its diagonal, ``1 < L/2 <= 1.5``)."""
+    return "unit" if (L == 2.0 or L / 2 > 1.5) else f"L={L:g}"
 
 
 def common_offset_table(runs, constants, quick=False, window=(0.003, 0.15), powers=(2,)):
-    """The pooled fits of the one-face iso-fan branches on one mesh resolution."""
-    keys = sorted(k for k in runs if k[3] == quick and k[2] == "one" and tip_fan(k[1]) == "iso"
-                  and (k[0], k[1], k[2]) not in POOL_EXCLUDE and k[0] in ("sliding", "bonded", "free"))
+    """The pooled fits of the one-face supported branches whose tip mesh is the unit fan, on
+    one mesh resolution (the same mesh about the tip, so the same discretisation error of
+    ``eps_c``; smaller fans need other offsets: sliding ``L = 0.5, 1, 1.5`` about 0.9e-6,
+    2.3e-6, 0.7e-6 from their smallest points, against 3.3e-6 at ``L = 2``)."""
+    keys = sorted(k for k in runs if k[3] == quick and k[2] == "one" and tip_fan(k[1]) == "unit"
+                  and k[0] in ("sliding", "bonded"))
     ths = [next_order(k[1], k[0], k[2], constants) for k in keys]
     br = []
     for k, th in zip(keys, ths):
