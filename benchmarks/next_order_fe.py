@@ -37,8 +37,8 @@ import numpy as np
 
 from inner.sulcus.multipole import dipole_from_energy_slope
 from sulcasym.constants import load_cached_constants
-from sulcasym.finite_depth import (constrained_alpha, cubic_fit, fit_b as fit_b_case, fit_common_offset,
-                                   relative_residuals, windows)
+from sulcasym.finite_depth import (TIP_WINDOWS, constrained_alpha, cubic_fit, fit_b as fit_b_case,
+                                   fit_common_offset, relative_residuals, windows)
 from sulcasym.next_order import next_order
 from sulcasym.theory import alpha
 
@@ -242,19 +242,55 @@ def tip_fan(L: float) -> str:
     return "unit" if (L == 2.0 or L / 2 > 1.5) else f"L={L:g}"
 
 
-def common_offset_table(runs, constants, quick=False, window=(0.003, 0.15), powers=(2,)):
-    """The pooled fits of the one-face supported branches whose tip mesh is the unit fan, on
-    one mesh resolution (the same mesh about the tip, so the same discretisation error of
-    ``eps_c``; smaller fans need other offsets: sliding ``L = 0.5, 1, 1.5`` about 0.9e-6,
-    2.3e-6, 0.7e-6 from their smallest points, against 3.3e-6 at ``L = 2``)."""
+# TIP_WINDOWS' powers are of h; the pooled fit's extra powers multiply h^2/(2 alpha)
+POOL_WINDOWS = tuple((w, tuple(k - 2 for k in ks)) for w, ks in TIP_WINDOWS)
+
+
+def mesh_signature(rec_or_spec) -> tuple:
+    """``(n_seg, r_min, aspect)`` of a stored record's fine mesh (or of a mesh spec)."""
+    m = rec_or_spec.get("mesh", {}) if isinstance(rec_or_spec, dict) else rec_or_spec
+    get = m.get if isinstance(m, dict) else (lambda k: getattr(m, k, None))
+    return (get("n_seg"), float(get("r_min") or 0.0), float(get("aspect") or 0.0))
+
+
+def smallest_point_offsets(runs, constants, n: int = 3, eps_c_energy: float | None = None) -> list:
+    """Per one-face branch: the mean of ``eps0 - eps_c - h^2/(2 alpha) - kappa_E h^3`` over its
+    ``n`` smallest depths (the tip's ``eps_c`` error plus ``O(h^4)``; against the inner
+    ``eps_c`` and ``eps_c_energy``), with its tip-mesh family and mesh."""
+    out = []
+    for k in sorted(runs):
+        if k[2] != "one":
+            continue
+        th = next_order(k[1], k[0], k[2], constants)
+        h, _, eps0, _ = arrays(runs[k])
+        o = np.argsort(h)[:n]
+        d = eps0[o] - constants.eps_c - h[o] ** 2 / (2 * th.alpha) - th.kappa_energy_route * h[o] ** 3
+        e_en = eps_c_energy
+        out.append({"support": k[0], "L": k[1], "quick": k[3], "fan": tip_fan(k[1]),
+                    "mesh": mesh_signature(runs[k]), "h": [float(x) for x in h[o]],
+                    "offset_vs_eps_c": float(d.mean()),
+                    "offset_vs_eps_c_energy": float(d.mean() + constants.eps_c - e_en) if e_en else None})
+    return out
+
+
+def common_offset_table(runs, constants, quick=False, window=(0.003, 0.15), powers=(2,), mesh=None):
+    """The pooled fits of the one-face supported branches whose tip mesh is the unit fan with
+    the mesh ``mesh`` (default: the ``quick`` or full default; the same mesh about the tip, so
+    the same discretisation error of ``eps_c``; other fans need other offsets, see
+    :func:`smallest_point_offsets`)."""
+    from inner.slab.simulation import SimulationSpec
+
+    want = mesh_signature(mesh if mesh is not None else SimulationSpec(quick=quick).fine_mesh())
     keys = sorted(k for k in runs if k[3] == quick and k[2] == "one" and tip_fan(k[1]) == "unit"
-                  and k[0] in ("sliding", "bonded"))
+                  and k[0] in ("sliding", "bonded") and mesh_signature(runs[k]) == want)
+    if len(keys) < 2:
+        raise ValueError(f"fewer than two branches on the tip mesh {want}")
     ths = [next_order(k[1], k[0], k[2], constants) for k in keys]
     br = []
     for k, th in zip(keys, ths):
         h, _, eps0, _ = arrays(runs[k])
         br.append((h, eps0, th.alpha, th.kappa_energy_route))
-    ec = constants.eps_c_energy if getattr(constants, "eps_c_energy", None) else constants.eps_c
+    ec = constants.eps_c
     free = fit_common_offset(br, ec, window, powers, "free")
     held = fit_common_offset(br, ec, window, powers, "theory")
     bfit = fit_common_offset(br, ec, window, powers, "b",
@@ -271,14 +307,15 @@ def common_offset_table(runs, constants, quick=False, window=(0.003, 0.15), powe
                      "alpha_fe_held": held["alpha_fe"][i], "rms_free": free["rms_per_branch"][i],
                      "rms_held": held["rms_per_branch"][i], "alpha_fe_b": bfit["alpha_fe"][i],
                      "kappa_E_b": bfit["kappa_fe"][i], "n": free["n_points"][i]})
-    return {"quick": quick, "window": list(window), "powers": list(powers), "eps_c": ec, "rows": rows,
+    return {"quick": quick, "mesh": list(want), "window": list(window), "powers": list(powers), "eps_c": ec, "rows": rows,
             "offset_free": free["offset"], "offset_held": held["offset"], "offset_b": bfit["offset"],
             "rms_free": free["rms"], "rms_held": held["rms"], "rms_b": bfit["rms"], "b": bfit["b"]}
 
 
 def print_common(t):
-    print(f"\nCommon tip offset, {'quick' if t['quick'] else 'full'} meshes, h in {t['window']}, extra powers "
-          f"{t['powers']}: offset {t['offset_free']:+.2e} (cubic free) / {t['offset_held']:+.2e} (held); "
+    print(f"\nCommon tip offset, {'quick' if t['quick'] else 'full'} meshes (n_seg, r_min, aspect = {tuple(t['mesh'])}), "
+          f"h in {t['window']}, extra powers {t['powers']}: offset against the inner eps_c = {t['eps_c']:.8f}: "
+          f"{t['offset_free']:+.2e} (cubic free) / {t['offset_held']:+.2e} (held); "
           f"rms {t['rms_free']:.1e} / {t['rms_held']:.1e} / {t['rms_b']:.1e} (one b) of h^2/(2 alpha)")
     print("| case | alpha theory | alpha_fe, cubic free | kappa_E FE / theory | alpha_fe, cubic held | "
           "rms free / held | alpha_fe, one b | kappa_E, one b | worst two-term / leading, h <= 0.05 |")
@@ -292,12 +329,49 @@ def print_common(t):
     print(f"one b for all: b = {t['b']:+.3f}")
 
 
+def write_tip_thresholds(common, constants, path, argv) -> None:
+    """The FE's own threshold per tip mesh, ``eps_c + offset`` of the pooled fits (median over
+    the three windows, their range as the spread), written with provenance
+    (:mod:`inner.slab.tip_threshold`)."""
+    import datetime
+    import subprocess
+
+    from inner.slab.simulation import SimulationSpec
+    from inner.slab.tip_threshold import family, write
+    from sulcasym import __version__
+
+    fams = {}
+    for quick in (False, True):
+        tabs = [t for t in common if t["quick"] == quick]
+        if not tabs:
+            continue
+        vals = sorted(t["eps_c"] + t["offset_free"] for t in tabs)
+        name = family(SimulationSpec(support="sliding", L=8.0, quick=quick))
+        fams[name] = {"eps_c_fe": float(np.median(vals)), "spread": [vals[0], vals[-1]],
+                      "n_branches": len(tabs[0]["rows"]),
+                      "branches": [f"{r['support']} L={r['L']:g}" for r in tabs[0]["rows"]],
+                      "windows": [t["window"] for t in tabs], "eps_c_inner": constants.eps_c}
+    try:
+        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
+                                cwd=os.path.dirname(os.path.abspath(__file__))).stdout.strip()
+    except OSError:
+        commit = ""
+    write({"families": fams, "provenance": {
+        "command": "python benchmarks/next_order_fe.py " + " ".join(argv), "version": __version__,
+        "commit": commit, "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
+        "method": "sulcasym.finite_depth.fit_common_offset over the stored energy-route branches of each "
+                  "family (cubic free), windows as listed"}}, path)
+    print(f"wrote {path}: " + ", ".join(f"{k}: {v['eps_c_fe']:.8f}" for k, v in fams.items()))
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("dirs", nargs="*", default=["runs/sweep-fig1c/results"])
     p.add_argument("--out", default=None, help="write the summary JSON here")
     p.add_argument("--launch", action="store_true", help="run the missing cases first (serially)")
     p.add_argument("--launch-dir", default="runs/nextorder")
+    p.add_argument("--write-tip-thresholds", default=None, metavar="FILE",
+                   help="write the pooled FE thresholds per tip mesh (inner/data/slab_tip_thresholds.json)")
     args = p.parse_args(argv)
     c = load_cached_constants()
     runs = load_runs(args.dirs)
@@ -309,9 +383,18 @@ def main(argv=None):
     rows = table(runs, c)
     bfit = fit_b(rows)
     print_table(rows, bfit)
+    print("\nThe tip's eps_c error seen by each branch's three smallest depths (eps0 - eps_c - h^2/(2 alpha) "
+          "- kappa_E h^3; against eps_c and eps_c_energy of the inner cache):")
+    from inner.cache import load as load_inner_cache
+
+    sp = smallest_point_offsets(runs, c, eps_c_energy=load_inner_cache()["eps_c_energy"])
+    for r in sp:
+        print(f"  {r['support']:8s} L={r['L']:<5g} {'quick' if r['quick'] else 'full '} fan {r['fan']:7s} mesh {r['mesh']}: "
+              f"{r['offset_vs_eps_c']:+.2e} / {r['offset_vs_eps_c_energy']:+.2e}" if r["offset_vs_eps_c_energy"] is not None
+              else f"  {r['support']} L={r['L']:g}: {r['offset_vs_eps_c']:+.2e}")
     common = []
     for quick in (False, True):
-        for window, powers in (((0.003, 0.1), ()), ((0.003, 0.15), (2,)), ((0.003, 0.2), (2, 3))):
+        for window, powers in POOL_WINDOWS:
             try:
                 common.append(common_offset_table(runs, c, quick, window, powers))
             except ValueError as exc:
@@ -321,7 +404,9 @@ def main(argv=None):
     if args.out:
         with open(args.out, "w") as f:
             json.dump({"rows": rows, "b_fit": bfit, "b_inner": c.b, "eps_c": c.eps_c, "a": c.a,
-                       "common_tip_offset": common}, f, indent=1)
+                       "common_tip_offset": common, "smallest_point_offsets": sp}, f, indent=1)
+    if args.write_tip_thresholds:
+        write_tip_thresholds(common, c, args.write_tip_thresholds, argv if argv is not None else sys.argv[1:])
     return rows, bfit
 
 

@@ -25,7 +25,6 @@ import next_order_fe as nof  # noqa: E402
 
 CASES = [("sliding", 2.0), ("sliding", 8.0), ("bonded", 4.0)]
 N_SEG = 12
-WINDOWS = (((0.003, 0.1), ()), ((0.003, 0.15), (2,)), ((0.003, 0.2), (2, 3)))
 
 
 def run_missing(store: str) -> None:
@@ -68,10 +67,13 @@ def main(argv=None):
     base = {k: v for k, v in nof.load_runs([args.sweep_store]).items() if k in fine}
     if not fine:
         raise SystemExit(f"no n_seg = {N_SEG} branches in {args.store} (use --run)")
-    for label, runs in ((f"n_seg = 8 (the sweep's full mesh)", base), (f"n_seg = {N_SEG}", fine)):
+    from inner.slab.simulation import SimulationSpec
+
+    for label, runs, n_seg in (("n_seg = 8 (the sweep's full mesh)", base, 8), (f"n_seg = {N_SEG}", fine, N_SEG)):
         print(f"\n=== {label}: {', '.join(f'{k[0]} L={k[1]:g}' for k in sorted(runs))}")
-        for window, powers in WINDOWS:
-            nof.print_common(nof.common_offset_table(runs, c, False, window, powers))
+        mesh = SimulationSpec(quick=False, n_seg=n_seg).fine_mesh()
+        for window, powers in nof.POOL_WINDOWS:
+            nof.print_common(nof.common_offset_table(runs, c, False, window, powers, mesh=mesh))
 
 
 if __name__ == "__main__":

@@ -32,7 +32,7 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = ["windows", "cubic_fit", "constrained_alpha", "fit_b", "relative_residuals", "finite_depth_record",
-           "simulation_keys", "fit_common_offset"]
+           "simulation_keys", "fit_common_offset", "fit_with_threshold", "tip_mesh_keys", "TIP_WINDOWS"]
 
 ROUTES = ("energy", "direct")
 _FACTOR = {"energy": 0.5, "direct": 1.0}  # leading coefficient is FACTOR / alpha
@@ -135,6 +135,50 @@ def finite_depth_record(h, eps, eps0, theory, eps_c: float, h_lo: float, h_check
     return out
 
 
+#: The windows (``h`` range, extra powers beyond the cubic) of the pooled and tip-mesh fits;
+#: the second is the one reported, the three give the spread.
+TIP_WINDOWS = (((0.003, 0.1), ()), ((0.003, 0.15), (4,)), ((0.003, 0.2), (4, 5)))
+
+
+def fit_with_threshold(h, eps0, eps_c_fe: float, window, powers=()) -> dict | None:
+    """Energy route with the threshold held at ``eps_c_fe``: ``eps0 - eps_c_fe = h**2/(2 alpha)
+    + kappa_E h**3 + sum_k c_k h**k`` (``k`` in ``powers``) over the window, least squares
+    relative to ``h**2`` (the weighting of :func:`fit_common_offset`, so that with its offset
+    this gives its per-branch values); ``None`` with fewer than ``3 + len(powers)`` points."""
+    h, y = np.asarray(h, float), np.asarray(eps0, float) - eps_c_fe
+    m = (h >= window[0]) & (h <= window[1])
+    if m.sum() < 3 + len(powers):
+        return None
+    hm = h[m]
+    X = np.column_stack([np.ones(hm.size), hm] + [hm ** (k - 2) for k in powers])
+    c, *_ = np.linalg.lstsq(X, y[m] / hm**2, rcond=None)
+    return {"alpha": float(0.5 / c[0]), "kappa": float(c[1]), "n": int(m.sum())}
+
+
+def tip_mesh_keys(spec, h, eps0, path=None) -> dict:
+    """One run's energy route with the threshold held at the FE's own value for its tip mesh
+    (:mod:`inner.slab.tip_threshold`, pooled over the stored branches of the family): keys
+    ``tip_mesh_family``, ``eps_c_fe_tip_mesh``, ``alpha_fe_energy_tip_mesh`` and
+    ``kappa_fe_energy_tip_mesh`` (window ``TIP_WINDOWS[1]``) with ``*_spread`` over
+    :data:`TIP_WINDOWS`, and ``tip_mesh_note`` (empty, or why there is no such fit)."""
+    from inner.slab.tip_threshold import lookup
+
+    entry, note = lookup(spec, path)
+    nan2 = [float("nan")] * 2
+    out = {"tip_mesh_family": entry["family"] if entry else None, "eps_c_fe_tip_mesh": float("nan"),
+           "alpha_fe_energy_tip_mesh": float("nan"), "alpha_fe_energy_tip_mesh_spread": nan2,
+           "kappa_fe_energy_tip_mesh": float("nan"), "kappa_fe_energy_tip_mesh_spread": nan2, "tip_mesh_note": note}
+    if entry is None:
+        return out
+    fits = [fit_with_threshold(h, eps0, entry["eps_c_fe"], w, p) for w, p in TIP_WINDOWS]
+    if fits[1] is None or any(f is None for f in fits):
+        return out | {"tip_mesh_note": "too few branch points in the tip-mesh fit windows"}
+    return out | {"eps_c_fe_tip_mesh": entry["eps_c_fe"], "alpha_fe_energy_tip_mesh": fits[1]["alpha"],
+                  "alpha_fe_energy_tip_mesh_spread": [min(f["alpha"] for f in fits), max(f["alpha"] for f in fits)],
+                  "kappa_fe_energy_tip_mesh": fits[1]["kappa"],
+                  "kappa_fe_energy_tip_mesh_spread": [min(f["kappa"] for f in fits), max(f["kappa"] for f in fits)]}
+
+
 def simulation_keys(spec, constants, h, eps, eps0) -> dict:
     """:func:`finite_depth_record` for a :class:`inner.slab.simulation.SimulationSpec` (its default fit
     window's lower end); ``{"finite_depth_note": why}`` if the theory refuses the pattern."""
@@ -142,12 +186,13 @@ def simulation_keys(spec, constants, h, eps, eps0) -> dict:
 
     from .next_order import next_order
 
+    tip = tip_mesh_keys(spec, h, eps0)
     try:
         theory = next_order(spec.L, spec.support, spec.faces, constants)
     except ParameterError as exc:
-        return {"finite_depth_note": str(exc)}
+        return {"finite_depth_note": str(exc)} | tip
     return finite_depth_record(h, eps, eps0, theory, constants.eps_c, spec.fit_range[0]) | {
-        "finite_depth_note": ""}
+        "finite_depth_note": ""} | tip
 
 
 def fit_common_offset(branches, eps_c: float, window, powers=(2,), kappa="free", b_parts=None) -> dict:
@@ -163,8 +208,9 @@ def fit_common_offset(branches, eps_c: float, window, powers=(2,), kappa="free",
     ``kappa="b"`` it is ``kappa_depth_E,j + b Mq_j`` with one ``b`` common to all branches
     (``b_parts[j] = (kappa_depth_E_j, Mq_j)``). Points with ``window[0] <= h <= window[1]``.
 
-    Returns ``offset``, per-branch ``alpha_fe``, ``kappa_fe`` and relative rms residual ``rms``
-    (units of ``s_j``), the overall ``rms``, and ``b`` (with ``kappa="b"``).
+    Returns ``offset``, the overall relative rms residual ``rms`` (units of ``s_j``), and per
+    branch ``alpha_fe``, ``kappa_fe``, ``rms_per_branch`` and ``n_points``; and ``b`` (with
+    ``kappa="b"``).
     """
     if kappa not in ("free", "theory", "b"):
         raise ValueError("kappa must be 'free', 'theory' or 'b'")

@@ -166,6 +166,8 @@ def test_columns_in_one_call_mixed_with_single_columns():
     # alternating widths on the same factors (and refactorisations in between) must give the
     # separate solves' answers to round-off (1e-10 relative: the solves' rtol is 1e-8 and the
     # system is scaled, so a real mix-up of columns would be O(1))
+    if fesolve._pypardiso is None:
+        pytest.skip("pypardiso not available")
     A, _ = _saddle(n=400, m=80, seed=3)
     rng = np.random.default_rng(7)
     s = LinearSolver()
@@ -183,3 +185,6 @@ def test_columns_in_one_call_mixed_with_single_columns():
         assert np.abs(one - sep[:, 2]).max() < 1e-10 * scale
         assert np.abs(three - sep).max() < 1e-10 * scale
         assert np.linalg.norm(Ak @ three - B) / np.linalg.norm(B) < 1e-8
+    # PARDISO did every solve itself: a wrong multi-column call would be caught by the residual
+    # check and solved by SuperLU, which the comparisons above alone would not notice
+    assert s.n_fallbacks == 0 and s.last["backend"] == "pardiso"

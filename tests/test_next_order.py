@@ -113,12 +113,11 @@ def test_common_offset_fit_recovers_a_shared_tip_offset():
     rng = np.random.default_rng(1)
     delta, ec = 3.0e-6, 0.3525
     truth = [(2.3, 0.40, 0.30, -0.2), (1.6, 0.85, 0.55, -0.7), (0.7, 2.0, 2.0, 0.0)]  # alpha, kE, depth_E, Mq
-    br, parts = [], []
+    br = []
     for al, kE, kd, mq in truth:
         h = np.sort(rng.uniform(0.003, 0.15, 18))
         e0 = ec + delta + h**2 / (2 * al) * (1 + 2 * al * kE * h - 3.0 * h**2)
         br.append((h, e0, al, kE))
-        parts.append((kd, (kE - kd) / mq if mq else 0.0))
     for mode in ("free", "theory"):
         f = fit_common_offset(br, ec, (0.003, 0.15), powers=(2,), kappa=mode)
         assert abs(f["offset"] - delta) < 1e-6 * delta
