@@ -242,6 +242,13 @@ def tip_fan(L: float) -> str:
     return "unit" if (L == 2.0 or L / 2 > 1.5) else f"L={L:g}"
 
 
+def record_fan(rec: dict) -> str:
+    """:func:`tip_fan` of a stored record, with its mesh's ``fan`` option (``"unit"``: legs 1
+    whenever ``L/2 >= 1``, :class:`inner.slab.mesh.SlabMeshSpec`)."""
+    L = float(rec["L"])
+    return "unit" if rec.get("mesh", {}).get("fan") == "unit" and L / 2 >= 1 else tip_fan(L)
+
+
 # TIP_WINDOWS' powers are of h; the pooled fit's extra powers multiply h^2/(2 alpha)
 POOL_WINDOWS = tuple((w, tuple(k - 2 for k in ks)) for w, ks in TIP_WINDOWS)
 
@@ -266,7 +273,7 @@ def smallest_point_offsets(runs, constants, n: int = 3, eps_c_energy: float | No
         o = np.argsort(h)[:n]
         d = eps0[o] - constants.eps_c - h[o] ** 2 / (2 * th.alpha) - th.kappa_energy_route * h[o] ** 3
         e_en = eps_c_energy
-        out.append({"support": k[0], "L": k[1], "quick": k[3], "fan": tip_fan(k[1]),
+        out.append({"support": k[0], "L": k[1], "quick": k[3], "fan": record_fan(runs[k]),
                     "mesh": mesh_signature(runs[k]), "h": [float(x) for x in h[o]],
                     "offset_vs_eps_c": float(d.mean()),
                     "offset_vs_eps_c_energy": float(d.mean() + constants.eps_c - e_en) if e_en else None})
@@ -281,7 +288,7 @@ def common_offset_table(runs, constants, quick=False, window=(0.003, 0.15), powe
     from inner.slab.simulation import SimulationSpec
 
     want = mesh_signature(mesh if mesh is not None else SimulationSpec(quick=quick).fine_mesh())
-    keys = sorted(k for k in runs if k[3] == quick and k[2] == "one" and tip_fan(k[1]) == "unit"
+    keys = sorted(k for k in runs if k[3] == quick and k[2] == "one" and record_fan(runs[k]) == "unit"
                   and k[0] in ("sliding", "bonded") and mesh_signature(runs[k]) == want)
     if len(keys) < 2:
         raise ValueError(f"fewer than two branches on the tip mesh {want}")

@@ -7,6 +7,7 @@ import pytest
 from inner.slab.cell import SlabCell
 from inner.slab.branch import fit_alpha
 from inner.slab.mesh import SlabMeshSpec, slab_cell_mesh
+from outer.errors import ParameterError
 from outer.fe.space import MixedSpace
 from outer.modes import Slab
 from outer.thresholds import buckling_strain
@@ -29,6 +30,23 @@ def test_mesh_covers_cell_and_is_graded(L, both):
     d = min(np.hypot(*c), np.hypot(c[0] - L / 2, c[1] + 1) if both else np.inf)
     assert d < 3e-4
     assert 1e-6 < s.elem_h.min() < 1e-4
+
+
+def test_unit_fan_gives_every_wide_cell_the_same_tip_mesh():
+    # reason: the pooled tip offset needs the same mesh about the top crease; with fan="unit" a
+    # cell with L/2 = 1.5 (by default cut by its diagonal) gets the nodes of L = 8 within 0.5 of
+    # the tip exactly (1e-12), still tiles its cell, and other fan values are refused
+    def near(spec):
+        p = slab_cell_mesh(spec).p
+        return set(map(tuple, np.round(p[:, np.hypot(p[0], p[1]) < 0.5].T, 12)))
+
+    unit3, wide = SlabMeshSpec(L=3.0, r_min=1e-4, n_seg=4, fan="unit"), SlabMeshSpec(L=8.0, r_min=1e-4, n_seg=4)
+    assert near(unit3) == near(wide)
+    assert near(SlabMeshSpec(L=3.0, r_min=1e-4, n_seg=4)) != near(wide)
+    s = MixedSpace(slab_cell_mesh(unit3))
+    assert s.elem_area.sum() == pytest.approx(1.5, rel=1e-12) and np.all(s.elem_area > 0)
+    with pytest.raises(ParameterError, match="fan"):
+        SlabMeshSpec(L=3.0, fan="diagonal")
 
 
 @pytest.mark.parametrize("support, faces", [("sliding", "one"), ("bonded", "one"), ("free", "one"), ("free", "both")])

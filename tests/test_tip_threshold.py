@@ -20,7 +20,15 @@ def test_family_is_the_unit_fan_of_one_face_supported_cells():
     full, quick = tt.family(SimulationSpec(L=8.0)), tt.family(SimulationSpec(L=8.0, quick=True))
     assert full == tt.family(SimulationSpec(support="bonded", L=2.0)) == "unit-fan n_seg=8 r_min=1e-05 aspect=1"
     assert quick == "unit-fan n_seg=6 r_min=0.0001 aspect=1"
-    for spec in (SimulationSpec(L=3.0), SimulationSpec(L=1.0), SimulationSpec(support="free", L=4.0),
+    import dataclasses
+
+    @dataclasses.dataclass(frozen=True)
+    class UnitFan(SimulationSpec):
+        def fine_mesh(self):
+            return dataclasses.replace(super().fine_mesh(), fan="unit")
+
+    assert tt.family(UnitFan(L=3.0)) == full  # the same mesh about the tip as L = 8
+    for spec in (SimulationSpec(L=3.0), SimulationSpec(L=1.0), UnitFan(L=1.0), SimulationSpec(support="free", L=4.0),
                  SimulationSpec(support="free", L=4.0, faces="both"), SimulationSpec(L=8.0, l_r=1e-5)):
         assert tt.family(spec) is None, spec
 

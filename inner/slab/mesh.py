@@ -58,6 +58,11 @@ class SlabMeshSpec:
         Pieces of each ring (even, >= 2); sets the angular resolution at every scale.
     aspect
         Radial over tangential size of the ring cells.
+    fan
+        ``"auto"`` (the rule above) or ``"unit"``: isosceles fans with legs 1 whenever
+        ``L/2 >= 1``, so that every such cell has the same mesh about its top crease (for
+        ``1 < L/2 <= 1.5`` the parallelogram between the fans is then narrow; used by
+        ``benchmarks/unit_fan_cells.py``).
     """
 
     L: float = 2.0
@@ -65,6 +70,7 @@ class SlabMeshSpec:
     r_min_bottom: float = 0.05
     n_seg: int = 8
     aspect: float = 1.0
+    fan: str = "auto"
 
     def __post_init__(self):
         if not (math.isfinite(self.L) and self.L > 0):
@@ -77,6 +83,8 @@ class SlabMeshSpec:
             raise ParameterError(f"SlabMeshSpec.n_seg = {self.n_seg!r} must be even and >= 2")
         if not self.aspect > 0:
             raise ParameterError("SlabMeshSpec.aspect must be positive")
+        if self.fan not in ("auto", "unit"):
+            raise ParameterError(f"SlabMeshSpec.fan = {self.fan!r} must be 'auto' or 'unit'")
 
     @property
     def legs(self) -> tuple[float, float]:
@@ -84,6 +92,8 @@ class SlabMeshSpec:
         for ``1 <= L/2 <= 1.5``, else isosceles ``s = min(L/2, 1)`` with a parallelogram
         between the fans (see the module notes)."""
         w = 0.5 * self.L
+        if self.fan == "unit" and w >= 1.0:
+            return (1.0, 1.0)
         return (w, 1.0) if 1.0 <= w <= WIDE else (min(w, 1.0), min(w, 1.0))
 
     @property

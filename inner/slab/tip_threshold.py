@@ -39,12 +39,14 @@ def default_path() -> Path:
 def family(spec) -> str | None:
     """The tip-mesh family of a :class:`inner.slab.simulation.SimulationSpec`, or ``None`` when
     its top crease does not sit in the unit fan of a one-face supported cell (other fans, a
-    bottom crease, bending regularisation or a substrate change the tip's discretisation)."""
+    bottom crease, bending regularisation or a substrate change the tip's discretisation). The
+    unit fan: ``L = 2``, ``L/2 > 1.5``, or a fine mesh with ``fan="unit"`` and ``L/2 >= 1``."""
     if spec.support not in ("sliding", "bonded") or spec.faces != "one" or spec.substrate is not None:
         return None
-    if spec.l_r != 0.0 or not (spec.L == 2.0 or spec.L / 2 > 1.5):
-        return None
     m = spec.fine_mesh()
+    unit = spec.L == 2.0 or spec.L / 2 > 1.5 or (getattr(m, "fan", "auto") == "unit" and spec.L / 2 >= 1.0)
+    if spec.l_r != 0.0 or not unit:
+        return None
     return f"unit-fan n_seg={m.n_seg} r_min={m.r_min:g} aspect={m.aspect:g}"
 
 
