@@ -194,6 +194,46 @@ def fit_b(rows) -> dict:
             "cases": [f"{r['support']} L={r['L']:g} {r['faces']}" for r in use]}
 
 
+def run_specs(store: str, items) -> None:
+    """Compute and store the branches of ``items`` (``(spec, file name)``) not yet in
+    ``store``: serially, one thread each, the record of :func:`sulcasym.sweep.simulate_task`
+    with its wall time, written atomically."""
+    for k in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
+        os.environ.setdefault(k, "1")
+    import time
+
+    from inner.cache import write_text_atomic
+    from sulcasym.cli_common import json_safe
+    from sulcasym.sweep import simulate_task
+
+    c = load_cached_constants()
+    os.makedirs(store, exist_ok=True)
+    for spec, name in items:
+        path = os.path.join(store, name)
+        if os.path.exists(path):
+            continue
+        t0 = time.perf_counter()
+        rec = simulate_task(spec, c)
+        rec["task_seconds"] = time.perf_counter() - t0
+        write_text_atomic(path, json.dumps(json_safe(rec)))
+        print(f"{spec.support} L={spec.L:g}: {rec['task_seconds']:.0f} s, {rec['n_dofs']} dofs, alpha_fe_energy "
+              f"{rec['alpha_fe_energy']:.4f} (theory {rec['alpha_theory']:.4f})", flush=True)
+
+
+def store_script_args(doc: str, default_store: str, what: str, run_missing, argv=None):
+    """The command line shared by the scripts that add branches to the pooled fit:
+    ``[--sweep-store DIR] [--store DIR] [--run]``; runs ``run_missing(store)`` with ``--run``.
+    Returns ``(args, inner constants)``."""
+    p = argparse.ArgumentParser(description=doc.splitlines()[0])
+    p.add_argument("--sweep-store", default="runs/sweep-fig1c/results")
+    p.add_argument("--store", default=default_store)
+    p.add_argument("--run", action="store_true", help=f"compute the missing {what} branches first")
+    args = p.parse_args(argv)
+    if args.run:
+        run_missing(args.store)
+    return args, load_cached_constants()
+
+
 def launch(missing, outdir):
     exe = os.path.join(os.path.dirname(sys.executable), "sulcasym")
     env = dict(os.environ, OMP_NUM_THREADS="1", MKL_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1")

@@ -13,11 +13,8 @@ offset".
 
 from __future__ import annotations
 
-import argparse
-import json
 import os
 import sys
-import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
@@ -29,40 +26,14 @@ N_SEG = 12
 
 def run_missing(store: str) -> None:
     """Compute the ``n_seg = 12`` branches not yet in ``store`` (serially, one thread)."""
-    for k in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
-        os.environ.setdefault(k, "1")
     from inner.slab.simulation import SimulationSpec
-    from sulcasym.cli_common import json_safe
-    from sulcasym.constants import load_cached_constants
-    from sulcasym.sweep import simulate_task
 
-    os.makedirs(store, exist_ok=True)
-    for support, L in CASES:
-        path = os.path.join(store, f"{support}_L{L:g}_n{N_SEG}.json")
-        if os.path.exists(path):
-            continue
-        t0 = time.perf_counter()
-        rec = simulate_task(SimulationSpec(support=support, L=L, faces="one", quick=False, n_seg=N_SEG),
-                            load_cached_constants())
-        rec["n_seg"] = N_SEG
-        rec["task_seconds"] = time.perf_counter() - t0
-        with open(path + ".tmp", "w") as f:
-            json.dump(json_safe(rec), f)
-        os.replace(path + ".tmp", path)
-        print(f"{support} L={L:g}: {rec['task_seconds']:.0f} s, {rec['n_dofs']} dofs", flush=True)
+    nof.run_specs(store, [(SimulationSpec(support=s, L=L, faces="one", quick=False, n_seg=N_SEG),
+                           f"{s}_L{L:g}_n{N_SEG}.json") for s, L in CASES])
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--sweep-store", default="runs/sweep-fig1c/results")
-    p.add_argument("--store", default="runs/tip-mesh-n12")
-    p.add_argument("--run", action="store_true", help="compute the missing n_seg = 12 branches first")
-    args = p.parse_args(argv)
-    if args.run:
-        run_missing(args.store)
-    from sulcasym.constants import load_cached_constants
-
-    c = load_cached_constants()
+    args, c = nof.store_script_args(__doc__, "runs/tip-mesh-n12", f"n_seg = {N_SEG}", run_missing, argv)
     fine = {k: v for k, v in nof.load_runs([args.store]).items() if not k[3]}
     base = {k: v for k, v in nof.load_runs([args.sweep_store]).items() if k in fine}
     if not fine:

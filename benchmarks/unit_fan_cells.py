@@ -13,12 +13,9 @@ error for the family) and the table is printed. About 4 minutes per run on one i
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
-import json
 import os
 import sys
-import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
@@ -40,38 +37,11 @@ def _unit_fan_spec(support: str, L: float):
 
 def run_missing(store: str) -> None:
     """Compute the unit-fan branches not yet in ``store`` (serially, one thread)."""
-    for k in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
-        os.environ.setdefault(k, "1")
-    from sulcasym.cli_common import json_safe
-    from sulcasym.constants import load_cached_constants
-    from sulcasym.sweep import simulate_task
-
-    os.makedirs(store, exist_ok=True)
-    for support, L in CASES:
-        path = os.path.join(store, f"{support}_L{L:g}_unit_fan.json")
-        if os.path.exists(path):
-            continue
-        t0 = time.perf_counter()
-        rec = simulate_task(_unit_fan_spec(support, L), load_cached_constants())
-        rec["task_seconds"] = time.perf_counter() - t0
-        with open(path + ".tmp", "w") as f:
-            json.dump(json_safe(rec), f)
-        os.replace(path + ".tmp", path)
-        print(f"{support} L={L:g}: {rec['task_seconds']:.0f} s, {rec['n_dofs']} dofs, alpha_fe_energy "
-              f"{rec['alpha_fe_energy']:.4f} (theory {rec['alpha_theory']:.4f})", flush=True)
+    nof.run_specs(store, [(_unit_fan_spec(s, L), f"{s}_L{L:g}_unit_fan.json") for s, L in CASES])
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--sweep-store", default="runs/sweep-fig1c/results")
-    p.add_argument("--store", default="runs/unit-fan")
-    p.add_argument("--run", action="store_true", help="compute the missing unit-fan branches first")
-    args = p.parse_args(argv)
-    if args.run:
-        run_missing(args.store)
-    from sulcasym.constants import load_cached_constants
-
-    c = load_cached_constants()
+    args, c = nof.store_script_args(__doc__, "runs/unit-fan", "unit-fan", run_missing, argv)
     extra = nof.load_runs([args.store])
     if not extra:
         raise SystemExit(f"no unit-fan branches in {args.store} (use --run)")
