@@ -64,8 +64,25 @@ def load_runs(dirs) -> dict:
             continue
         key = (rec["support"], round(float(rec["L"]), 4), rec["faces"], bool(rec["quick"]))
         rec["_file"] = f
+        old = runs.get(key)
+        if old is not None and mesh_signature(old) + (record_fan(old),) != mesh_signature(rec) + (record_fan(rec),):
+            # another mesh of the same case (a refinement or unit-fan store beside the sweep's):
+            # the default mesh keeps the key, so a mixed listing cannot thin the pooled family
+            if _is_default_mesh(old) and not _is_default_mesh(rec):
+                print(f"note: {f} ({mesh_signature(rec)}, fan {record_fan(rec)}) left out: the case has "
+                      f"a default-mesh record ({old['_file']})")
+                continue
         runs[key] = rec
     return runs
+
+
+def _is_default_mesh(rec) -> bool:
+    """True if a record's fine mesh is the default of its resolution (and fan)."""
+    from inner.slab.simulation import SimulationSpec
+
+    m = rec.get("mesh", {})
+    spec = SimulationSpec(support=rec["support"], L=float(rec["L"]), faces=rec["faces"], quick=bool(rec["quick"]))
+    return mesh_signature(rec) == mesh_signature(spec.fine_mesh()) and m.get("fan", "auto") == "auto"
 
 
 def arrays(rec):
@@ -383,8 +400,7 @@ def write_tip_thresholds(common, constants, path, argv) -> None:
     import datetime
     import subprocess
 
-    from inner.slab.simulation import SimulationSpec
-    from inner.slab.tip_threshold import family, write
+    from inner.slab.tip_threshold import family_name, write
     from sulcasym import __version__
 
     fams = {}
@@ -393,7 +409,7 @@ def write_tip_thresholds(common, constants, path, argv) -> None:
         if not tabs:
             continue
         vals = sorted(t["eps_c"] + t["offset_free"] for t in tabs)
-        name = family(SimulationSpec(support="sliding", L=8.0, quick=quick))
+        name = family_name(*tabs[0]["mesh"])  # the mesh the pooled tables were fitted on
         fams[name] = {"eps_c_fe": float(np.median(vals)), "spread": [vals[0], vals[-1]],
                       "n_branches": len(tabs[0]["rows"]),
                       "branches": [f"{r['support']} L={r['L']:g}" for r in tabs[0]["rows"]],

@@ -4,6 +4,8 @@ Sliding ``L = 2.5, 3`` and bonded ``L = 3`` (``1 < L/2 <= 1.5``: by default a ce
 its diagonal, a tip mesh of their own) are run at full resolution with
 ``SlabMeshSpec(fan="unit")``: isosceles fans with legs 1 and a narrow parallelogram between
 them, so the mesh about the top crease is node for node that of ``L = 2`` and ``L/2 > 1.5``.
+(The override is not a :class:`SimulationSpec` field, so such specs must not go through
+``sulcasym sweep``, whose content address would not see it; this script stores them itself.)
 Their branches then join the pooled fit of ``benchmarks/next_order_fe.py`` (one ``eps_c``
 error for the family) and the table is printed. About 4 minutes per run on one idle core.
 

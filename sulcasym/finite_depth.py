@@ -143,8 +143,9 @@ TIP_WINDOWS = (((0.003, 0.1), ()), ((0.003, 0.15), (4,)), ((0.003, 0.2), (4, 5))
 def fit_with_threshold(h, eps0, eps_c_fe: float, window, powers=()) -> dict | None:
     """Energy route with the threshold held at ``eps_c_fe``: ``eps0 - eps_c_fe = h**2/(2 alpha)
     + kappa_E h**3 + sum_k c_k h**k`` (``k`` in ``powers``) over the window, least squares
-    relative to ``h**2`` (the weighting of :func:`fit_common_offset`, so that with its offset
-    this gives its per-branch values); ``None`` with fewer than ``3 + len(powers)`` points."""
+    relative to ``h**2`` (the weighting of :func:`fit_common_offset`: on the same points and
+    with its offset this gives its per-branch values); ``None`` with fewer than ``3 +
+    len(powers)`` points."""
     h, y = np.asarray(h, float), np.asarray(eps0, float) - eps_c_fe
     m = (h >= window[0]) & (h <= window[1])
     if m.sum() < 3 + len(powers):
@@ -171,7 +172,7 @@ def tip_mesh_keys(spec, h, eps0, path=None) -> dict:
     if entry is None:
         return out
     fits = [fit_with_threshold(h, eps0, entry["eps_c_fe"], w, p) for w, p in TIP_WINDOWS]
-    if fits[1] is None or any(f is None for f in fits):
+    if any(f is None for f in fits):
         return out | {"tip_mesh_note": "too few branch points in the tip-mesh fit windows"}
     return out | {"eps_c_fe_tip_mesh": entry["eps_c_fe"], "alpha_fe_energy_tip_mesh": fits[1]["alpha"],
                   "alpha_fe_energy_tip_mesh_spread": [min(f["alpha"] for f in fits), max(f["alpha"] for f in fits)],

@@ -10,7 +10,7 @@ import pytest
 from inner.slab import tip_threshold as tt
 from inner.slab.simulation import SimulationSpec
 from outer.errors import ParameterError, SulcasymError
-from sulcasym.finite_depth import TIP_WINDOWS, fit_with_threshold, tip_mesh_keys
+from sulcasym.finite_depth import fit_with_threshold, simulation_keys, tip_mesh_keys
 
 
 def test_family_is_the_unit_fan_of_one_face_supported_cells():
@@ -46,6 +46,8 @@ def test_packaged_file_has_both_default_families_with_provenance():
 @pytest.mark.parametrize("mutate, field", [
     (lambda d: d["families"][next(iter(d["families"]))].update(eps_c_fe=0.5), "eps_c_fe"),
     (lambda d: d["families"][next(iter(d["families"]))].update(spread=[0.0, 1.0]), "spread"),
+    (lambda d: d["families"][next(iter(d["families"]))].update(eps_c_fe=0.3526), "eps_c_inner"),
+    (lambda d: d["families"][next(iter(d["families"]))]["branches"].pop(), "branches"),
     (lambda d: d["families"][next(iter(d["families"]))].update(n_branches=1), "n_branches"),
     (lambda d: d.pop("provenance"), "provenance"),
     (lambda d: d.update(families={}), "families"),
@@ -92,7 +94,20 @@ def test_tip_mesh_keys_use_the_stored_threshold_and_say_why_not():
     assert k["alpha_fe_energy_tip_mesh"] == pytest.approx(2.38, rel=1e-9)
     lo, hi = k["alpha_fe_energy_tip_mesh_spread"]
     assert lo <= k["alpha_fe_energy_tip_mesh"] <= hi and (hi - lo) / 2.38 < 5e-3
-    assert len(TIP_WINDOWS) == 3
     other = tip_mesh_keys(SimulationSpec(L=3.0), h, ec + h**2 / 5.0)
     assert other["tip_mesh_family"] is None and math.isnan(other["alpha_fe_energy_tip_mesh"])
     assert "not a pooled family" in other["tip_mesh_note"]
+
+
+def test_simulate_record_carries_the_tip_mesh_keys():
+    # reason: the keys reach `simulate --json` through simulation_keys (the record's finite-depth
+    # part), with the theory's keys beside them; a refused pattern still gets them
+    from sulcasym.constants import load_cached_constants
+
+    spec = SimulationSpec(L=8.0, quick=True)
+    ec = tt.load()["families"][tt.family(spec)]["eps_c_fe"]
+    h = np.geomspace(0.003, 0.19, 16)
+    e0 = ec + h**2 / (2 * 2.3) + 0.2 * h**3
+    k = simulation_keys(spec, load_cached_constants(), h, e0 + h**2 / (2 * 2.3), e0)
+    assert k["alpha_fe_energy_tip_mesh"] == pytest.approx(2.3, rel=1e-9) and "kappa_theory" in k
+    assert k["tip_mesh_family"] == tt.family(spec) and k["tip_mesh_note"] == ""

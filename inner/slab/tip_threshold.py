@@ -36,6 +36,11 @@ def default_path() -> Path:
     return Path(str(resources.files("inner") / "data" / FILE))
 
 
+def family_name(n_seg: int, r_min: float, aspect: float) -> str:
+    """The key of the unit-fan family with this fine mesh."""
+    return f"unit-fan n_seg={n_seg} r_min={r_min:g} aspect={aspect:g}"
+
+
 def family(spec) -> str | None:
     """The tip-mesh family of a :class:`inner.slab.simulation.SimulationSpec`, or ``None`` when
     its top crease does not sit in the unit fan of a one-face supported cell (other fans, a
@@ -47,7 +52,7 @@ def family(spec) -> str | None:
     unit = spec.L == 2.0 or spec.L / 2 > 1.5 or (getattr(m, "fan", "auto") == "unit" and spec.L / 2 >= 1.0)
     if spec.l_r != 0.0 or not unit:
         return None
-    return f"unit-fan n_seg={m.n_seg} r_min={m.r_min:g} aspect={m.aspect:g}"
+    return family_name(m.n_seg, m.r_min, m.aspect)
 
 
 def _fail(path, msg):
@@ -56,8 +61,10 @@ def _fail(path, msg):
 
 def validate(data, path) -> dict:
     """``data`` checked: ``families`` maps a family name to ``eps_c_fe`` (a strain in (0.3,
-    0.4)), its ``spread`` ``[lo, hi]`` around it, and ``n_branches >= 2``; ``provenance`` is
-    an object with ``command``, ``version`` and ``date``."""
+    0.4) within 2e-5 of the ``eps_c_inner`` it was fitted against: the tip's error is a few
+    1e-6), its ``spread`` ``[lo, hi]`` around it (narrower than 1e-5), ``n_branches >= 2``
+    (the length of ``branches`` when listed); ``provenance`` is an object with ``command``,
+    ``version`` and ``date``."""
     if not isinstance(data, dict):
         _fail(path, f"the file must hold a JSON object, got {type(data).__name__}")
     prov = data.get("provenance")
@@ -72,11 +79,16 @@ def validate(data, path) -> dict:
         e, s, n = f.get("eps_c_fe"), f.get("spread"), f.get("n_branches")
         if not (isinstance(e, (int, float)) and not isinstance(e, bool) and 0.3 < e < 0.4):
             _fail(path, f"family {name!r}: eps_c_fe = {e!r} must be a strain in (0.3, 0.4)")
+        ei = f.get("eps_c_inner")
+        if not (isinstance(ei, (int, float)) and not isinstance(ei, bool) and abs(e - ei) < 2e-5):
+            _fail(path, f"family {name!r}: eps_c_inner = {ei!r} must be a strain within 2e-5 of eps_c_fe")
         if not (isinstance(s, list) and len(s) == 2 and all(isinstance(x, (int, float)) for x in s)
-                and s[0] <= e <= s[1] and s[1] - s[0] < 1e-4):
-            _fail(path, f"family {name!r}: spread = {s!r} must be [lo, hi] around eps_c_fe, narrower than 1e-4")
+                and s[0] <= e <= s[1] and s[1] - s[0] < 1e-5):
+            _fail(path, f"family {name!r}: spread = {s!r} must be [lo, hi] around eps_c_fe, narrower than 1e-5")
         if not (isinstance(n, int) and not isinstance(n, bool) and n >= 2):
             _fail(path, f"family {name!r}: n_branches = {n!r} must be an integer >= 2")
+        if "branches" in f and (not isinstance(f["branches"], list) or len(f["branches"]) != n):
+            _fail(path, f"family {name!r}: branches must list the n_branches = {n} branches")
     return data
 
 
@@ -108,7 +120,9 @@ def lookup(spec, path=None) -> tuple[dict | None, str]:
     """``(entry, note)``: the family entry of ``spec`` from the file, or ``None`` and why not."""
     name = family(spec)
     if name is None:
-        return None, "the tip mesh of this cell is not a pooled family (docs/next_order.md, 'The tip offset')"
+        return None, ("the tip mesh of this cell is not a pooled family: the unit fan of a one-face sliding or "
+                      "bonded cell with L = 2 or L/2 > 1.5, no bending regularisation, no substrate "
+                      "(docs/next_order.md, 'The tip offset'; 1 < L/2 <= 1.5: SlabMeshSpec(fan='unit'))")
     try:
         data = load(path)
     except SulcasymError as exc:
