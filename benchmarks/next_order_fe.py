@@ -65,24 +65,30 @@ def load_runs(dirs) -> dict:
         key = (rec["support"], round(float(rec["L"]), 4), rec["faces"], bool(rec["quick"]))
         rec["_file"] = f
         old = runs.get(key)
-        if old is not None and mesh_signature(old) + (record_fan(old),) != mesh_signature(rec) + (record_fan(rec),):
+        if old is not None and record_mesh(old) != record_mesh(rec):
             # another mesh of the same case (a refinement or unit-fan store beside the sweep's):
             # the default mesh keeps the key, so a mixed listing cannot thin the pooled family
             if _is_default_mesh(old) and not _is_default_mesh(rec):
-                print(f"note: {f} ({mesh_signature(rec)}, fan {record_fan(rec)}) left out: the case has "
+                print(f"note: {f} ({mesh_signature(record_mesh(rec))}, fan {record_fan(rec)}) left out: the case has "
                       f"a default-mesh record ({old['_file']})")
                 continue
         runs[key] = rec
     return runs
 
 
+def record_mesh(rec):
+    """The fine mesh of a stored record, as a :class:`inner.slab.mesh.SlabMeshSpec`."""
+    from inner.slab.mesh import SlabMeshSpec
+
+    return SlabMeshSpec(**rec["mesh"])
+
+
 def _is_default_mesh(rec) -> bool:
-    """True if a record's fine mesh is the default of its resolution (and fan)."""
+    """True if a record's fine mesh is the default of its resolution."""
     from inner.slab.simulation import SimulationSpec
 
-    m = rec.get("mesh", {})
     spec = SimulationSpec(support=rec["support"], L=float(rec["L"]), faces=rec["faces"], quick=bool(rec["quick"]))
-    return mesh_signature(rec) == mesh_signature(spec.fine_mesh()) and m.get("fan", "auto") == "auto"
+    return record_mesh(rec) == spec.fine_mesh()
 
 
 def arrays(rec):
@@ -291,33 +297,24 @@ def print_table(rows, bfit):
           f"(leave-one-out {bfit.get('leave_one_out')}, chi2/dof {bfit.get('chi2_per_dof', float('nan')):.2f})")
 
 
-def tip_fan(L: float) -> str:
-    """The top crease's fan in :func:`inner.slab.mesh.slab_cell_mesh`: ``"unit"`` when it is
-    the isosceles fan with legs 1 (``L = 2`` or ``L/2 > 1.5``: the same mesh about the tip for
-    every such period), else ``"L=..."`` (a smaller isosceles fan, legs ``L/2 < 1``, or a cell
-    half cut by its diagonal, ``1 < L/2 <= 1.5``)."""
-    return "unit" if (L == 2.0 or L / 2 > 1.5) else f"L={L:g}"
-
-
 def record_fan(rec: dict) -> str:
-    """:func:`tip_fan` of a stored record, with its mesh's ``fan`` option (``"unit"``: legs 1
-    whenever ``L/2 >= 1``, :class:`inner.slab.mesh.SlabMeshSpec`)."""
-    L = float(rec["L"])
-    return "unit" if rec.get("mesh", {}).get("fan") == "unit" and L / 2 >= 1 else tip_fan(L)
+    """The top crease's fan of a stored record: ``"unit"`` (the isosceles fan with legs 1,
+    :attr:`inner.slab.mesh.SlabMeshSpec.unit_fan`: the same mesh about the tip for every such
+    cell), else ``"L=..."`` (a fan of the cell's own)."""
+    return "unit" if record_mesh(rec).unit_fan else f"L={float(rec['L']):g}"
 
 
 # TIP_WINDOWS' powers are of h; the pooled fit's extra powers multiply h^2/(2 alpha)
 POOL_WINDOWS = tuple((w, tuple(k - 2 for k in ks)) for w, ks in TIP_WINDOWS)
 
 
-def mesh_signature(rec_or_spec) -> tuple:
-    """``(n_seg, r_min, aspect)`` of a stored record's fine mesh (or of a mesh spec)."""
-    m = rec_or_spec.get("mesh", {}) if isinstance(rec_or_spec, dict) else rec_or_spec
-    get = m.get if isinstance(m, dict) else (lambda k: getattr(m, k, None))
-    return (get("n_seg"), float(get("r_min") or 0.0), float(get("aspect") or 0.0))
+def mesh_signature(m) -> tuple:
+    """``(n_seg, r_min, aspect)`` of a :class:`inner.slab.mesh.SlabMeshSpec`: what the tip mesh
+    of a unit-fan cell depends on (the tip-threshold family)."""
+    return (m.n_seg, float(m.r_min), float(m.aspect))
 
 
-def smallest_point_offsets(runs, constants, n: int = 3, eps_c_energy: float | None = None) -> list:
+def smallest_point_offsets(runs, constants, eps_c_energy: float, n: int = 3) -> list:
     """Per one-face branch: the mean of ``eps0 - eps_c - h^2/(2 alpha) - kappa_E h^3`` over its
     ``n`` smallest depths (the tip's ``eps_c`` error plus ``O(h^4)``; against the inner
     ``eps_c`` and ``eps_c_energy``), with its tip-mesh family and mesh."""
@@ -329,11 +326,10 @@ def smallest_point_offsets(runs, constants, n: int = 3, eps_c_energy: float | No
         h, _, eps0, _ = arrays(runs[k])
         o = np.argsort(h)[:n]
         d = eps0[o] - constants.eps_c - h[o] ** 2 / (2 * th.alpha) - th.kappa_energy_route * h[o] ** 3
-        e_en = eps_c_energy
         out.append({"support": k[0], "L": k[1], "quick": k[3], "fan": record_fan(runs[k]),
-                    "mesh": mesh_signature(runs[k]), "h": [float(x) for x in h[o]],
+                    "mesh": mesh_signature(record_mesh(runs[k])), "h": [float(x) for x in h[o]],
                     "offset_vs_eps_c": float(d.mean()),
-                    "offset_vs_eps_c_energy": float(d.mean() + constants.eps_c - e_en) if e_en else None})
+                    "offset_vs_eps_c_energy": float(d.mean() + constants.eps_c - eps_c_energy)})
     return out
 
 
@@ -346,7 +342,7 @@ def common_offset_table(runs, constants, quick=False, window=(0.003, 0.15), powe
 
     want = mesh_signature(mesh if mesh is not None else SimulationSpec(quick=quick).fine_mesh())
     keys = sorted(k for k in runs if k[3] == quick and k[2] == "one" and record_fan(runs[k]) == "unit"
-                  and k[0] in ("sliding", "bonded") and mesh_signature(runs[k]) == want)
+                  and k[0] in ("sliding", "bonded") and mesh_signature(record_mesh(runs[k])) == want)
     if len(keys) < 2:
         raise ValueError(f"fewer than two branches on the tip mesh {want}")
     ths = [next_order(k[1], k[0], k[2], constants) for k in keys]
@@ -366,7 +362,8 @@ def common_offset_table(runs, constants, quick=False, window=(0.003, 0.15), powe
         y = eps0[m] - free["offset"]
         two = relative_residuals(h[m], y, ec, th.alpha, th.kappa_energy_route, "energy")
         one = relative_residuals(h[m], y, ec, th.alpha, 0.0, "energy")
-        rows.append({"worst_two_term": float(np.max(np.abs(two))), "worst_leading": float(np.max(np.abs(one))),"support": k[0], "L": k[1], "faces": k[2], "alpha": th.alpha, "kappa_E": th.kappa_energy_route,
+        rows.append({"worst_two_term": float(np.max(np.abs(two))), "worst_leading": float(np.max(np.abs(one))),
+                     "support": k[0], "L": k[1], "faces": k[2], "alpha": th.alpha, "kappa_E": th.kappa_energy_route,
                      "alpha_fe_free": free["alpha_fe"][i], "kappa_E_fe": free["kappa_fe"][i],
                      "alpha_fe_held": held["alpha_fe"][i], "rms_free": free["rms_per_branch"][i],
                      "rms_held": held["rms_per_branch"][i], "alpha_fe_b": bfit["alpha_fe"][i],
@@ -450,11 +447,10 @@ def main(argv=None):
           "- kappa_E h^3; against eps_c and eps_c_energy of the inner cache):")
     from inner.cache import load as load_inner_cache
 
-    sp = smallest_point_offsets(runs, c, eps_c_energy=load_inner_cache()["eps_c_energy"])
+    sp = smallest_point_offsets(runs, c, load_inner_cache()["eps_c_energy"])
     for r in sp:
         print(f"  {r['support']:8s} L={r['L']:<5g} {'quick' if r['quick'] else 'full '} fan {r['fan']:7s} mesh {r['mesh']}: "
-              f"{r['offset_vs_eps_c']:+.2e} / {r['offset_vs_eps_c_energy']:+.2e}" if r["offset_vs_eps_c_energy"] is not None
-              else f"  {r['support']} L={r['L']:g}: {r['offset_vs_eps_c']:+.2e}")
+              f"{r['offset_vs_eps_c']:+.2e} / {r['offset_vs_eps_c_energy']:+.2e}")
     common = []
     for quick in (False, True):
         for window, powers in POOL_WINDOWS:

@@ -217,7 +217,7 @@ def fit_common_offset(branches, eps_c: float, window, powers=(2,), kappa="free",
         raise ValueError("kappa must be 'free', 'theory' or 'b'")
     lo, hi = window
     cols_per = 1 + (kappa == "free") + len(powers)
-    rows, ys, blocks = [], [], []
+    ys, blocks = [], []
     for j, (h, e0, al, kE) in enumerate(branches):
         h, e0 = np.asarray(h, float), np.asarray(e0, float)
         m = (h >= lo) & (h <= hi)

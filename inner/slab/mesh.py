@@ -97,6 +97,12 @@ class SlabMeshSpec:
         return (w, 1.0) if 1.0 <= w <= WIDE else (min(w, 1.0), min(w, 1.0))
 
     @property
+    def unit_fan(self) -> bool:
+        """True when the top crease sits in the isosceles fan with legs 1: the same mesh about
+        the tip for every such cell (:mod:`inner.slab.tip_threshold`)."""
+        return self.legs == (1.0, 1.0)
+
+    @property
     def ratio(self) -> float:
         """Ring ratio ``q``: radial step ``(q - 1) r d`` equals ``aspect`` times the piece
         ``r |diag| / n_seg`` (``d`` the corner-to-diagonal distance)."""

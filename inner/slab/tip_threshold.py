@@ -49,8 +49,7 @@ def family(spec) -> str | None:
     if spec.support not in ("sliding", "bonded") or spec.faces != "one" or spec.substrate is not None:
         return None
     m = spec.fine_mesh()
-    unit = spec.L == 2.0 or spec.L / 2 > 1.5 or (getattr(m, "fan", "auto") == "unit" and spec.L / 2 >= 1.0)
-    if spec.l_r != 0.0 or not unit:
+    if spec.l_r != 0.0 or not m.unit_fan:
         return None
     return family_name(m.n_seg, m.r_min, m.aspect)
 

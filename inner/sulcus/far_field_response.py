@@ -85,7 +85,7 @@ class DrivenSulcusDomain(SulcusDomain):
         dd = c.dirichlet
         return replace(c, values=lambda e: c.values(e) + self._extra(e)[dd],
                        dvalues=lambda e: c.dvalues(e) + self._dextra(e)[dd],
-                       direction=lambda e: self.direction(e))
+                       direction=self.direction)
 
     def surface_shift(self) -> float:
         """``u2`` of the added field at the origin (the translation the tip depth is measured
