@@ -37,8 +37,9 @@ import numpy as np
 
 from inner.sulcus.multipole import dipole_from_energy_slope
 from sulcasym.constants import load_cached_constants
+from outer.errors import ParameterError
 from sulcasym.finite_depth import (TIP_WINDOWS, constrained_alpha, cubic_fit, fit_b as fit_b_case,
-                                   fit_common_offset, relative_residuals, windows)
+                                   fit_common_offset, relative_residuals, resolved_fits, windows)
 from sulcasym.next_order import next_order
 from sulcasym.theory import alpha
 
@@ -333,11 +334,11 @@ def smallest_point_offsets(runs, constants, eps_c_energy: float, n: int = 3) -> 
     return out
 
 
-def common_offset_table(runs, constants, quick=False, window=(0.003, 0.15), powers=(2,), mesh=None):
-    """The pooled fits of the one-face supported branches whose tip mesh is the unit fan with
-    the mesh ``mesh`` (default: the ``quick`` or full default; the same mesh about the tip, so
-    the same discretisation error of ``eps_c``; other fans need other offsets, see
-    :func:`smallest_point_offsets`)."""
+def unit_fan_branches(runs, constants, quick=False, mesh=None):
+    """The one-face supported branches whose top crease sits in the unit fan of the mesh ``mesh``
+    (default: the ``quick`` or full default): ``(mesh signature, keys, theories, branches)``,
+    each branch ``(h, eps0, alpha, kappa_E)`` as :func:`sulcasym.finite_depth.fit_common_offset`
+    takes it."""
     from inner.slab.simulation import SimulationSpec
 
     want = mesh_signature(mesh if mesh is not None else SimulationSpec(quick=quick).fine_mesh())
@@ -350,6 +351,100 @@ def common_offset_table(runs, constants, quick=False, window=(0.003, 0.15), powe
     for k, th in zip(keys, ths):
         h, _, eps0, _ = arrays(runs[k])
         br.append((h, eps0, th.alpha, th.kappa_energy_route))
+    return want, keys, ths, br
+
+
+def resolved_table(keys, ths, br, eps_c: float) -> dict:
+    """The resolved fits (:func:`sulcasym.finite_depth.resolved_fits`) of branches that share
+    one ``eps_c`` offset (a single branch: its own offset): per case ``alpha_fe`` with the cubic
+    held at the theory's and free, ``kappa_E`` free, all as ``[median, min, max]`` over the
+    windows, and the worst residuals for ``h <= 0.05`` with the median offset removed; with
+    several branches also one common ``b`` per window."""
+    kinds = {"held": "theory", "free": "free"}
+    parts = [(th.kappa_depth / 2, th.quadrupole_strain) for th in ths]
+    if len(br) > 1:
+        kinds["b"] = "b"
+    res = {name: resolved_fits(lambda w, n, kind=kind: fit_common_offset(
+        br, eps_c, w, tuple(range(2, 2 + n)), kind, b_parts=parts)) for name, kind in kinds.items()}
+    if not res["held"] or not res["free"]:
+        raise ValueError("too few branch points for the resolved fits")
+    stat = lambda v: [float(np.median(v)), float(np.min(v)), float(np.max(v))]
+    offset = float(np.median([r["fit"]["offset"] for r in res["held"]]))
+    rows = []
+    for i, (k, th) in enumerate(zip(keys, ths)):
+        h, eps0 = br[i][0], br[i][1]
+        m = h <= 0.05
+        y = eps0[m] - offset
+        rows.append({
+            "support": k[0], "L": k[1], "faces": k[2], "quick": k[3], "alpha": th.alpha, "kappa_E": th.kappa_energy_route,
+            "alpha_fe_held": stat([r["fit"]["alpha_fe"][i] for r in res["held"]]),
+            "alpha_fe_free": stat([r["fit"]["alpha_fe"][i] for r in res["free"]]),
+            "kappa_E_fe": stat([r["fit"]["kappa_fe"][i] for r in res["free"]]),
+            "worst_two_term": float(np.max(np.abs(relative_residuals(h[m], y, eps_c, th.alpha, th.kappa_energy_route)))),
+            "worst_leading": float(np.max(np.abs(relative_residuals(h[m], y, eps_c, th.alpha, 0.0)))),
+            "worst_resummed": float(np.max(np.abs((y - th.energy_zero_strain(h[m], eps_c, resummed=True))
+                                                  / (h[m] ** 2 / abs(th.alpha)))))})
+    out = {"rows": rows, "offset": offset, "eps_c": eps_c,
+           "fits": {name: [{"window": r["window"], "n_extra": r["n_extra"], "rms": r["fit"]["rms"],
+                            "offset": r["fit"]["offset"], **({"b": r["fit"]["b"]} if name == "b" else {})}
+                           for r in v] for name, v in res.items()}}
+    if "b" in res:
+        out["b"] = stat([r["fit"]["b"] for r in res["b"]])
+    return out
+
+
+def resolved_pool(runs, constants, quick=False, mesh=None) -> dict:
+    """:func:`resolved_table` of the unit-fan family (:func:`unit_fan_branches`), with its keys."""
+    _, keys, ths, br = unit_fan_branches(runs, constants, quick, mesh)
+    return resolved_table(keys, ths, br, constants.eps_c) | {"keys": [list(k) for k in keys]}
+
+
+def own_offset_tables(runs, constants, exclude=()) -> list:
+    """:func:`resolved_table` of every branch not in ``exclude``, each with its own offset."""
+    out = []
+    for k in sorted(runs):
+        if k in exclude:
+            continue
+        try:
+            th = next_order(k[1], k[0], k[2], constants)
+            h, _, eps0, _ = arrays(runs[k])
+            t = resolved_table([k], [th], [(h, eps0, th.alpha, th.kappa_energy_route)], constants.eps_c)
+        except (ValueError, ParameterError) as exc:
+            print(f"own offset, {k}: {exc}")
+            continue
+        t["fan"] = record_fan(runs[k])
+        out.append(t)
+    return out
+
+
+def print_resolved(title: str, tables: list) -> None:
+    """One markdown table of :func:`resolved_table` results (``[median, min, max]`` columns)."""
+    pct = lambda v, a: f"{v[0] / a - 1:+.1%} ({v[1] / a - 1:+.1%} .. {v[2] / a - 1:+.1%})"
+    print(f"\n{title}")
+    print("| case | offset vs inner eps_c | alpha theory | alpha_fe, cubic held | alpha_fe, cubic free | "
+          "kappa_E FE / theory | extra powers | worst two-term / leading / resummed, h <= 0.05 |")
+    print("|---|---|---|---|---|---|---|---|")
+    for t in tables:
+        n_extra = "/".join(str(r["n_extra"]) for r in t["fits"]["held"])
+        for r in t["rows"]:
+            a, kf = r["alpha"], r["kappa_E_fe"]
+            print(f"| {r['support']} L={r['L']:g} {r['faces']}{' (quick)' if r['quick'] else ''} | {t['offset']:+.2e} | "
+                  f"{a:.4f} | {pct(r['alpha_fe_held'], a)} | {pct(r['alpha_fe_free'], a)} | "
+                  f"{kf[0]:.3g} ({kf[1]:.3g} .. {kf[2]:.3g}) / {r['kappa_E']:.3g} | {n_extra} | "
+                  f"{r['worst_two_term']:.3f} / {r['worst_leading']:.3f} / {r['worst_resummed']:.3f} |")
+        if "b" in t:
+            fb = t["fits"]["b"]
+            print(f"one b for all, per window (h_hi: b, extra powers, rms): "
+                  + "; ".join(f"{f['window'][1]:g}: {f['b']:+.2f}, {f['n_extra']}, {f['rms']:.1e}" for f in fb)
+                  + f" -> b = {t['b'][0]:+.2f} ({t['b'][1]:+.2f} .. {t['b'][2]:+.2f})")
+
+
+def common_offset_table(runs, constants, quick=False, window=(0.003, 0.15), powers=(2,), mesh=None):
+    """The pooled fits of the one-face supported branches whose tip mesh is the unit fan with
+    the mesh ``mesh`` (default: the ``quick`` or full default; the same mesh about the tip, so
+    the same discretisation error of ``eps_c``; other fans need other offsets, see
+    :func:`smallest_point_offsets`)."""
+    want, keys, ths, br = unit_fan_branches(runs, constants, quick, mesh)
     ec = constants.eps_c
     free = fit_common_offset(br, ec, window, powers, "free")
     held = fit_common_offset(br, ec, window, powers, "theory")
@@ -460,10 +555,24 @@ def main(argv=None):
                 print(f"common tip offset ({'quick' if quick else 'full'}, {window}): {exc}")
                 continue
             print_common(common[-1])
+    resolved, pooled = [], set()
+    for quick in (False, True):
+        try:
+            resolved.append(resolved_pool(runs, c, quick))
+        except ValueError as exc:
+            print(f"resolved fits ({'quick' if quick else 'full'}): {exc}")
+            continue
+        pooled.update(tuple(k) for k in resolved[-1]["keys"])
+        print_resolved(f"Resolved fits, common tip offset, {'quick' if quick else 'full'} meshes (unit fan)",
+                       resolved[-1:])
+    own = own_offset_tables(runs, c, exclude=pooled)
+    print_resolved("Resolved fits, each branch with its own offset (the cells with tip fans of their own, "
+                   "the unsupported slab)", own)
     if args.out:
         with open(args.out, "w") as f:
             json.dump({"rows": rows, "b_fit": bfit, "b_inner": c.b, "eps_c": c.eps_c, "a": c.a,
-                       "common_tip_offset": common, "smallest_point_offsets": sp}, f, indent=1)
+                       "common_tip_offset": common, "smallest_point_offsets": sp,
+                       "resolved_common_offset": resolved, "resolved_own_offset": own}, f, indent=1)
     if args.write_tip_thresholds:
         write_tip_thresholds(common, c, args.write_tip_thresholds, argv if argv is not None else sys.argv[1:])
     return rows, bfit

@@ -45,6 +45,8 @@ def main(argv=None):
         mesh = SimulationSpec(quick=False, n_seg=n_seg).fine_mesh()
         for window, powers in nof.POOL_WINDOWS:
             nof.print_common(nof.common_offset_table(runs, c, False, window, powers, mesh=mesh))
+        nof.print_resolved(f"Resolved fits (higher orders free), common tip offset, {label}",
+                           [nof.resolved_pool(runs, c, mesh=mesh)])
 
 
 if __name__ == "__main__":

@@ -53,6 +53,8 @@ def main(argv=None):
           f"+ the sweep's own")
     for window, powers in nof.POOL_WINDOWS:
         nof.print_common(nof.common_offset_table(runs, c, False, window, powers))
+    nof.print_resolved("Resolved fits (higher orders free, sulcasym.finite_depth.resolved_fits), common tip offset, "
+                       "unit-fan cells", [nof.resolved_pool(runs, c)])
 
 
 if __name__ == "__main__":

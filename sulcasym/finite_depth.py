@@ -17,6 +17,13 @@ Fits (uniform weights in strain, over a window ``h_lo <= h <= h_hi``):
 - *constrained*: ``eps_c`` at the inner value and the cubic held at the theory's ``kappa``
   (``kappa_E``), one parameter ``alpha`` (closed-form least squares).
 
+- *resolved* (:func:`resolved_fits`): the fits above leave out the ``h**4, h**5, ...`` terms,
+  which at ``h ~ 0.03-0.1`` are as large as the cubic (the FE's residuals say so: with them
+  left out the rms is 3-30 times the point-to-point scatter of the branch). Left out, they are
+  folded into the fitted cubic and bias it and ``alpha``. So for each window ``[h_lo, h_hi]``
+  the number of free extra powers is chosen by the corrected Akaike criterion (:func:`aicc`):
+  enough to resolve the higher-order terms instead of absorbing them into the cubic, no more
+  than the points support. The spread is over the windows.
 - *common tip offset* (:func:`fit_common_offset`): several branches computed with the same crease
   tip mesh share one discretisation error of ``eps_c`` (the crease's own, local to the tip fan;
   on a geometrically graded fan it does not depend on ``h``); fitting it jointly, instead of an
@@ -29,10 +36,13 @@ a law is reported in units of the leading term's scale ``h**2/|alpha|`` (the iss
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 __all__ = ["windows", "cubic_fit", "constrained_alpha", "fit_b", "relative_residuals", "finite_depth_record",
-           "simulation_keys", "fit_common_offset", "fit_with_threshold", "tip_mesh_keys", "TIP_WINDOWS"]
+           "simulation_keys", "fit_common_offset", "fit_with_threshold", "tip_mesh_keys", "TIP_WINDOWS",
+           "resolved_fits", "RESOLVED_H_HI"]
 
 ROUTES = ("energy", "direct")
 _FACTOR = {"energy": 0.5, "direct": 1.0}  # leading coefficient is FACTOR / alpha
@@ -135,65 +145,126 @@ def finite_depth_record(h, eps, eps0, theory, eps_c: float, h_lo: float, h_check
     return out
 
 
-#: The windows (``h`` range, extra powers beyond the cubic) of the pooled and tip-mesh fits;
-#: the second is the one reported, the three give the spread.
+#: The windows (``h`` range, extra powers beyond the cubic) of the pooled fits that fix the
+#: stored tip thresholds (:mod:`inner.slab.tip_threshold`); the offset they give agrees with
+#: that of :func:`resolved_fits` to 5e-8 (docs/next_order.md).
 TIP_WINDOWS = (((0.003, 0.1), ()), ((0.003, 0.15), (4,)), ((0.003, 0.2), (4, 5)))
 
 
-def fit_with_threshold(h, eps0, eps_c_fe: float, window, powers=()) -> dict | None:
+#: Upper ends of the windows of :func:`resolved_fits` (lower end 0.003: below it the FE's
+#: branches have no points).
+RESOLVED_H_HI = (0.04, 0.05, 0.08, 0.1)
+
+
+def aicc(fit: dict) -> float:
+    """The corrected Akaike criterion of a least-squares fit with ``n`` points, ``n_par``
+    parameters and residual ``rms``: ``n ln(rms**2) + 2 k + 2 k (k + 1) / (n - k - 1)``."""
+    n, k = fit["n"], fit["n_par"]
+    if n - k - 1 <= 0:
+        return float("inf")
+    if fit["rms"] <= 0:  # an exact fit: nothing left to resolve
+        return float("-inf")
+    return n * math.log(fit["rms"] ** 2) + 2 * k + 2 * k * (k + 1) / (n - k - 1)
+
+
+def resolved_fits(fit, h_his=RESOLVED_H_HI, h_lo: float = 0.003, max_extra: int = 4) -> list:
+    """For each window ``[h_lo, h_hi]``, the fit whose number of extra powers (``0 ..
+    max_extra``) has the smallest :func:`aicc`: enough terms to resolve the higher orders, no
+    more than the points support.
+
+    ``fit(window, n_extra)`` returns a dict with ``rms``, ``n`` and ``n_par`` (or ``None`` or
+    raises ``ValueError`` when there are too few points). Returns ``[{"window", "n_extra",
+    "fit"}]`` for the windows where at least one fit exists (module notes).
+    """
+    out = []
+    for hi in h_his:
+        tried = []
+        for n in range(max_extra + 1):
+            try:
+                f = fit((h_lo, hi), n)
+            except ValueError:
+                f = None
+            if f is not None and np.isfinite(aicc(f)):
+                tried.append((aicc(f), n, f))
+        if tried:
+            _, n, f = min(tried, key=lambda t: t[0])
+            out.append({"window": [h_lo, hi], "n_extra": n, "fit": f})
+    return out
+
+
+def fit_with_threshold(h, eps0, eps_c_fe: float, window, powers=(), kappa: float | None = None) -> dict | None:
     """Energy route with the threshold held at ``eps_c_fe``: ``eps0 - eps_c_fe = h**2/(2 alpha)
     + kappa_E h**3 + sum_k c_k h**k`` (``k`` in ``powers``) over the window, least squares
     relative to ``h**2`` (the weighting of :func:`fit_common_offset`: on the same points and
-    with its offset this gives its per-branch values); ``None`` with fewer than ``3 +
-    len(powers)`` points."""
+    with its offset this gives its per-branch values); ``kappa`` given: the cubic held at it.
+    Also ``rms`` (units of ``h**2/(2 alpha)``), ``n`` and ``n_par`` (for :func:`aicc`). ``None``
+    with fewer than ``3 + len(powers)`` points."""
     h, y = np.asarray(h, float), np.asarray(eps0, float) - eps_c_fe
     m = (h >= window[0]) & (h <= window[1])
     if m.sum() < 3 + len(powers):
         return None
     hm = h[m]
-    X = np.column_stack([np.ones(hm.size), hm] + [hm ** (k - 2) for k in powers])
-    c, *_ = np.linalg.lstsq(X, y[m] / hm**2, rcond=None)
-    return {"alpha": float(0.5 / c[0]), "kappa": float(c[1]), "n": int(m.sum())}
+    Y = y[m] / hm**2 - (0.0 if kappa is None else kappa * hm)
+    X = np.column_stack([np.ones(hm.size)] + ([hm] if kappa is None else []) + [hm ** (k - 2) for k in powers])
+    c, *_ = np.linalg.lstsq(X, Y, rcond=None)
+    rms = float(np.sqrt(np.mean((X @ c - Y) ** 2)) / abs(c[0]))  # units of h^2/(2 alpha)
+    return {"alpha": float(0.5 / c[0]), "kappa": float(c[1]) if kappa is None else float(kappa), "n": int(m.sum()),
+            "rms": rms, "n_par": X.shape[1]}
 
 
-def tip_mesh_keys(spec, h, eps0, path=None) -> dict:
+def _resolved_stats(fits: list, key: str) -> tuple[float, list]:
+    """Median and ``[min, max]`` of ``fit[key]`` over :func:`resolved_fits` results."""
+    v = [f["fit"][key] for f in fits]
+    return (float(np.median(v)), [float(min(v)), float(max(v))]) if v else (float("nan"), [float("nan")] * 2)
+
+
+def tip_mesh_keys(spec, h, eps0, path=None, kappa_theory: float | None = None) -> dict:
     """One run's energy route with the threshold held at the FE's own value for its tip mesh
-    (:mod:`inner.slab.tip_threshold`, pooled over the stored branches of the family): keys
-    ``tip_mesh_family``, ``eps_c_fe_tip_mesh``, ``alpha_fe_energy_tip_mesh`` and
-    ``kappa_fe_energy_tip_mesh`` (window ``TIP_WINDOWS[1]``) with ``*_spread`` over
-    :data:`TIP_WINDOWS`, and ``tip_mesh_note`` (empty, or why there is no such fit)."""
+    (:mod:`inner.slab.tip_threshold`, pooled over the stored branches of the family), by the
+    resolved fits (:func:`resolved_fits`: extra powers by AICc, median over the windows
+    :data:`RESOLVED_H_HI`, ``*_spread`` their range): keys ``tip_mesh_family``,
+    ``eps_c_fe_tip_mesh``, ``alpha_fe_energy_tip_mesh`` and ``kappa_fe_energy_tip_mesh`` (cubic
+    free); with ``kappa_theory`` also ``alpha_fe_constrained_energy_tip_mesh`` (cubic held at
+    the theory's ``kappa_E``); and ``tip_mesh_note`` (empty, or why there is no such fit)."""
     from inner.slab.tip_threshold import lookup
 
     entry, note = lookup(spec, path)
     nan2 = [float("nan")] * 2
     out = {"tip_mesh_family": entry["family"] if entry else None, "eps_c_fe_tip_mesh": float("nan"),
            "alpha_fe_energy_tip_mesh": float("nan"), "alpha_fe_energy_tip_mesh_spread": nan2,
-           "kappa_fe_energy_tip_mesh": float("nan"), "kappa_fe_energy_tip_mesh_spread": nan2, "tip_mesh_note": note}
+           "kappa_fe_energy_tip_mesh": float("nan"), "kappa_fe_energy_tip_mesh_spread": nan2,
+           "alpha_fe_constrained_energy_tip_mesh": float("nan"),
+           "alpha_fe_constrained_energy_tip_mesh_spread": nan2, "tip_mesh_note": note}
     if entry is None:
         return out
-    fits = [fit_with_threshold(h, eps0, entry["eps_c_fe"], w, p) for w, p in TIP_WINDOWS]
-    if any(f is None for f in fits):
+    thr = entry["eps_c_fe"]
+    free = resolved_fits(lambda w, n: fit_with_threshold(h, eps0, thr, w, tuple(range(4, 4 + n)), None))
+    if not free:
         return out | {"tip_mesh_note": "too few branch points in the tip-mesh fit windows"}
-    return out | {"eps_c_fe_tip_mesh": entry["eps_c_fe"], "alpha_fe_energy_tip_mesh": fits[1]["alpha"],
-                  "alpha_fe_energy_tip_mesh_spread": [min(f["alpha"] for f in fits), max(f["alpha"] for f in fits)],
-                  "kappa_fe_energy_tip_mesh": fits[1]["kappa"],
-                  "kappa_fe_energy_tip_mesh_spread": [min(f["kappa"] for f in fits), max(f["kappa"] for f in fits)]}
+    out = out | {"eps_c_fe_tip_mesh": thr}
+    (out["alpha_fe_energy_tip_mesh"], out["alpha_fe_energy_tip_mesh_spread"]) = _resolved_stats(free, "alpha")
+    (out["kappa_fe_energy_tip_mesh"], out["kappa_fe_energy_tip_mesh_spread"]) = _resolved_stats(free, "kappa")
+    if kappa_theory is not None and np.isfinite(kappa_theory):
+        held = resolved_fits(lambda w, n: fit_with_threshold(h, eps0, thr, w, tuple(range(4, 4 + n)), kappa_theory))
+        (out["alpha_fe_constrained_energy_tip_mesh"],
+         out["alpha_fe_constrained_energy_tip_mesh_spread"]) = _resolved_stats(held, "alpha")
+    return out
 
 
 def simulation_keys(spec, constants, h, eps, eps0) -> dict:
     """:func:`finite_depth_record` for a :class:`inner.slab.simulation.SimulationSpec` (its default fit
-    window's lower end); ``{"finite_depth_note": why}`` if the theory refuses the pattern."""
+    window's lower end) and :func:`tip_mesh_keys`; ``{"finite_depth_note": why}`` if the theory
+    refuses the pattern."""
     from outer.errors import ParameterError
 
     from .next_order import next_order
 
-    tip = tip_mesh_keys(spec, h, eps0)
     try:
         theory = next_order(spec.L, spec.support, spec.faces, constants)
     except ParameterError as exc:
-        return {"finite_depth_note": str(exc)} | tip
+        return {"finite_depth_note": str(exc)} | tip_mesh_keys(spec, h, eps0)
     return finite_depth_record(h, eps, eps0, theory, constants.eps_c, spec.fit_range[0]) | {
-        "finite_depth_note": ""} | tip
+        "finite_depth_note": ""} | tip_mesh_keys(spec, h, eps0, kappa_theory=theory.kappa_energy_route)
 
 
 def fit_common_offset(branches, eps_c: float, window, powers=(2,), kappa="free", b_parts=None) -> dict:
@@ -231,6 +302,10 @@ def fit_common_offset(branches, eps_c: float, window, powers=(2,), kappa="free",
         ys.append(y)
     n, k = sum(len(y) for y in ys), len(blocks)
     n_par = 1 + k * cols_per + (kappa == "b")
+    thin = [j for j, (hm, _, _) in enumerate(blocks) if hm.size < cols_per + 2]
+    if thin:
+        raise ValueError(f"branches {thin} have fewer than {cols_per + 2} points in {window} for {cols_per} "
+                         "parameters each")
     if n <= n_par:
         raise ValueError(f"{n} points cannot fix {n_par} parameters")
     X = np.zeros((n, n_par))
@@ -253,7 +328,7 @@ def fit_common_offset(branches, eps_c: float, window, powers=(2,), kappa="free",
     c, *_ = np.linalg.lstsq(X, Y, rcond=None)
     res = X @ c - Y
     out = {"offset": float(c[0]), "rms": float(np.sqrt(np.mean(res**2))), "alpha_fe": [], "kappa_fe": [],
-           "rms_per_branch": [], "n_points": []}
+           "rms_per_branch": [], "n_points": [], "n": int(n), "n_par": int(n_par)}
     i = 0
     for j, (hm, s2, al) in enumerate(blocks):
         c0 = 1 + j * cols_per

@@ -128,3 +128,45 @@ def test_common_offset_fit_recovers_a_shared_tip_offset():
            for (h, _, al, _), (_, _, kd, mq) in zip(br, truth)]
     f = fit_common_offset(br2, ec, (0.003, 0.15), powers=(), kappa="b", b_parts=[(t[2], t[3]) for t in truth])
     assert abs(f["b"] - 0.2) < 1e-6 and abs(f["offset"] - delta) < 1e-6 * delta
+
+
+def test_resolved_fits_recover_the_cubic_under_large_higher_orders():
+    # reason: the FE's branches carry h^4, h^5 terms as large as the cubic at h ~ 0.05-0.1; a
+    # fit without them folds them into kappa (here: off by more than 0.2 of a kappa of 0.5),
+    # the resolved fits (extra powers chosen by AICc) must recover kappa to 0.05 and alpha to
+    # 0.2% in every window, and the common b to 0.05, from noisy synthetic branches (noise 3e-4
+    # of h^2/(2 alpha), the FE's measured floor)
+    from sulcasym.finite_depth import aicc, fit_common_offset, resolved_fits
+
+    rng = np.random.default_rng(7)
+    ec, delta, b = 0.3525, -5e-7, -0.5
+    truth = [(2.3, 0.31, -0.45), (1.6, 0.57, -0.76), (2.27, 0.32, -0.18)]  # alpha, depth_E, Mq
+    br = []
+    for al, kd, mq in truth:
+        h = np.geomspace(0.003, 0.2, 22)
+        kE = kd + b * mq
+        rel = 1 + 2 * al * kE * h - 12.0 * h**2 + 30.0 * h**3
+        e0 = ec + delta + h**2 / (2 * al) * (rel + 3e-4 * rng.standard_normal(h.size))
+        br.append((h, e0, al, kE))
+    plain = fit_common_offset(br, ec, (0.003, 0.1), powers=(), kappa="free")
+    assert max(abs(k - t[3]) for k, t in zip(plain["kappa_fe"], br)) > 0.2
+    fits = resolved_fits(lambda w, n: fit_common_offset(br, ec, w, tuple(range(2, 2 + n)), "free"))
+    assert len(fits) == 4 and all(f["n_extra"] >= 1 for f in fits)
+    for f in fits:
+        for (al, _, _), a_fe, k_fe, (_, _, _, kE) in zip(truth, f["fit"]["alpha_fe"], f["fit"]["kappa_fe"], br):
+            assert abs(a_fe / al - 1) < 2e-3 and abs(k_fe - kE) < 0.05
+    parts = [(kd, mq) for _, kd, mq in truth]
+    for f in resolved_fits(lambda w, n: fit_common_offset(br, ec, w, tuple(range(2, 2 + n)), "b", b_parts=parts)):
+        assert abs(f["fit"]["b"] - b) < 0.05
+    assert aicc({"n": 4, "n_par": 3, "rms": 1e-3}) == float("inf")  # no degrees of freedom left
+
+
+def test_common_offset_refuses_a_branch_too_thin_for_its_parameters():
+    # reason: a resolved fit with many extra powers must not be fitted to a branch with fewer
+    # points than its own parameters (+2): a clear ValueError that resolved_fits skips
+    from sulcasym.finite_depth import fit_common_offset
+
+    h = np.geomspace(0.003, 0.05, 5)
+    br = [(h, 0.3525 + h**2 / 4.6, 2.3, 0.4)] * 2
+    with pytest.raises(ValueError, match="fewer than"):
+        fit_common_offset(br, 0.3525, (0.003, 0.05), powers=(2, 3, 4), kappa="free")

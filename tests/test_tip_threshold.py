@@ -82,18 +82,21 @@ def test_fit_with_threshold_recovers_alpha_and_cubic():
 
 
 def test_tip_mesh_keys_use_the_stored_threshold_and_say_why_not():
-    # reason: a branch made with the family's own threshold must give back its alpha (the
-    # h^4 term is fitted in the reported window: 1e-9; the cubic-only window of the spread
-    # takes the -0.4 h^4 up to h = 0.1 into alpha: 0.17%, bounded by 5e-3);
-    # a cell outside the families gets NaN and a note, not a silently wrong number
+    # reason: a branch made with the family's own threshold must give back its alpha and
+    # cubic in every resolved window (the h^4 term is resolved, exact data: 1e-6), with the
+    # cubic free and held at its true value; a cell outside the families gets NaN and a
+    # note, not a silently wrong number
     spec = SimulationSpec(L=8.0)
     ec = tt.load()["families"][tt.family(spec)]["eps_c_fe"]
     h = np.geomspace(0.003, 0.22, 21)
-    k = tip_mesh_keys(spec, h, ec + h**2 / (2 * 2.38) + 0.25 * h**3 - 0.4 * h**4)
+    e0 = ec + h**2 / (2 * 2.38) + 0.25 * h**3 - 0.4 * h**4
+    k = tip_mesh_keys(spec, h, e0, kappa_theory=0.25)
     assert k["tip_mesh_note"] == "" and k["eps_c_fe_tip_mesh"] == ec
-    assert k["alpha_fe_energy_tip_mesh"] == pytest.approx(2.38, rel=1e-9)
-    lo, hi = k["alpha_fe_energy_tip_mesh_spread"]
-    assert lo <= k["alpha_fe_energy_tip_mesh"] <= hi and (hi - lo) / 2.38 < 5e-3
+    for key, want in (("alpha_fe_energy_tip_mesh", 2.38), ("kappa_fe_energy_tip_mesh", 0.25),
+                      ("alpha_fe_constrained_energy_tip_mesh", 2.38)):
+        lo, hi = k[key + "_spread"]
+        assert k[key] == pytest.approx(want, rel=1e-6) and lo == pytest.approx(want, rel=1e-6)
+        assert hi == pytest.approx(want, rel=1e-6)
     other = tip_mesh_keys(SimulationSpec(L=3.0), h, ec + h**2 / 5.0)
     assert other["tip_mesh_family"] is None and math.isnan(other["alpha_fe_energy_tip_mesh"])
     assert "not a pooled family" in other["tip_mesh_note"]
@@ -109,5 +112,7 @@ def test_simulate_record_carries_the_tip_mesh_keys():
     h = np.geomspace(0.003, 0.19, 16)
     e0 = ec + h**2 / (2 * 2.3) + 0.2 * h**3
     k = simulation_keys(spec, load_cached_constants(), h, e0 + h**2 / (2 * 2.3), e0)
-    assert k["alpha_fe_energy_tip_mesh"] == pytest.approx(2.3, rel=1e-9) and "kappa_theory" in k
+    assert k["alpha_fe_energy_tip_mesh"] == pytest.approx(2.3, rel=1e-6) and "kappa_theory" in k
+    # the cubic held at the theory's kappa_E (0.48 for L = 8), not this branch's 0.2: alpha moves
+    assert np.isfinite(k["alpha_fe_constrained_energy_tip_mesh"])
     assert k["tip_mesh_family"] == tt.family(spec) and k["tip_mesh_note"] == ""
