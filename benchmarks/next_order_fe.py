@@ -357,9 +357,11 @@ def unit_fan_branches(runs, constants, quick=False, mesh=None):
 def resolved_table(keys, ths, br, eps_c: float) -> dict:
     """The resolved fits (:func:`sulcasym.finite_depth.resolved_fits`) of branches that share
     one ``eps_c`` offset (a single branch: its own offset): per case ``alpha_fe`` with the cubic
-    held at the theory's and free, ``kappa_E`` free, all as ``[median, min, max]`` over the
-    windows, and the worst residuals for ``h <= 0.05`` with the median offset removed; with
-    several branches also one common ``b`` per window."""
+    held at the theory's and free, ``kappa_E`` free and the held fits' first extra coefficient
+    ``h4_held`` (of ``h**2`` relative to ``h**2/(2 alpha)``), all as ``[median, min, max]`` over
+    the windows, and the worst residuals for ``h <= 0.05`` (two-term, leading order, two-term
+    with the depth relation resummed) with the median offset removed; with several branches
+    also one common ``b`` per window."""
     kinds = {"held": "theory", "free": "free"}
     parts = [(th.kappa_depth / 2, th.quadrupole_strain) for th in ths]
     if len(br) > 1:
@@ -380,6 +382,7 @@ def resolved_table(keys, ths, br, eps_c: float) -> dict:
             "alpha_fe_held": stat([r["fit"]["alpha_fe"][i] for r in res["held"]]),
             "alpha_fe_free": stat([r["fit"]["alpha_fe"][i] for r in res["free"]]),
             "kappa_E_fe": stat([r["fit"]["kappa_fe"][i] for r in res["free"]]),
+            "h4_held": stat([r["fit"]["extra"][i][0] for r in res["held"] if r["n_extra"] >= 1] or [np.nan]),
             "worst_two_term": float(np.max(np.abs(relative_residuals(h[m], y, eps_c, th.alpha, th.kappa_energy_route)))),
             "worst_leading": float(np.max(np.abs(relative_residuals(h[m], y, eps_c, th.alpha, 0.0)))),
             "worst_resummed": float(np.max(np.abs((y - th.energy_zero_strain(h[m], eps_c, resummed=True))
@@ -422,8 +425,8 @@ def print_resolved(title: str, tables: list) -> None:
     pct = lambda v, a: f"{v[0] / a - 1:+.1%} ({v[1] / a - 1:+.1%} .. {v[2] / a - 1:+.1%})"
     print(f"\n{title}")
     print("| case | offset vs inner eps_c | alpha theory | alpha_fe, cubic held | alpha_fe, cubic free | "
-          "kappa_E FE / theory | extra powers | worst two-term / leading / resummed, h <= 0.05 |")
-    print("|---|---|---|---|---|---|---|---|")
+          "kappa_E FE / theory | extra powers | h^4, held | worst two-term / leading / resummed, h <= 0.05 |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for t in tables:
         n_extra = "/".join(str(r["n_extra"]) for r in t["fits"]["held"])
         for r in t["rows"]:
@@ -431,6 +434,7 @@ def print_resolved(title: str, tables: list) -> None:
             print(f"| {r['support']} L={r['L']:g} {r['faces']}{' (quick)' if r['quick'] else ''} | {t['offset']:+.2e} | "
                   f"{a:.4f} | {pct(r['alpha_fe_held'], a)} | {pct(r['alpha_fe_free'], a)} | "
                   f"{kf[0]:.3g} ({kf[1]:.3g} .. {kf[2]:.3g}) / {r['kappa_E']:.3g} | {n_extra} | "
+                  f"{r['h4_held'][0]:.3g} ({r['h4_held'][1]:.3g} .. {r['h4_held'][2]:.3g}) | "
                   f"{r['worst_two_term']:.3f} / {r['worst_leading']:.3f} / {r['worst_resummed']:.3f} |")
         if "b" in t:
             fb = t["fits"]["b"]

@@ -1,11 +1,12 @@
 """The tip offset on a second mesh (issue 11): pooled energy-route fits at ``n_seg = 8`` and 12.
 
-Runs (or reads) the full-resolution slab branches of sliding ``L = 2, 8`` and bonded ``L = 4``
-with ``n_seg = 12`` (finer angular resolution at every scale, 1.4-1.6e5 dofs, about 3-4
-minutes each on one idle core), then prints the pooled tables of
-:func:`benchmarks.next_order_fe.common_offset_table` for both meshes, the ``n_seg = 8``
-branches taken from the Fig. 1c sweep store (docs/sweep.md). See docs/next_order.md, "The tip
-offset".
+Runs (or reads) the full-resolution slab branches of sliding ``L = 1, 2, 4.29, 8`` and bonded
+``L = 2, 4`` with ``n_seg = 12`` (finer angular resolution at every scale, 1.4-1.6e5 dofs,
+about 3-4 minutes each on one idle core), then prints for both meshes the pooled tables of
+:func:`benchmarks.next_order_fe.common_offset_table` and the resolved fits (the unit-fan
+branches pooled, sliding ``L = 1`` with its own offset), the ``n_seg = 8`` branches taken from
+the Fig. 1c sweep store (docs/sweep.md). See docs/next_order.md, "The tip offset" and
+"Resolved fits".
 
     python benchmarks/tip_mesh_refinement.py [--sweep-store runs/sweep-fig1c/results]
                                              [--store runs/tip-mesh-n12] [--run]
@@ -20,7 +21,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 import next_order_fe as nof  # noqa: E402
 
-CASES = [("sliding", 2.0), ("sliding", 8.0), ("bonded", 4.0)]
+CASES = [("sliding", 2.0), ("sliding", 8.0), ("bonded", 4.0), ("sliding", 4.29), ("bonded", 2.0), ("sliding", 1.0)]
 N_SEG = 12
 
 
@@ -45,8 +46,10 @@ def main(argv=None):
         mesh = SimulationSpec(quick=False, n_seg=n_seg).fine_mesh()
         for window, powers in nof.POOL_WINDOWS:
             nof.print_common(nof.common_offset_table(runs, c, False, window, powers, mesh=mesh))
-        nof.print_resolved(f"Resolved fits (higher orders free), common tip offset, {label}",
-                           [nof.resolved_pool(runs, c, mesh=mesh)])
+        pool = nof.resolved_pool(runs, c, mesh=mesh)
+        nof.print_resolved(f"Resolved fits (higher orders free), common tip offset, {label}", [pool])
+        nof.print_resolved(f"Resolved fits, own offset, {label}",
+                           nof.own_offset_tables(runs, c, exclude={tuple(k) for k in pool["keys"]}))
 
 
 if __name__ == "__main__":

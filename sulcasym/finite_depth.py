@@ -280,9 +280,9 @@ def fit_common_offset(branches, eps_c: float, window, powers=(2,), kappa="free",
     ``kappa="b"`` it is ``kappa_depth_E,j + b Mq_j`` with one ``b`` common to all branches
     (``b_parts[j] = (kappa_depth_E_j, Mq_j)``). Points with ``window[0] <= h <= window[1]``.
 
-    Returns ``offset``, the overall relative rms residual ``rms`` (units of ``s_j``), and per
-    branch ``alpha_fe``, ``kappa_fe``, ``rms_per_branch`` and ``n_points``; and ``b`` (with
-    ``kappa="b"``).
+    Returns ``offset``, the overall relative rms residual ``rms`` (units of ``s_j``), ``n`` and
+    ``n_par``, and per branch ``alpha_fe``, ``kappa_fe``, ``rms_per_branch``, ``n_points`` and
+    ``extra`` (the ``c_jk``); and ``b`` (with ``kappa="b"``).
     """
     if kappa not in ("free", "theory", "b"):
         raise ValueError("kappa must be 'free', 'theory' or 'b'")
@@ -328,7 +328,7 @@ def fit_common_offset(branches, eps_c: float, window, powers=(2,), kappa="free",
     c, *_ = np.linalg.lstsq(X, Y, rcond=None)
     res = X @ c - Y
     out = {"offset": float(c[0]), "rms": float(np.sqrt(np.mean(res**2))), "alpha_fe": [], "kappa_fe": [],
-           "rms_per_branch": [], "n_points": [], "n": int(n), "n_par": int(n_par)}
+           "rms_per_branch": [], "n_points": [], "extra": [], "n": int(n), "n_par": int(n_par)}
     i = 0
     for j, (hm, s2, al) in enumerate(blocks):
         c0 = 1 + j * cols_per
@@ -339,6 +339,8 @@ def fit_common_offset(branches, eps_c: float, window, powers=(2,), kappa="free",
             r1 = 2 * al * branches[j][3]
         else:
             r1 = 2 * al * (b_parts[j][0] + c[-1] * b_parts[j][1])
+        first = c0 + 1 + (kappa == "free")
+        out["extra"].append([float(v) for v in c[first:first + len(powers)]])
         out["alpha_fe"].append(float(al / (1 + r0)))
         out["kappa_fe"].append(float(r1 / (2 * al)))
         out["rms_per_branch"].append(float(np.sqrt(np.mean(res[i:i + hm.size] ** 2))))
