@@ -103,6 +103,15 @@ terms (mirror symmetry); the translation equation (symmetry); the change of ``a`
 (a depth change ``O(h**3)``). Only ``b`` and the slab's regular fields enter ``kappa``; the
 quadrupole term vanishes for narrow supported cells (``zeta(-2) = 0``: a periodic row of
 quadrupoles on a half-space has no regular surface strain), where the depth term dominates.
+
+**Against the FE** (docs/next_order.md, "Resolved fits"). The slab FE's energy-route branches
+bear out both terms once their own ``eps_c`` error and their ``h**4, h**5`` terms are fitted
+(:func:`sulcasym.finite_depth.resolved_fits`): one ``b`` for all wide cells is -0.55 (-0.70 ..
+-0.31). The next term is not derived; measured, its relative ``h**2`` coefficient is about -45
+.. -52 at wide periods (-1.3 at sliding ``L = 2``): there the ``h**4`` term equals the whole
+cubic term (relative ``2 alpha kappa_E h``, about ``2.3 h``) at ``h ~ 0.05`` and its quadrupole
+part at ``h ~ 0.02``; :meth:`NextOrderResult.leading_order_depth_limit` is the cubic's own
+estimate and does not know it.
 """
 
 from __future__ import annotations
