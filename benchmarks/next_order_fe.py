@@ -396,10 +396,63 @@ def resolved_table(keys, ths, br, eps_c: float) -> dict:
     return out
 
 
-def resolved_pool(runs, constants, quick=False, mesh=None) -> dict:
+#: The fit choices of :func:`fit_choice_sensitivity`: ``(label, h_lo, h_his, max_extra,
+#: fixed number of extra powers or None for AICc)``.
+FIT_CHOICES = (
+    ("as reported: AICc, 0-4 extra powers, h_hi 0.04-0.1", 0.003, (0.04, 0.05, 0.08, 0.1), 4, None),
+    ("AICc, at most 2 extra powers", 0.003, (0.04, 0.05, 0.08, 0.1), 2, None),
+    ("AICc, wide windows h_hi 0.1-0.2", 0.003, (0.1, 0.15, 0.2), 4, None),
+    ("AICc, narrow windows h_hi 0.02-0.04", 0.003, (0.02, 0.03, 0.04), 4, None),
+    ("AICc, h_lo = 0.006", 0.006, (0.04, 0.05, 0.08, 0.1), 4, None),
+    ("exactly 1 extra power", 0.003, (0.04, 0.05, 0.08, 0.1), 1, 1),
+    ("exactly 2 extra powers", 0.003, (0.04, 0.05, 0.08, 0.1), 2, 2),
+    ("exactly 3 extra powers", 0.003, (0.05, 0.08, 0.1), 3, 3),
+)
+
+
+def fit_choice_sensitivity(keys, ths, br, eps_c: float) -> list:
+    """One ``b`` and the held ``alpha_fe / alpha - 1`` (range over cases and windows) for each of
+    :data:`FIT_CHOICES`: how much the pooled numbers depend on choices a reader might equally
+    make (the residuals share one mesh pattern across branches, so AICc's independent-noise
+    assumption is not exact and the choice of powers matters)."""
+    parts = [(th.kappa_depth / 2, th.quadrupole_strain) for th in ths]
+    out = []
+    for label, h_lo, his, max_extra, fixed in FIT_CHOICES:
+        def pick(kind, fixed=fixed):
+            f = lambda w, n: fit_common_offset(br, eps_c, w, tuple(range(2, 2 + n)), kind, b_parts=parts)
+            if fixed is None:
+                return [r["fit"] for r in resolved_fits(f, his, h_lo, max_extra)]
+            got = []
+            for hi in his:
+                try:
+                    got.append(f((h_lo, hi), fixed))
+                except ValueError:
+                    pass
+            return got
+        bs, held = [f["b"] for f in pick("b")], pick("theory")
+        rel = [a / th.alpha - 1 for f in held for a, th in zip(f["alpha_fe"], ths)]
+        out.append({"choice": label, "b": [float(np.median(bs)), float(min(bs)), float(max(bs))] if bs else None,
+                    "alpha_held": [float(min(rel)), float(max(rel))] if rel else None})
+    return out
+
+
+def print_sensitivity(title: str, rows: list) -> None:
+    print(f"\n{title}")
+    print("| fit choice | one b: median (min .. max over windows) | alpha_fe / alpha - 1, cubic held (all cases, windows) |")
+    print("|---|---|---|")
+    for r in rows:
+        b = f"{r['b'][0]:+.2f} ({r['b'][1]:+.2f} .. {r['b'][2]:+.2f})" if r["b"] else "-"
+        a = f"{r['alpha_held'][0]:+.2%} .. {r['alpha_held'][1]:+.2%}" if r["alpha_held"] else "-"
+        print(f"| {r['choice']} | {b} | {a} |")
+
+
+def resolved_pool(runs, constants, quick=False, mesh=None, sensitivity=False) -> dict:
     """:func:`resolved_table` of the unit-fan family (:func:`unit_fan_branches`), with its keys."""
     _, keys, ths, br = unit_fan_branches(runs, constants, quick, mesh)
-    return resolved_table(keys, ths, br, constants.eps_c) | {"keys": [list(k) for k in keys]}
+    out = resolved_table(keys, ths, br, constants.eps_c) | {"keys": [list(k) for k in keys]}
+    if sensitivity:
+        out["sensitivity"] = fit_choice_sensitivity(keys, ths, br, constants.eps_c)
+    return out
 
 
 def own_offset_tables(runs, constants, exclude=()) -> list:
@@ -422,7 +475,9 @@ def own_offset_tables(runs, constants, exclude=()) -> list:
 
 def print_resolved(title: str, tables: list) -> None:
     """One markdown table of :func:`resolved_table` results (``[median, min, max]`` columns)."""
-    pct = lambda v, a: f"{v[0] / a - 1:+.1%} ({v[1] / a - 1:+.1%} .. {v[2] / a - 1:+.1%})"
+    def pct(v, a):
+        lo, hi = sorted((v[1] / a - 1, v[2] / a - 1))  # a < 0 (subcritical) reverses the order
+        return f"{v[0] / a - 1:+.1%} ({lo:+.1%} .. {hi:+.1%})"
     print(f"\n{title}")
     print("| case | offset vs inner eps_c | alpha theory | alpha_fe, cubic held | alpha_fe, cubic free | "
           "kappa_E FE / theory | extra powers | h^4, held | worst two-term / leading / resummed, h <= 0.05 |")
@@ -562,13 +617,16 @@ def main(argv=None):
     resolved, pooled = [], set()
     for quick in (False, True):
         try:
-            resolved.append(resolved_pool(runs, c, quick))
+            resolved.append(resolved_pool(runs, c, quick, sensitivity=not quick))
         except ValueError as exc:
             print(f"resolved fits ({'quick' if quick else 'full'}): {exc}")
             continue
         pooled.update(tuple(k) for k in resolved[-1]["keys"])
         print_resolved(f"Resolved fits, common tip offset, {'quick' if quick else 'full'} meshes (unit fan)",
                        resolved[-1:])
+        if "sensitivity" in resolved[-1]:
+            print_sensitivity("The pooled b and held alpha under other fit choices (same branches)",
+                              resolved[-1]["sensitivity"])
     own = own_offset_tables(runs, c, exclude=pooled)
     print_resolved("Resolved fits, each branch with its own offset (the cells with tip fans of their own, "
                    "the unsupported slab)", own)

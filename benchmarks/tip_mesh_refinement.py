@@ -1,10 +1,10 @@
 """The tip offset on a second mesh (issue 11): pooled energy-route fits at ``n_seg = 8`` and 12.
 
-Runs (or reads) the full-resolution slab branches of sliding ``L = 1, 2, 4.29, 8`` and bonded
-``L = 2, 4`` with ``n_seg = 12`` (finer angular resolution at every scale, 1.4-1.6e5 dofs,
+Runs (or reads) the full-resolution slab branches of sliding ``L = 0.5, 1, 2, 3 (unit fan), 4.29,
+8`` and bonded ``L = 2, 4`` with ``n_seg = 12`` (finer angular resolution at every scale, 1.4-1.6e5 dofs,
 about 3-4 minutes each on one idle core), then prints for both meshes the pooled tables of
 :func:`benchmarks.next_order_fe.common_offset_table` and the resolved fits (the unit-fan
-branches pooled, sliding ``L = 1`` with its own offset), the ``n_seg = 8`` branches taken from
+branches pooled, sliding ``L = 0.5, 1`` each with its own offset), the ``n_seg = 8`` branches taken from
 the Fig. 1c sweep store (docs/sweep.md). See docs/next_order.md, "The tip offset" and
 "Resolved fits".
 
@@ -21,16 +21,20 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 import next_order_fe as nof  # noqa: E402
 
-CASES = [("sliding", 2.0), ("sliding", 8.0), ("bonded", 4.0), ("sliding", 4.29), ("bonded", 2.0), ("sliding", 1.0)]
+CASES = [("sliding", 2.0), ("sliding", 8.0), ("bonded", 4.0), ("sliding", 4.29), ("bonded", 2.0), ("sliding", 1.0),
+         ("sliding", 0.5)]
+UNIT_FAN_CASES = [("sliding", 3.0)]  # with the unit fan (benchmarks/unit_fan_cells.py): in the pool
 N_SEG = 12
 
 
 def run_missing(store: str) -> None:
     """Compute the ``n_seg = 12`` branches not yet in ``store`` (serially, one thread)."""
     from inner.slab.simulation import SimulationSpec
+    from unit_fan_cells import _unit_fan_spec
 
     nof.run_specs(store, [(SimulationSpec(support=s, L=L, faces="one", quick=False, n_seg=N_SEG),
-                           f"{s}_L{L:g}_n{N_SEG}.json") for s, L in CASES])
+                           f"{s}_L{L:g}_n{N_SEG}.json") for s, L in CASES]
+                  + [(_unit_fan_spec(s, L, N_SEG), f"{s}_L{L:g}_n{N_SEG}_unit_fan.json") for s, L in UNIT_FAN_CASES])
 
 
 def main(argv=None):
@@ -46,8 +50,9 @@ def main(argv=None):
         mesh = SimulationSpec(quick=False, n_seg=n_seg).fine_mesh()
         for window, powers in nof.POOL_WINDOWS:
             nof.print_common(nof.common_offset_table(runs, c, False, window, powers, mesh=mesh))
-        pool = nof.resolved_pool(runs, c, mesh=mesh)
+        pool = nof.resolved_pool(runs, c, mesh=mesh, sensitivity=True)
         nof.print_resolved(f"Resolved fits (higher orders free), common tip offset, {label}", [pool])
+        nof.print_sensitivity(f"The pooled b and held alpha under other fit choices, {label}", pool["sensitivity"])
         nof.print_resolved(f"Resolved fits, own offset, {label}",
                            nof.own_offset_tables(runs, c, exclude={tuple(k) for k in pool["keys"]}))
 

@@ -26,7 +26,7 @@ import next_order_fe as nof  # noqa: E402
 CASES = [("sliding", 2.5), ("sliding", 3.0), ("bonded", 3.0)]
 
 
-def _unit_fan_spec(support: str, L: float):
+def _unit_fan_spec(support: str, L: float, n_seg: int | None = None):
     from inner.slab.simulation import SimulationSpec
 
     @dataclasses.dataclass(frozen=True)
@@ -34,7 +34,7 @@ def _unit_fan_spec(support: str, L: float):
         def fine_mesh(self):
             return dataclasses.replace(super().fine_mesh(), fan="unit")
 
-    return UnitFanSpec(support=support, L=L, faces="one", quick=False)
+    return UnitFanSpec(support=support, L=L, faces="one", quick=False, n_seg=n_seg)
 
 
 def run_missing(store: str) -> None:
@@ -53,8 +53,10 @@ def main(argv=None):
           f"+ the sweep's own")
     for window, powers in nof.POOL_WINDOWS:
         nof.print_common(nof.common_offset_table(runs, c, False, window, powers))
+    pool = nof.resolved_pool(runs, c, sensitivity=True)
     nof.print_resolved("Resolved fits (higher orders free, sulcasym.finite_depth.resolved_fits), common tip offset, "
-                       "unit-fan cells", [nof.resolved_pool(runs, c)])
+                       "unit-fan cells", [pool])
+    nof.print_sensitivity("The pooled b and held alpha under other fit choices (same branches)", pool["sensitivity"])
 
 
 if __name__ == "__main__":

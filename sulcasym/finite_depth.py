@@ -147,7 +147,7 @@ def finite_depth_record(h, eps, eps0, theory, eps_c: float, h_lo: float, h_check
 
 #: The windows (``h`` range, extra powers beyond the cubic) of the pooled fits that fix the
 #: stored tip thresholds (:mod:`inner.slab.tip_threshold`); the offset they give agrees with
-#: that of :func:`resolved_fits` to 5e-8 (docs/next_order.md).
+#: that of :func:`resolved_fits` to 2e-8 (full meshes) and 7e-8 (quick; docs/next_order.md).
 TIP_WINDOWS = (((0.003, 0.1), ()), ((0.003, 0.15), (4,)), ((0.003, 0.2), (4, 5)))
 
 

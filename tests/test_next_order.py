@@ -121,6 +121,7 @@ def test_common_offset_fit_recovers_a_shared_tip_offset():
     for mode in ("free", "theory"):
         f = fit_common_offset(br, ec, (0.003, 0.15), powers=(2,), kappa=mode)
         assert abs(f["offset"] - delta) < 1e-6 * delta
+        assert all(abs(e[0] + 3.0) < 1e-5 for e in f["extra"])  # the h^2 coefficient, per branch
         for (al, kE, *_), a_fe, k_fe in zip(truth, f["alpha_fe"], f["kappa_fe"]):
             assert abs(a_fe / al - 1) < 1e-6 and abs(k_fe - kE) < 1e-6
     # one b for all: kE = kd + b Mq with b = 0.2 for the two branches with a lever
@@ -131,11 +132,13 @@ def test_common_offset_fit_recovers_a_shared_tip_offset():
 
 
 def test_resolved_fits_recover_the_cubic_under_large_higher_orders():
-    # reason: the FE's branches carry h^4, h^5 terms as large as the cubic at h ~ 0.05-0.1; a
-    # fit without them folds them into kappa (here: off by more than 0.2 of a kappa of 0.5),
-    # the resolved fits (extra powers chosen by AICc) must recover kappa to 0.05 and alpha to
-    # 0.2% in every window, and the common b to 0.05, from noisy synthetic branches (noise 3e-4
-    # of h^2/(2 alpha), the FE's measured floor)
+    # reason: the FE's branches carry h^4, h^5, h^6 terms as large as the cubic at h ~ 0.05
+    # (relative -45 h^2 + 400 h^3 - 2500 h^4, the sizes measured at sliding L = 8); a fit without
+    # them folds them into kappa (here: off by more than 0.2 of a kappa of ~0.5); the resolved
+    # fits (extra powers by AICc) must recover alpha to 0.2% and kappa_E to 0.1 in every window
+    # and the common b to 0.1 (measured on this model: 0.13%, 0.09, 0.05) from
+    # noisy synthetic branches (independent noise 3e-4 of h^2/(2 alpha), the FE's floor; the
+    # FE's own residuals share a mesh pattern instead, which this test does not model)
     from sulcasym.finite_depth import aicc, fit_common_offset, resolved_fits
 
     rng = np.random.default_rng(7)
@@ -145,7 +148,7 @@ def test_resolved_fits_recover_the_cubic_under_large_higher_orders():
     for al, kd, mq in truth:
         h = np.geomspace(0.003, 0.2, 22)
         kE = kd + b * mq
-        rel = 1 + 2 * al * kE * h - 12.0 * h**2 + 30.0 * h**3
+        rel = 1 + 2 * al * kE * h - 45.0 * h**2 + 400.0 * h**3 - 2500.0 * h**4
         e0 = ec + delta + h**2 / (2 * al) * (rel + 3e-4 * rng.standard_normal(h.size))
         br.append((h, e0, al, kE))
     plain = fit_common_offset(br, ec, (0.003, 0.1), powers=(), kappa="free")
@@ -154,10 +157,10 @@ def test_resolved_fits_recover_the_cubic_under_large_higher_orders():
     assert len(fits) == 4 and all(f["n_extra"] >= 1 for f in fits)
     for f in fits:
         for (al, _, _), a_fe, k_fe, (_, _, _, kE) in zip(truth, f["fit"]["alpha_fe"], f["fit"]["kappa_fe"], br):
-            assert abs(a_fe / al - 1) < 2e-3 and abs(k_fe - kE) < 0.05
+            assert abs(a_fe / al - 1) < 2e-3 and abs(k_fe - kE) < 0.1
     parts = [(kd, mq) for _, kd, mq in truth]
     for f in resolved_fits(lambda w, n: fit_common_offset(br, ec, w, tuple(range(2, 2 + n)), "b", b_parts=parts)):
-        assert abs(f["fit"]["b"] - b) < 0.05
+        assert abs(f["fit"]["b"] - b) < 0.1
     assert aicc({"n": 4, "n_par": 3, "rms": 1e-3}) == float("inf")  # no degrees of freedom left
 
 

@@ -113,6 +113,13 @@ def test_simulate_record_carries_the_tip_mesh_keys():
     e0 = ec + h**2 / (2 * 2.3) + 0.2 * h**3
     k = simulation_keys(spec, load_cached_constants(), h, e0 + h**2 / (2 * 2.3), e0)
     assert k["alpha_fe_energy_tip_mesh"] == pytest.approx(2.3, rel=1e-6) and "kappa_theory" in k
-    # the cubic held at the theory's kappa_E (0.48 for L = 8), not this branch's 0.2: alpha moves
-    assert np.isfinite(k["alpha_fe_constrained_energy_tip_mesh"])
+    # the cubic held at the theory's kappa_E (0.48 for L = 8), not this branch's 0.2 nor the
+    # branch kappa: the record's value is tip_mesh_keys' with kappa_energy_route, and it differs
+    # from the free fit's (the held cubic is not this branch's)
+    from sulcasym.next_order import next_order
+
+    th = next_order(8.0, "sliding", "one", load_cached_constants())
+    want = tip_mesh_keys(spec, h, e0, kappa_theory=th.kappa_energy_route)["alpha_fe_constrained_energy_tip_mesh"]
+    assert k["alpha_fe_constrained_energy_tip_mesh"] == want
+    assert abs(k["alpha_fe_constrained_energy_tip_mesh"] / k["alpha_fe_energy_tip_mesh"] - 1) > 1e-3
     assert k["tip_mesh_family"] == tt.family(spec) and k["tip_mesh_note"] == ""
