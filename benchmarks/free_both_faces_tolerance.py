@@ -1,0 +1,74 @@
+"""The unsupported slab at ``L = 1`` with creases on both faces, full mesh: a diagnostic run.
+
+The default run fails at its first depth step: the tip-depth Newton stalls at a scaled residual
+of 1.3-2.3e-8 against its tolerance 1e-8 (twice, docs/next_order.md, "Resolved fits"). This
+script runs the same :class:`inner.slab.simulation.SimulationSpec` with the residual tolerance
+raised to 3e-8 (for this run only, by the dataclass default of
+:class:`inner.core.newton.NewtonOptions`; the library keeps 1e-8), stores the record and prints
+its resolved own-offset row (:func:`benchmarks.next_order_fe.own_offset_tables`). About 4
+minutes on one idle core.
+
+    python benchmarks/free_both_faces_tolerance.py [--store runs/free-both-tol] [--run]
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import json
+import os
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+import next_order_fe as nof  # noqa: E402
+
+TOL_RES = 3e-8
+NAME = "free_L1_both_tol3e-8.json"
+
+
+def run(store: str) -> None:
+    """Compute and store the branch (one thread) unless ``store`` has it."""
+    path = os.path.join(store, NAME)
+    if os.path.exists(path):
+        return
+    for k in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
+        os.environ.setdefault(k, "1")
+    nw = importlib.import_module("inner.core.newton")
+    d = list(nw.NewtonOptions.__init__.__defaults__)  # (max_iter, tol_res, tol_inc, ...)
+    d[1] = TOL_RES
+    nw.NewtonOptions.__init__.__defaults__ = tuple(d)
+    from inner.cache import write_text_atomic
+    from inner.slab.simulation import SimulationSpec
+    from sulcasym.cli_common import json_safe
+    from sulcasym.constants import load_cached_constants
+    from sulcasym.sweep import simulate_task
+
+    t0 = time.perf_counter()
+    rec = simulate_task(SimulationSpec(support="free", L=1.0, faces="both", quick=False), load_cached_constants())
+    rec["task_seconds"] = time.perf_counter() - t0
+    rec["note"] = f"diagnostic: Newton tol_res {TOL_RES:g} (library default 1e-8)"
+    os.makedirs(store, exist_ok=True)
+    write_text_atomic(path, json.dumps(json_safe(rec)))
+    print(f"{rec['task_seconds']:.0f} s, {rec['n_dofs']} dofs")
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--store", default="runs/free-both-tol")
+    p.add_argument("--run", action="store_true", help="compute the branch first if the store lacks it")
+    args = p.parse_args(argv)
+    if args.run:
+        run(args.store)
+    runs = nof.load_runs([args.store])
+    if not runs:
+        raise SystemExit(f"no branch in {args.store} (use --run)")
+    from sulcasym.constants import load_cached_constants
+
+    nof.print_resolved(f"Resolved fit, own offset (Newton tolerance {TOL_RES:g})",
+                       nof.own_offset_tables(runs, load_cached_constants()))
+
+
+if __name__ == "__main__":
+    main()
