@@ -5,7 +5,7 @@ of 1.3-2.3e-8 against its tolerance 1e-8 (twice, docs/next_order.md, "Resolved f
 script runs the same :class:`inner.slab.simulation.SimulationSpec` with the residual tolerance
 raised to 3e-8 (for this run only, by the dataclass default of
 :class:`inner.core.newton.NewtonOptions`; the library keeps 1e-8), stores the record and prints
-its resolved own-offset row (:func:`benchmarks.next_order_fe.own_offset_tables`). About 4
+its resolved own-offset row (:func:`benchmarks.next_order_fe.own_offset_tables`). About 3
 minutes on one idle core.
 
     python benchmarks/free_both_faces_tolerance.py [--store runs/free-both-tol] [--run]
@@ -56,7 +56,7 @@ def run(store: str) -> None:
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--store", default="runs/free-both-tol")
+    p.add_argument("--store", default="runs/free-both-tol", help="where the branch record is kept")
     p.add_argument("--run", action="store_true", help="compute the branch first if the store lacks it")
     args = p.parse_args(argv)
     if args.run:

@@ -249,8 +249,9 @@ def store_script_args(doc: str, default_store: str, what: str, run_missing, argv
     ``[--sweep-store DIR] [--store DIR] [--run]``; runs ``run_missing(store)`` with ``--run``.
     Returns ``(args, inner constants)``."""
     p = argparse.ArgumentParser(description=doc.splitlines()[0])
-    p.add_argument("--sweep-store", default="runs/sweep-fig1c/results")
-    p.add_argument("--store", default=default_store)
+    p.add_argument("--sweep-store", default="runs/sweep-fig1c/results",
+                   help="the Fig. 1c sweep's store (docs/sweep.md): the default-mesh branches")
+    p.add_argument("--store", default=default_store, help=f"where the {what} branch records are kept")
     p.add_argument("--run", action="store_true", help=f"compute the missing {what} branches first")
     args = p.parse_args(argv)
     if args.run:

@@ -4,7 +4,8 @@ Runs (or reads) the full-resolution slab branches of sliding ``L = 0.5, 1, 2, 3 
 8`` and bonded ``L = 2, 4`` with ``n_seg = 12`` (finer angular resolution at every scale, 1.4-1.6e5 dofs,
 about 3-4 minutes each on one idle core), then prints for both meshes the pooled tables of
 :func:`benchmarks.next_order_fe.common_offset_table` and the resolved fits (the unit-fan
-branches pooled, sliding ``L = 0.5, 1`` each with its own offset), the ``n_seg = 8`` branches taken from
+branches pooled; the others, sliding ``L = 0.5, 1`` and on ``n_seg = 8`` also sliding ``L = 3``,
+whose default mesh has a fan of its own, each with its own offset), the ``n_seg = 8`` branches taken from
 the Fig. 1c sweep store (docs/sweep.md). See docs/next_order.md, "The tip offset" and
 "Resolved fits".
 

@@ -107,8 +107,8 @@ quadrupoles on a half-space has no regular surface strain), where the depth term
 **Against the FE** (docs/next_order.md, "Resolved fits"). The slab FE's energy-route branches
 bear out both terms once their own ``eps_c`` error and their ``h**4, h**5`` terms are fitted
 (:func:`sulcasym.finite_depth.resolved_fits`): one ``b`` for all wide cells is -0.55 (-0.70 ..
--0.31). The next term is not derived; measured, its relative ``h**2`` coefficient is about -45
-.. -52 at wide periods (-1.3 at sliding ``L = 2``): there the ``h**4`` term equals the whole
+-0.31). The next term is not derived; measured, its relative ``h**2`` coefficient is -36 ..
+-59 at wide periods (about -1 to +4 at sliding ``L = 2``): there the ``h**4`` term equals the whole
 cubic term (relative ``2 alpha kappa_E h``, about ``2.3 h``) at ``h ~ 0.05`` and its quadrupole
 part at ``h ~ 0.02``; :meth:`NextOrderResult.leading_order_depth_limit` is the cubic's own
 estimate and does not know it.
