@@ -15,10 +15,8 @@ from __future__ import annotations
 
 import argparse
 import importlib
-import json
 import os
 import sys
-import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
@@ -29,29 +27,16 @@ NAME = "free_L1_both_tol3e-8.json"
 
 
 def run(store: str) -> None:
-    """Compute and store the branch (one thread) unless ``store`` has it."""
-    path = os.path.join(store, NAME)
-    if os.path.exists(path):
-        return
-    for k in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
-        os.environ.setdefault(k, "1")
+    """Compute and store the branch (one thread) unless ``store`` has it: the default spec,
+    the Newton tolerance raised for this process only."""
+    from inner.slab.simulation import SimulationSpec
+
     nw = importlib.import_module("inner.core.newton")
     d = list(nw.NewtonOptions.__init__.__defaults__)  # (max_iter, tol_res, tol_inc, ...)
     d[1] = TOL_RES
     nw.NewtonOptions.__init__.__defaults__ = tuple(d)
-    from inner.cache import write_text_atomic
-    from inner.slab.simulation import SimulationSpec
-    from sulcasym.cli_common import json_safe
-    from sulcasym.constants import load_cached_constants
-    from sulcasym.sweep import simulate_task
-
-    t0 = time.perf_counter()
-    rec = simulate_task(SimulationSpec(support="free", L=1.0, faces="both", quick=False), load_cached_constants())
-    rec["task_seconds"] = time.perf_counter() - t0
-    rec["note"] = f"diagnostic: Newton tol_res {TOL_RES:g} (library default 1e-8)"
-    os.makedirs(store, exist_ok=True)
-    write_text_atomic(path, json.dumps(json_safe(rec)))
-    print(f"{rec['task_seconds']:.0f} s, {rec['n_dofs']} dofs")
+    nof.run_specs(store, [(SimulationSpec(support="free", L=1.0, faces="both", quick=False), NAME)],
+                  extra={"note": f"diagnostic: Newton tol_res {TOL_RES:g} (library default 1e-8)"})
 
 
 def main(argv=None):

@@ -13,7 +13,7 @@ import sys
 
 import numpy as np
 
-from next_order_fe import load_runs  # benchmarks/ is the script's directory
+from next_order_fe import arrays, load_runs  # benchmarks/ is the script's directory
 from sulcasym.constants import load_cached_constants
 from sulcasym.finite_depth import relative_residuals
 
@@ -23,7 +23,7 @@ def main(store: str, h_lo: float) -> int:
     runs = load_runs([store])
     for key in sorted(runs):
         r = runs[key]
-        h, e0 = (np.array([p[k] for p in r["branch"]]) for k in ("h", "eps_energy_zero"))
+        h, _, e0, _ = arrays(r)
         o = np.argsort(h)
         h, e0 = h[o], e0[o]
         res = relative_residuals(h, e0, c.eps_c, r["alpha_theory"], 0.0, "energy")

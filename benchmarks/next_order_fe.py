@@ -218,10 +218,10 @@ def fit_b(rows) -> dict:
             "cases": [f"{r['support']} L={r['L']:g} {r['faces']}" for r in use]}
 
 
-def run_specs(store: str, items) -> None:
+def run_specs(store: str, items, extra: dict | None = None) -> None:
     """Compute and store the branches of ``items`` (``(spec, file name)``) not yet in
     ``store``: serially, one thread each, the record of :func:`sulcasym.sweep.simulate_task`
-    with its wall time, written atomically."""
+    with its wall time (and the fields of ``extra``), written atomically."""
     for k in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
         os.environ.setdefault(k, "1")
     import time
@@ -239,6 +239,7 @@ def run_specs(store: str, items) -> None:
         t0 = time.perf_counter()
         rec = simulate_task(spec, c)
         rec["task_seconds"] = time.perf_counter() - t0
+        rec.update(extra or {})
         write_text_atomic(path, json.dumps(json_safe(rec)))
         print(f"{spec.support} L={spec.L:g}: {rec['task_seconds']:.0f} s, {rec['n_dofs']} dofs, alpha_fe_energy "
               f"{rec['alpha_fe_energy']:.4f} (theory {rec['alpha_theory']:.4f})", flush=True)
@@ -355,6 +356,17 @@ def unit_fan_branches(runs, constants, quick=False, mesh=None):
     return want, keys, ths, br
 
 
+def b_parts(ths) -> list:
+    """``(kappa_depth_E, Mq)`` per theory: what :func:`fit_common_offset` needs for one ``b``."""
+    return [(th.kappa_depth / 2, th.quadrupole_strain) for th in ths]
+
+
+def pooled_fitter(br, eps_c: float, kind: str, parts):
+    """``fit(window, n_extra)`` for :func:`resolved_fits`: :func:`fit_common_offset` of ``br``
+    with ``n_extra`` powers beyond the cubic."""
+    return lambda w, n: fit_common_offset(br, eps_c, w, tuple(range(2, 2 + n)), kind, b_parts=parts)
+
+
 def resolved_table(keys, ths, br, eps_c: float) -> dict:
     """The resolved fits (:func:`sulcasym.finite_depth.resolved_fits`) of branches that share
     one ``eps_c`` offset (a single branch: its own offset): per case ``alpha_fe`` with the cubic
@@ -364,11 +376,10 @@ def resolved_table(keys, ths, br, eps_c: float) -> dict:
     with the depth relation resummed) with the median offset removed; with several branches
     also one common ``b`` per window."""
     kinds = {"held": "theory", "free": "free"}
-    parts = [(th.kappa_depth / 2, th.quadrupole_strain) for th in ths]
+    parts = b_parts(ths)
     if len(br) > 1:
         kinds["b"] = "b"
-    res = {name: resolved_fits(lambda w, n, kind=kind: fit_common_offset(
-        br, eps_c, w, tuple(range(2, 2 + n)), kind, b_parts=parts)) for name, kind in kinds.items()}
+    res = {name: resolved_fits(pooled_fitter(br, eps_c, kind, parts)) for name, kind in kinds.items()}
     if not res["held"] or not res["free"]:
         raise ValueError("too few branch points for the resolved fits")
     stat = lambda v: [float(np.median(v)), float(np.min(v)), float(np.max(v))]
@@ -416,11 +427,11 @@ def fit_choice_sensitivity(keys, ths, br, eps_c: float) -> list:
     :data:`FIT_CHOICES`: how much the pooled numbers depend on choices a reader might equally
     make (the residuals share one mesh pattern across branches, so AICc's independent-noise
     assumption is not exact and the choice of powers matters)."""
-    parts = [(th.kappa_depth / 2, th.quadrupole_strain) for th in ths]
+    parts = b_parts(ths)
     out = []
     for label, h_lo, his, max_extra, fixed in FIT_CHOICES:
         def pick(kind, fixed=fixed):
-            f = lambda w, n: fit_common_offset(br, eps_c, w, tuple(range(2, 2 + n)), kind, b_parts=parts)
+            f = pooled_fitter(br, eps_c, kind, parts)
             if fixed is None:
                 return [r["fit"] for r in resolved_fits(f, his, h_lo, max_extra)]
             got = []
@@ -509,7 +520,7 @@ def common_offset_table(runs, constants, quick=False, window=(0.003, 0.15), powe
     free = fit_common_offset(br, ec, window, powers, "free")
     held = fit_common_offset(br, ec, window, powers, "theory")
     bfit = fit_common_offset(br, ec, window, powers, "b",
-                             b_parts=[(th.kappa_depth / 2, th.quadrupole_strain) for th in ths])
+                             b_parts=b_parts(ths))
     rows = []
     for i, (k, th) in enumerate(zip(keys, ths)):
         h, eps0 = br[i][0], br[i][1]

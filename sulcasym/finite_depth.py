@@ -162,7 +162,7 @@ def aicc(fit: dict) -> float:
     n, k = fit["n"], fit["n_par"]
     if n - k - 1 <= 0:
         return float("inf")
-    if fit["rms"] <= 0:  # an exact fit: nothing left to resolve
+    if fit["rms"] <= 0:  # an exact fit: no log; :func:`resolved_fits` skips it (not finite)
         return float("-inf")
     return n * math.log(fit["rms"] ** 2) + 2 * k + 2 * k * (k + 1) / (n - k - 1)
 
@@ -184,8 +184,9 @@ def resolved_fits(fit, h_his=RESOLVED_H_HI, h_lo: float = 0.003, max_extra: int 
                 f = fit((h_lo, hi), n)
             except ValueError:
                 f = None
-            if f is not None and np.isfinite(aicc(f)):
-                tried.append((aicc(f), n, f))
+            score = aicc(f) if f is not None else float("nan")
+            if np.isfinite(score):
+                tried.append((score, n, f))
         if tried:
             _, n, f = min(tried, key=lambda t: t[0])
             out.append({"window": [h_lo, hi], "n_extra": n, "fit": f})
@@ -238,14 +239,15 @@ def tip_mesh_keys(spec, h, eps0, path=None, kappa_theory: float | None = None) -
     if entry is None:
         return out
     thr = entry["eps_c_fe"]
-    free = resolved_fits(lambda w, n: fit_with_threshold(h, eps0, thr, w, tuple(range(4, 4 + n)), None))
+    fits = lambda kappa: resolved_fits(lambda w, n: fit_with_threshold(h, eps0, thr, w, tuple(range(4, 4 + n)), kappa))
+    free = fits(None)
     if not free:
         return out | {"tip_mesh_note": "too few branch points in the tip-mesh fit windows"}
     out = out | {"eps_c_fe_tip_mesh": thr}
     (out["alpha_fe_energy_tip_mesh"], out["alpha_fe_energy_tip_mesh_spread"]) = _resolved_stats(free, "alpha")
     (out["kappa_fe_energy_tip_mesh"], out["kappa_fe_energy_tip_mesh_spread"]) = _resolved_stats(free, "kappa")
     if kappa_theory is not None and np.isfinite(kappa_theory):
-        held = resolved_fits(lambda w, n: fit_with_threshold(h, eps0, thr, w, tuple(range(4, 4 + n)), kappa_theory))
+        held = fits(kappa_theory)
         (out["alpha_fe_constrained_energy_tip_mesh"],
          out["alpha_fe_constrained_energy_tip_mesh_spread"]) = _resolved_stats(held, "alpha")
     return out
