@@ -29,6 +29,11 @@ Fits (uniform weights in strain, over a window ``h_lo <= h <= h_hi``):
   on a geometrically graded fan it does not depend on ``h``); fitting it jointly, instead of an
   ``eps_c`` per branch, separates it from ``alpha`` and the cubic, which a per-branch fit trades
   against each other (docs/next_order.md, "The tip offset").
+- *branch differences* (:func:`shared_depth_difference`, :func:`difference_fit`): two branches
+  on the same tip mesh, traced through the same depths, differ at each depth by the difference
+  of their laws alone; the tip's ``eps_c`` error cancels exactly, so no offset is fitted. This
+  isolates what the two patterns do differently (the other face's creases, for one face
+  against both faces of the same slab) from everything they share.
 
 The spread of a fit is its range over :func:`windows`; the residual of a branch point against
 a law is reported in units of the leading term's scale ``h**2/|alpha|`` (the issue's measure).
@@ -42,7 +47,7 @@ import numpy as np
 
 __all__ = ["windows", "cubic_fit", "constrained_alpha", "fit_b", "relative_residuals", "finite_depth_record",
            "simulation_keys", "fit_common_offset", "fit_with_threshold", "tip_mesh_keys", "TIP_WINDOWS",
-           "resolved_fits", "RESOLVED_H_HI"]
+           "resolved_fits", "RESOLVED_H_HI", "shared_depth_difference", "difference_fit"]
 
 ROUTES = ("energy", "direct")
 _FACTOR = {"energy": 0.5, "direct": 1.0}  # leading coefficient is FACTOR / alpha
@@ -351,3 +356,40 @@ def fit_common_offset(branches, eps_c: float, window, powers=(2,), kappa="free",
     if kappa == "b":
         out["b"] = float(c[-1])
     return out
+
+
+def shared_depth_difference(h_a, y_a, h_b, y_b, rtol: float = 1e-9) -> tuple[np.ndarray, np.ndarray]:
+    """``(h, y_a - y_b)`` at the depths both branches visited (to ``rtol``): the continuation's
+    depth grid is the same for branches of one mesh family, so most points pair up. Raises
+    ``ValueError`` if fewer than four do."""
+    h_a, y_a, h_b, y_b = (np.asarray(v, float) for v in (h_a, y_a, h_b, y_b))
+    if h_b.size == 0:
+        raise ValueError("the second branch has no points")
+    j = np.abs(h_a[:, None] - h_b[None, :]).argmin(axis=1)
+    m = np.abs(h_b[j] - h_a) <= rtol * np.abs(h_a)
+    if m.sum() < 4:
+        raise ValueError(f"only {int(m.sum())} depths are shared by the two branches (need 4)")
+    return h_a[m], y_a[m] - y_b[j[m]]
+
+
+def difference_fit(h, d, window, n_extra: int = 0, constant: bool = False) -> dict | None:
+    """``d = D h**2 + K h**3 + sum_k c_k h**(4 + k)`` (``k < n_extra``) over the window, no
+    constant (:func:`shared_depth_difference` of two branches on one tip mesh: the tip's
+    ``eps_c`` error cancels), least squares relative to ``h**2``; ``constant=True`` adds one
+    (``offset``), to check that it does cancel. For energy routes ``D`` is the difference of
+    ``1/(2 alpha)`` and ``K`` that of ``kappa_E``. Returns ``D``, ``K``, ``extra``, ``offset``,
+    ``rms`` (of ``d/h**2``), ``n`` and ``n_par`` (for :func:`aicc`), or ``None`` with fewer
+    than ``n_par + 2`` points."""
+    h, d = np.asarray(h, float), np.asarray(d, float)
+    m = (h >= window[0]) & (h <= window[1])
+    n_par = 2 + n_extra + constant
+    if m.sum() < n_par + 2:
+        return None
+    hm = h[m]
+    X = np.column_stack(([hm**-2.0] if constant else []) + [hm**k for k in range(2 + n_extra)])
+    Y = d[m] / hm**2
+    c, *_ = np.linalg.lstsq(X, Y, rcond=None)
+    off, c = (float(c[0]), c[1:]) if constant else (0.0, c)
+    return {"D": float(c[0]), "K": float(c[1]), "extra": [float(v) for v in c[2:]], "offset": off,
+            "rms": float(np.sqrt(np.mean((X @ np.r_[[off] if constant else [], c] - Y) ** 2))),
+            "n": int(m.sum()), "n_par": n_par}

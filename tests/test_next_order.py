@@ -173,3 +173,56 @@ def test_common_offset_refuses_a_branch_too_thin_for_its_parameters():
     br = [(h, 0.3525 + h**2 / 4.6, 2.3, 0.4)] * 2
     with pytest.raises(ValueError, match="fewer than"):
         fit_common_offset(br, 0.3525, (0.003, 0.05), powers=(2, 3, 4), kappa="free")
+
+
+def test_branch_difference_cancels_the_tip_offset_and_recovers_the_cubics():
+    # reason: two branches on one tip mesh share its eps_c error exactly, so their difference at
+    # the shared depths has no constant; the resolved difference fit (extra powers by AICc) must
+    # recover the difference of 1/(2 alpha) to 0.5% and of kappa_E to 0.15 (measured on this
+    # model: at most 0.31% and 0.08 over the four windows) from branches with the FE's higher
+    # orders and noise 3e-4 of h^2/(2 alpha) (the FE's floor); the shared offset 5e-7 is 37% of
+    # the difference's leading term at h = 0.003, so a pairing that did not cancel it would fail
+    from sulcasym.finite_depth import difference_fit, resolved_fits, shared_depth_difference
+
+    rng = np.random.default_rng(3)
+    ec, delta = 0.3525, -5e-7
+    h = np.geomspace(0.003, 0.2, 24)
+
+    def branch(al, kE, c4, hh):
+        rel = 1 + 2 * al * kE * hh + c4 * hh**2 + 300.0 * hh**3
+        return ec + delta + hh**2 / (2 * al) * (rel + 3e-4 * rng.standard_normal(hh.size))
+
+    a1, k1, a2, k2 = 0.87, 0.95, 0.69, 1.94
+    y1 = branch(a1, k1, -40.0, h)
+    keep = np.ones(h.size, bool)
+    keep[[5, 11]] = False  # the second branch missed two depths; the pairing must skip them
+    y2 = branch(a2, k2, -60.0, h[keep])
+    hd, d = shared_depth_difference(h, y1, h[keep], y2)
+    assert hd.size == keep.sum() and np.all(np.isin(hd, h[keep]))
+    D, K = 1 / (2 * a1) - 1 / (2 * a2), k1 - k2
+    fits = resolved_fits(lambda w, n: difference_fit(hd, d, w, n))
+    assert len(fits) == 4
+    for f in fits:
+        assert abs(f["fit"]["D"] / D - 1) < 5e-3 and abs(f["fit"]["K"] - K) < 0.15
+    # offsets that do not cancel (another tip mesh): the fit with a free constant finds them,
+    # to 10% (measured: 1-5% for a difference of 2e-7)
+    for f in resolved_fits(lambda w, n: difference_fit(hd, d + 2e-7, w, n, constant=True)):
+        assert abs(f["fit"]["offset"] / 2e-7 - 1) < 0.1
+    with pytest.raises(ValueError, match="shared"):
+        shared_depth_difference(h, y1, h[:3] * 1.01, y2[:3])
+
+
+def test_bottom_face_sources_are_mirror_images_of_top_face_sources():
+    # reason: the both-faces theory couples the top crease to the bottom creases' dipoles and
+    # quadrupoles through fields of bottom-face sources; on a symmetric (unsupported) slab they
+    # must be the mirror images X2 -> -1 - X2 of the top-face fields: u1 and u1,1 equal, u2
+    # opposite, to round-off (1e-9 of the field)
+    p = Pattern(support="free", L=1.0, faces="both")
+    X = np.array([[0.3, 0.1, 0.45], [-0.2, -0.45, -0.05]])
+    Xm = np.array([X[0], -1.0 - X[1]])
+    for kind in ("dipole", "quadrupole"):
+        top = source_field(X, Source(0.0, "top", kind, 1.0), p.slab, 0.35252, 1.0)
+        bot = source_field(Xm, Source(0.0, "bottom", kind, 1.0), p.slab, 0.35252, 1.0)
+        for name, sign in (("u1", 1.0), ("u11", 1.0), ("u2", -1.0)):
+            scale = np.max(np.abs(top[name]))
+            assert np.max(np.abs(bot[name] - sign * top[name])) < 1e-9 * scale, (kind, name)

@@ -1,0 +1,157 @@
+"""Creases on both faces against one face of the same unsupported slab: the branch difference.
+
+Two energy-route branches of the same slab and tip mesh, one with creases on the top face only
+and one with creases on both faces, differ at each shared depth by what the bottom face's
+creases do to the top crease; the FE's ``eps_c`` error at the tip cancels exactly
+(:func:`sulcasym.finite_depth.shared_depth_difference`), so the difference's ``h**2`` and
+``h**3`` coefficients are measured with no offset fitted. The theory's are ``D = 1/(2
+alpha_both) - 1/(2 alpha_one)`` and ``K = kappa_E,both - kappa_E,one`` (its depth part, and its
+quadrupole part, almost all of it the bottom creases' quadrupoles: ``b (Mq_both - Mq_one)``).
+The control pair, free against sliding with one face at ``L = 1`` (a narrow cell: the support
+hardly matters), must give the theory's near-zero ``D`` and ``K``.
+
+Each directory is searched for stored ``simulate --json`` records (``*.json`` with a
+``branch``); branches pair up when they have the same slab period, mesh resolution and fine
+mesh. For each pair the resolved difference fits (:func:`sulcasym.finite_depth.resolved_fits`,
+extra powers by AICc, windows ``h_hi = 0.04 .. 0.1``) give the median and range of ``D`` and
+``K``, and the same with a free constant (which must come out small: the offsets cancel).
+
+    python benchmarks/face_difference.py [DIR ...] [--store runs/face-difference] [--run]
+
+Takes seconds from stored branches. ``--run`` first computes, into ``--store``, the branches the
+table uses that the store lacks (serially, one thread each): the unsupported slab at ``L = 1, 2,
+2.4`` with one face and both faces and the sliding slab at ``L = 1`` on the default full mesh,
+and the ``L = 1`` pairs on ``n_seg = 12``, 3-12 minutes each on an idle core (about an hour in
+all). docs/next_order.md, "Both faces against one face"; the output is
+docs/data/next_order/face_difference.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import glob
+import json
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+import next_order_fe as nof  # noqa: E402
+from sulcasym.finite_depth import difference_fit, resolved_fits, shared_depth_difference  # noqa: E402
+from sulcasym.next_order import next_order  # noqa: E402
+
+
+def load(dirs) -> dict:
+    """``{(support, L, faces, quick, mesh signature, fan): record}`` of every stored branch."""
+    out = {}
+    for f in sorted({f for d in dirs for f in glob.glob(os.path.join(d, "**", "*.json"), recursive=True)},
+                    key=os.path.getmtime):
+        try:
+            rec = json.load(open(f))
+        except (json.JSONDecodeError, UnicodeDecodeError, OSError):
+            continue
+        if isinstance(rec, dict) and isinstance(rec.get("record"), dict):  # sweep cache entries
+            rec = rec["record"]
+        if not isinstance(rec, dict) or "branch" not in rec or rec.get("l_r", 0) != 0:
+            continue
+        rec["_file"] = f
+        out[(rec["support"], round(float(rec["L"]), 4), rec["faces"], bool(rec["quick"]),
+             nof.mesh_signature(nof.record_mesh(rec)), nof.record_fan(rec))] = rec
+    return out
+
+
+def pairs(runs: dict) -> list:
+    """``(label, key_a, key_b)``: both faces against one face (unsupported slab), and the
+    control (free against sliding, one face, ``L <= 1``), on the same mesh."""
+    out = []
+    for k in sorted(runs):
+        s, L, faces, *rest = k
+        if s == "free" and faces == "both" and ("free", L, "one", *rest) in runs:
+            out.append(("both - one", k, ("free", L, "one", *rest)))
+        if s == "free" and faces == "one" and L <= 1.0 and ("sliding", L, "one", *rest) in runs:
+            out.append(("free - sliding (control)", k, ("sliding", L, "one", *rest)))
+    return out
+
+
+def theory_parts(ka, kb, route: str) -> dict:
+    """The theory's ``D``, ``K`` and ``K``'s depth and quadrupole parts for a pair of keys:
+    energy route (``1/(2 alpha)``, ``kappa_E``) or the branch (``1/alpha``, ``kappa``)."""
+    ta, tb = next_order(ka[1], ka[0], ka[2]), next_order(kb[1], kb[0], kb[2])
+    f = 0.5 if route == "energy" else 1.0  # kappa_E = kappa_depth/2 + b Mq; kappa = kappa_depth + 5/2 b Mq
+    return {"D": f / ta.alpha - f / tb.alpha, "K": f * (ta.kappa_depth - tb.kappa_depth)
+            + (1.0 if route == "energy" else 2.5) * ta.b * (ta.quadrupole_strain - tb.quadrupole_strain),
+            "K_depth": f * (ta.kappa_depth - tb.kappa_depth),
+            "K_quad": (1.0 if route == "energy" else 2.5) * ta.b * (ta.quadrupole_strain - tb.quadrupole_strain)}
+
+
+def analyse(runs: dict, ka, kb, route: str = "energy") -> dict:
+    """The resolved difference fits of one pair and route, without and with a free constant."""
+    col = 2 if route == "energy" else 1
+    ha, ya = nof.arrays(runs[ka])[0], nof.arrays(runs[ka])[col]
+    hb, yb = nof.arrays(runs[kb])[0], nof.arrays(runs[kb])[col]
+    h, d = shared_depth_difference(ha, ya, hb, yb)
+    out = {"n_shared": int(h.size), "h_max": float(h.max()), "theory": theory_parts(ka, kb, route)}
+    for name, const in (("fit", False), ("fit_with_constant", True)):
+        fits = resolved_fits(lambda w, n: difference_fit(h, d, w, n, constant=const))
+        out[name] = {q: (float(np.median(v)), float(min(v)), float(max(v)))
+                     for q, v in ((q, [f["fit"][q] for f in fits]) for q in ("D", "K", "offset"))}
+        out[name]["n_extra"] = [f["n_extra"] for f in fits]
+    return out
+
+
+RUN_CASES = ([("free", L, f, 8) for L in (1.0, 2.0, 2.4) for f in ("one", "both")] + [("sliding", 1.0, "one", 8)]
+             + [(s, 1.0, f, 12) for s, f in (("free", "one"), ("free", "both"), ("sliding", "one"))])
+
+
+def run_missing(store: str) -> None:
+    """Compute the branches of ``RUN_CASES`` that ``store`` lacks (default full mesh, or
+    ``n_seg = 12``)."""
+    from inner.slab.simulation import SimulationSpec
+
+    nof.run_specs(store, [(SimulationSpec(support=s, L=L, faces=f, quick=False, n_seg=n),
+                           f"{s}_L{L:g}_{f}_n{n}.json") for s, L, f, n in RUN_CASES])
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("dirs", nargs="*", help="more directories with stored simulate --json records")
+    p.add_argument("--store", default="runs/face-difference", help="where --run keeps the branches it computes")
+    p.add_argument("--run", action="store_true", help="compute the missing branches first")
+    args = p.parse_args(argv)
+    if args.run:
+        run_missing(args.store)
+    dirs = list(args.dirs) + [args.store]
+    runs = load(dirs)
+    found = pairs(runs)
+    if not found:
+        raise SystemExit(f"no pair of branches on the same mesh in {', '.join(dirs)} (use --run)")
+
+    def rng(t, fmt):
+        return f"{t[0]:{fmt}} ({t[1]:{fmt}} .. {t[2]:{fmt}})"
+
+    # the branch route ("direct") fails the control pair (its D and K off by 5-50 times the
+    # energy route's error there): only the energy route is printed
+    print_route(runs, found, "energy", rng)
+
+
+def print_route(runs, found, route, rng):
+    """One markdown table of :func:`analyse` for every pair."""
+    what = "energy route: D of 1/(2 alpha), K of kappa_E" if route == "energy" else "branch: D of 1/alpha, K of kappa"
+    print(f"\n{what}\n")
+    print("| pair | L | mesh (n_seg, r_min, aspect) | shared depths | D theory / FE | K theory (depth + quadrupole) "
+          "/ FE | extra powers | with a free constant: D; K; constant |")
+    print("|---|---|---|---|---|---|---|---|")
+    for label, ka, kb in found:
+        r = analyse(runs, ka, kb, route)
+        t, f, g = r["theory"], r["fit"], r["fit_with_constant"]
+        mesh = f"{'quick' if ka[3] else 'full'} {ka[4]}"
+        print(f"| {label} | {ka[1]:g} | {mesh} | {r['n_shared']} (h <= {r['h_max']:.2f}) | {t['D']:+.4f} / "
+              f"{rng(f['D'], '+.4f')} | {t['K']:+.3f} ({t['K_depth']:+.3f} {t['K_quad']:+.3f}) / {rng(f['K'], '+.3f')} | "
+              f"{'/'.join(map(str, f['n_extra']))} | {rng(g['D'], '+.4f')}; {rng(g['K'], '+.3f')}; "
+              f"{rng(g['offset'], '+.1e')} |")
+
+
+if __name__ == "__main__":
+    main()
