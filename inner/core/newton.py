@@ -35,7 +35,17 @@ rejecting states with ``det F <= min_det``; the smallest step is taken if none d
 Convergence: active set unchanged, scaled residual ``max |R_i| / s_i`` (``s`` =
 :meth:`NeoHookeMixed.residual_scale`; in bordered mode also the depth equation) below
 ``tol_res`` and scaled increment ``max |du| / h_node`` below ``tol_inc`` (or the residual a
-thousand times below ``tol_res``).
+thousand times below ``tol_res``). **At the residual's floor**: on strongly graded meshes (the
+both-faces slab cell, smallest element 2e-7) the scaled residual can stall a little above
+``tol_res`` (1.3-2.7e-8 against 1e-8, falling by under 1% per iteration): the full Newton steps
+(scaled increments 1e-10 .. 1e-7) no longer reduce it and the line search shortens every one
+of them, because what is left is at the precision of the residual and of the linear solves,
+not an error of the state (``eps`` is then constant to 1e-16 from one iteration to the next).
+The iteration is accepted, with a warning and ``"floor": True`` in the last history entry, if
+for ``floor_iters`` consecutive iterations the line search had to shorten a full step whose
+scaled increment was below ``floor_inc``, and the residual is below ``floor_factor *
+tol_res``. Anything else still raises. (A run with ``tol_res = 3e-8`` instead accepts the same
+states by the ordinary test; docs/next_order.md compares the branches.)
 
 Redundant work avoided (docs/performance.md): the accepted line-search trial's residual is the
 next iteration's (not recomputed); an iteration taken only for the increment test (residual
@@ -71,12 +81,17 @@ class NewtonOptions:
     max_backtracks: int = 10
     min_det: float = 0.02
     max_active_changes: int = 60
+    floor_factor: float = 10.0
+    floor_iters: int = 3
+    floor_inc: float = 1e-7
 
     def __post_init__(self):
         if self.max_iter < 1 or self.max_backtracks < 0:
             raise ParameterError("max_iter must be >= 1 and max_backtracks >= 0")
         if not (self.tol_res > 0 and self.tol_inc > 0):
             raise ParameterError("tolerances must be positive")
+        if self.floor_factor < 1 or self.floor_iters < 1 or not self.floor_inc > 0:
+            raise ParameterError("floor_factor must be >= 1, floor_iters >= 1 and floor_inc > 0")
 
 
 @dataclass(frozen=True)
@@ -260,8 +275,10 @@ def newton(model: NeoHookeMixed, cons: Constraints, z0: np.ndarray, eps: float,
     z = enforce(z, eps, active)
     last_inc = np.inf
     alpha_last = 0.0
+    full_last = float("nan")  # the scaled increment of the last full Newton step (before the line search)
     r_next = None  # the accepted line-search trial's residual (reused: bit-identical, -7% CPU)
     K = None
+    stalled = 0  # consecutive iterations whose tiny full step the line search had to shorten
     for it in range(options.max_iter + 1):
         r = r_next if r_next is not None else full_residual(z)
         r_next = None
@@ -275,15 +292,23 @@ def newton(model: NeoHookeMixed, cons: Constraints, z0: np.ndarray, eps: float,
             z = enforce(z, eps, active)
             r = full_residual(z)
             last_inc = np.inf
+            stalled = 0
         fixed = fixed_set(active)
         rf, res, merit = measure(r, fixed, z, eps)
         history.append(
-            {"iter": it, "res": res, "inc": last_inc, "eps": eps, "n_active": int(active.sum()), "alpha": alpha_last}
+            {"iter": it, "res": res, "inc": last_inc, "eps": eps, "n_active": int(active.sum()), "alpha": alpha_last,
+             "full_inc": full_last}
         )
         log.debug("%s %d: res %.3e inc %.3e eps %.6f active %d", label, it, res, last_inc, eps, active.sum())
         if not np.isfinite(res):
             raise ConvergenceError("non-finite residual", history)
         if res < options.tol_res and (last_inc < options.tol_inc or res < 1e-3 * options.tol_res):
+            break
+        if stalled >= options.floor_iters and res < options.floor_factor * options.tol_res:
+            history[-1]["floor"] = True
+            log.warning("%s: accepted at the residual floor: res %.2e (tol %.1e) after %d full steps below "
+                        "%.1e that the line search had to shorten", label, res, options.tol_res, stalled,
+                        options.floor_inc)
             break
         if it == options.max_iter:
             raise ConvergenceError(f"Newton did not converge in {options.max_iter} iterations (res {res:.2e})", history)
@@ -327,14 +352,16 @@ def newton(model: NeoHookeMixed, cons: Constraints, z0: np.ndarray, eps: float,
                 return measure(last_trial["r"], fixed, zt, et)[2]
             return zt, et, model.min_det(zt), merit_of
 
+        full_inc = float((np.abs(dz[: sp_.n_u]).reshape(-1, 2).max(axis=1) / sp_.node_h).max())
         alpha, zt, et, det = backtracking(trial, merit, options)
+        stalled = stalled + 1 if (alpha < 1.0 and full_inc < options.floor_inc) else 0
         if det <= options.min_det:
             raise ConvergenceError("state inverts (det F too small) for every step of the line search", history)
         r_next = last_trial.get("r")
         du = np.abs(zt[: sp_.n_u] - z[: sp_.n_u])
         last_inc = float((du.reshape(-1, 2).max(axis=1) / sp_.node_h).max())
         z, eps = zt, et
-        alpha_last = alpha
+        alpha_last, full_last = alpha, full_inc
     gap = gap_of(z, eps)
     energy = model.energy(z) - (float(np.dot(f, z)) if cons.load is not None else 0.0)
     if damp:  # the reactions of the undamped equations
