@@ -29,8 +29,6 @@ docs/data/next_order/face_difference.md.
 from __future__ import annotations
 
 import argparse
-import glob
-import json
 import os
 import sys
 
@@ -44,22 +42,10 @@ from sulcasym.next_order import next_order  # noqa: E402
 
 
 def load(dirs) -> dict:
-    """``{(support, L, faces, quick, mesh signature, fan): record}`` of every stored branch."""
-    out = {}
-    for f in sorted({f for d in dirs for f in glob.glob(os.path.join(d, "**", "*.json"), recursive=True)},
-                    key=os.path.getmtime):
-        try:
-            rec = json.load(open(f))
-        except (json.JSONDecodeError, UnicodeDecodeError, OSError):
-            continue
-        if isinstance(rec, dict) and isinstance(rec.get("record"), dict):  # sweep cache entries
-            rec = rec["record"]
-        if not isinstance(rec, dict) or "branch" not in rec or rec.get("l_r", 0) != 0:
-            continue
-        rec["_file"] = f
-        out[(rec["support"], round(float(rec["L"]), 4), rec["faces"], bool(rec["quick"]),
-             nof.mesh_signature(nof.record_mesh(rec)), nof.record_fan(rec))] = rec
-    return out
+    """``{(support, L, faces, quick, mesh signature, fan): record}`` of every stored branch
+    (the newest file wins)."""
+    return {(rec["support"], round(float(rec["L"]), 4), rec["faces"], bool(rec["quick"]),
+             nof.mesh_signature(nof.record_mesh(rec)), nof.record_fan(rec)): rec for rec in nof.stored_records(dirs)}
 
 
 def pairs(runs: dict) -> list:

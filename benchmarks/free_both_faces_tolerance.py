@@ -1,12 +1,14 @@
-"""The unsupported slab at ``L = 1`` with creases on both faces, full mesh: a diagnostic run.
+"""The unsupported slab at ``L = 1`` with creases on both faces, full mesh: a cross-check run.
 
-The default run fails at its first depth step: the tip-depth Newton stalls at a scaled residual
-of 1.3-2.3e-8 against its tolerance 1e-8 (twice, docs/next_order.md, "Resolved fits"). This
-script runs the same :class:`inner.slab.simulation.SimulationSpec` with the residual tolerance
-raised to 3e-8 (for this run only, by the dataclass default of
-:class:`inner.core.newton.NewtonOptions`; the library keeps 1e-8), stores the record and prints
-its resolved own-offset row (:func:`benchmarks.next_order_fe.own_offset_tables`). About 3
-minutes on one idle core.
+The default run used to fail at its first depth step: the tip-depth Newton stalled at a scaled
+residual of 1.3-2.7e-8 against its tolerance 1e-8 (three times). Newton now accepts such a state
+at its residual floor (:mod:`inner.core.newton`, module notes), and the default run completes.
+This script runs the same :class:`inner.slab.simulation.SimulationSpec` the old way, with the
+residual tolerance raised to 3e-8 (for this run only, by the dataclass default of
+:class:`inner.core.newton.NewtonOptions`; the library keeps 1e-8), which accepts the same states
+by the ordinary test: the two branches agree to 4e-9 in ``eps_0`` (docs/next_order.md, "Both
+faces against one face"). It stores the record and prints its resolved own-offset row
+(:func:`benchmarks.next_order_fe.own_offset_tables`). About 3 minutes on one idle core.
 
     python benchmarks/free_both_faces_tolerance.py [--store runs/free-both-tol] [--run]
 """

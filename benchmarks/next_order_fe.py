@@ -49,9 +49,9 @@ CASES = ([("sliding", L, "one") for L in (0.5, 1.0, 2.0, 3.0, 4.29, 8.0)]
 H_LO = {False: 0.005, True: 0.012}  # the default fit windows' lower ends (inner.slab.simulation)
 
 
-def load_runs(dirs) -> dict:
-    """``{(support, L, faces, quick): record}``; the newest file wins on duplicates."""
-    runs = {}
+def stored_records(dirs):
+    """Every stored branch record (``*.json`` with a ``branch``, no bending length) under
+    ``dirs``, oldest file first, with its path in ``_file``; sweep cache entries unwrapped."""
     files = sorted({f for d in dirs for f in glob.glob(os.path.join(d, "**", "*.json"), recursive=True)},
                    key=os.path.getmtime)
     for f in files:
@@ -63,8 +63,16 @@ def load_runs(dirs) -> dict:
             rec = rec["record"]
         if not isinstance(rec, dict) or "branch" not in rec or rec.get("l_r", 0) != 0:
             continue
-        key = (rec["support"], round(float(rec["L"]), 4), rec["faces"], bool(rec["quick"]))
         rec["_file"] = f
+        yield rec
+
+
+def load_runs(dirs) -> dict:
+    """``{(support, L, faces, quick): record}``; the newest file wins on duplicates."""
+    runs = {}
+    for rec in stored_records(dirs):
+        f = rec["_file"]
+        key = (rec["support"], round(float(rec["L"]), 4), rec["faces"], bool(rec["quick"]))
         old = runs.get(key)
         if old is not None and record_mesh(old) != record_mesh(rec):
             # another mesh of the same case (a refinement or unit-fan store beside the sweep's):
