@@ -19,9 +19,9 @@ extra powers by AICc, windows ``h_hi = 0.04 .. 0.1``) give the median and range 
     python benchmarks/face_difference.py [DIR ...] [--store runs/face-difference] [--run]
 
 Takes seconds from stored branches. ``--run`` first computes, into ``--store``, the branches the
-table uses that the store lacks (serially, one thread each): the unsupported slab at ``L = 1, 2,
-2.4`` with one face and both faces and the sliding slab at ``L = 1`` on the default full mesh,
-and the ``L = 1`` pairs on ``n_seg = 12``, 3-12 minutes each on an idle core (about an hour in
+table uses that the store lacks (serially, one thread each): the unsupported slab at ``L = 1,
+1.5, 2, 2.4`` with one face and both faces and the sliding slab at ``L = 1`` on the default full mesh,
+and the ``L = 1`` pairs on ``n_seg = 12``, 3-12 minutes each on an idle core (about 75 minutes in
 all). docs/next_order.md, "Both faces against one face"; the output is
 docs/data/next_order/face_difference.md.
 """
@@ -87,7 +87,7 @@ def analyse(runs: dict, ka, kb, route: str = "energy") -> dict:
     return out
 
 
-RUN_CASES = ([("free", L, f, 8) for L in (1.0, 2.0, 2.4) for f in ("one", "both")] + [("sliding", 1.0, "one", 8)]
+RUN_CASES = ([("free", L, f, 8) for L in (1.0, 1.5, 2.0, 2.4) for f in ("one", "both")] + [("sliding", 1.0, "one", 8)]
              + [(s, 1.0, f, 12) for s, f in (("free", "one"), ("free", "both"), ("sliding", "one"))])
 
 
