@@ -4,9 +4,9 @@ The default run used to fail at its first depth step: the tip-depth Newton stall
 residual of 1.3-2.7e-8 against its tolerance 1e-8 (three times). Newton now accepts such a state
 at its residual floor (:mod:`inner.core.newton`, module notes), and the default run completes.
 This script runs the same :class:`inner.slab.simulation.SimulationSpec` the old way, with the
-residual tolerance raised to 3e-8 (for this run only, by the dataclass default of
-:class:`inner.core.newton.NewtonOptions`; the library keeps 1e-8), which accepts the same states
-by the ordinary test: the two branches agree to 4e-9 in ``eps_0`` (docs/next_order.md, "Both
+residual tolerance raised to 3e-8 and the floor acceptance off (for this run only, by the
+dataclass defaults of :class:`inner.core.newton.NewtonOptions`; the library keeps 1e-8), which
+converges to the same states by the ordinary test: the two branches agree to 4e-9 in ``eps_0`` (docs/next_order.md, "Both
 faces against one face"). It stores the record and prints its resolved own-offset row
 (:func:`benchmarks.next_order_fe.own_offset_tables`). About 3 minutes on one idle core.
 
@@ -33,9 +33,13 @@ def run(store: str) -> None:
     the Newton tolerance raised for this process only."""
     from inner.slab.simulation import SimulationSpec
 
+    import dataclasses
+
     nw = importlib.import_module("inner.core.newton")
-    d = list(nw.NewtonOptions.__init__.__defaults__)  # (max_iter, tol_res, tol_inc, ...)
-    d[1] = TOL_RES
+    names = [f.name for f in dataclasses.fields(nw.NewtonOptions)]
+    d = list(nw.NewtonOptions.__init__.__defaults__)  # one per field, in field order
+    d[names.index("tol_res")] = TOL_RES
+    d[names.index("floor_iters")] = 0  # the old way: no acceptance at the residual's floor
     nw.NewtonOptions.__init__.__defaults__ = tuple(d)
     nof.run_specs(store, [(SimulationSpec(support="free", L=1.0, faces="both", quick=False), NAME)],
                   extra={"note": f"diagnostic: Newton tol_res {TOL_RES:g} (library default 1e-8)"})

@@ -57,26 +57,67 @@ class _Floored:
         return self._m.residual(z) + self._A * self._s * self._rng.choice((-1.0, 1.0), self._s.size)
 
 
-@pytest.mark.parametrize("A, accepted", [(3e-11, True), (1e-9, False)])
-def test_residual_floor_is_accepted_only_just_above_the_tolerance(dom, A, accepted):
-    # reason: a residual stuck at a floor a few times above tol_res (here 3e-11 against 1e-11),
-    # with full Newton steps below floor_inc that the line search must shorten (the noise drives
-    # full steps of 1e-8 .. 2e-7 on this small mesh, around the default 1e-7, hence 1e-5 here), is converged
-    # to a ten times looser residual tolerance; it must be accepted with the "floor" flag, and
-    # the state must agree with the floor-free solve to 1e-7 (measured: 3e-9 for floors of
-    # this size); a floor above floor_factor * tol_res (1e-9 against 1e-10) must still raise
+class _Stiffer:
+    """The domain's model with its tangent doubled: Newton then converges linearly (the error
+    halves per step), taking every full step, through the band between tol_res and 10 tol_res."""
+
+    def __init__(self, model):
+        self._m = model
+
+    def __getattr__(self, name):
+        return getattr(self._m, name)
+
+    def tangent(self, z):
+        K = self._m.tangent(z).copy()
+        K.data *= 2.0
+        return K
+
+
+def _floor_case(dom):
     eps = 0.30
-    cons = dom.constraints(load=dom.surface_load(0.1, 0.05))
-    st = dom.homogeneous(eps)
+    return dom.constraints(load=dom.surface_load(0.1, 0.05)), dom.homogeneous(eps), eps
+
+
+def test_residual_floor_is_accepted_just_above_the_tolerance(dom):
+    # reason: a residual stuck at a floor a few times above tol_res (3e-11 against 1e-11; the
+    # +-A model keeps it in [A, 2A]), with full Newton steps below floor_inc that the line
+    # search must shorten and no progress, is converged to a ten times looser residual
+    # tolerance: it must be accepted with the "floor" flag (in the history and the result),
+    # and the state must agree with the floor-free solve to 1e-8 (measured: 1.8-2.5e-9 over
+    # eight seeds). The +-A noise drives full steps of 1e-8 .. 2e-7 on this small mesh, around
+    # the default floor_inc (100 tol_inc = 1e-7), hence floor_inc = 1e-5 here.
+    cons, st, eps = _floor_case(dom)
     opt = NewtonOptions(tol_res=1e-11, tol_inc=1e-9, max_iter=30, floor_inc=1e-5)
-    model = _Floored(dom.model, A)
-    if accepted:
-        r = newton(model, cons, st.z, eps, st.active, opt, solver=dom.solver)
-        last = r.history[-1]
-        assert last.get("floor") is True and 1e-11 <= last["res"] < 1e-10
-        exact = newton(dom.model, cons, st.z, eps, st.active, NewtonOptions(tol_res=1e-11, tol_inc=1e-12),
-                       solver=dom.solver)
-        assert np.max(np.abs(r.z - exact.z)) < 1e-7
-    else:
-        with pytest.raises(ConvergenceError):
-            newton(model, cons, st.z, eps, st.active, opt, solver=dom.solver)
+    r = newton(_Floored(dom.model, 3e-11), cons, st.z, eps, st.active, opt, solver=dom.solver)
+    assert r.floor and r.history[-1].get("floor") is True and 1e-11 <= r.history[-1]["res"] < 1e-10
+    exact = newton(dom.model, cons, st.z, eps, st.active, NewtonOptions(tol_res=1e-11, tol_inc=1e-12),
+                   solver=dom.solver)
+    assert not exact.floor and np.max(np.abs(r.z - exact.z)) < 1e-8
+
+
+@pytest.mark.parametrize("change", [dict(), dict(floor_inc=1e-12), dict(max_backtracks=0), dict(floor_iters=0)])
+def test_residual_floor_is_refused_outside_its_conditions(dom, change):
+    # reason: each condition of the floor acceptance must be needed. With the same floored
+    # model the solve must raise when the floor is ten times the tolerance band (A = 1e-9
+    # against 10 tol_res = 1e-10; no change), when the full steps are not tiny (floor_inc below
+    # them), when the line search never shortens a step (max_backtracks = 0) and when the
+    # acceptance is switched off (floor_iters = 0); the last three with A = 3e-11, which is
+    # accepted otherwise (test above)
+    cons, st, eps = _floor_case(dom)
+    opt = dict(tol_res=1e-11, tol_inc=1e-9, max_iter=30, floor_inc=1e-5)
+    opt.update(change)
+    A = 1e-9 if not change else 3e-11
+    with pytest.raises(ConvergenceError, match="did not converge"):
+        newton(_Floored(dom.model, A), cons, st.z, eps, st.active, NewtonOptions(**opt), solver=dom.solver)
+
+
+def test_linear_convergence_is_not_taken_for_a_floor(dom):
+    # reason: a clean iteration that converges slowly (tangent doubled: the residual halves per
+    # step, every full step taken) passes through the band tol_res < res < 10 tol_res and must
+    # go on to the ordinary convergence test, never be flagged as a floor
+    cons, st, eps = _floor_case(dom)
+    r = newton(_Stiffer(dom.model), cons, st.z, eps, st.active, NewtonOptions(tol_res=1e-11, tol_inc=1e-9, max_iter=80),
+               solver=dom.solver)
+    res = [h["res"] for h in r.history]
+    assert not r.floor and res[-1] < 1e-11 and any(1e-11 < x < 1e-10 for x in res)
+    assert not any(h.get("floor") for h in r.history)

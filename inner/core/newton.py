@@ -37,14 +37,16 @@ Convergence: active set unchanged, scaled residual ``max |R_i| / s_i`` (``s`` =
 ``tol_res`` and scaled increment ``max |du| / h_node`` below ``tol_inc`` (or the residual a
 thousand times below ``tol_res``). **At the residual's floor**: on strongly graded meshes (the
 both-faces slab cell, smallest element 2e-7) the scaled residual can stall a little above
-``tol_res`` (1.3-2.7e-8 against 1e-8, falling by under 1% per iteration): the full Newton steps
-(scaled increments 1e-10 .. 1e-7) no longer reduce it and the line search shortens every one
-of them, because what is left is at the precision of the residual and of the linear solves,
-not an error of the state (``eps`` is then constant to 1e-16 from one iteration to the next).
-The iteration is accepted, with a warning and ``"floor": True`` in the last history entry, if
-for ``floor_iters`` consecutive iterations the line search had to shorten a full step whose
-scaled increment was below ``floor_inc``, and the residual is below ``floor_factor *
-tol_res``. Anything else still raises. (A run with ``tol_res = 3e-8`` instead accepts the same
+``tol_res`` (1.2-2.7e-8 against 1e-8): the full Newton steps (scaled increments 1e-10 .. 2e-7)
+no longer reduce it, the line search shortens every one of them (to 1/64 .. 1/256 late in the
+stall) and the residual falls by under 1% per iteration, with ``eps`` constant to 1e-16. What
+is left is at the precision of the residual and of the linear solves, not an error of the
+state. Such a state is accepted, with a warning and ``"floor": True`` in the last history entry
+(and :attr:`NewtonResult.floor`), after ``floor_iters`` consecutive iterations in which the line
+search had to shorten a full step whose scaled increment was below ``floor_inc`` (default
+``100 tol_inc``) and the residual fell by less than 10%, if the residual is below
+``floor_factor * tol_res``. Anything else still raises; ``floor_iters = 0`` switches the
+acceptance off. (A run with ``tol_res = 3e-8`` and no floor acceptance converges to the same
 states by the ordinary test; docs/next_order.md compares the branches.)
 
 Redundant work avoided (docs/performance.md): the accepted line-search trial's residual is the
@@ -83,15 +85,20 @@ class NewtonOptions:
     max_active_changes: int = 60
     floor_factor: float = 10.0
     floor_iters: int = 3
-    floor_inc: float = 1e-7
+    floor_inc: float | None = None  # None: 100 * tol_inc
+
+    @property
+    def floor_increment(self) -> float:
+        """The largest scaled full step counted as stalled at the floor."""
+        return 100.0 * self.tol_inc if self.floor_inc is None else self.floor_inc
 
     def __post_init__(self):
         if self.max_iter < 1 or self.max_backtracks < 0:
             raise ParameterError("max_iter must be >= 1 and max_backtracks >= 0")
         if not (self.tol_res > 0 and self.tol_inc > 0):
             raise ParameterError("tolerances must be positive")
-        if self.floor_factor < 1 or self.floor_iters < 1 or not self.floor_inc > 0:
-            raise ParameterError("floor_factor must be >= 1, floor_iters >= 1 and floor_inc > 0")
+        if self.floor_factor < 1 or self.floor_iters < 0 or not self.floor_increment > 0:
+            raise ParameterError("floor_factor must be >= 1, floor_iters >= 0 (0: off) and floor_inc > 0")
 
 
 @dataclass(frozen=True)
@@ -157,6 +164,7 @@ class NewtonResult:
     energy: float
     max_penetration: float
     contact_force: np.ndarray
+    floor: bool = False  #: accepted at the residual's floor (module notes), not by the ordinary test
 
 
 def backtracking(trial: Callable[[float], tuple], merit: float, options: NewtonOptions) -> tuple:
@@ -275,7 +283,9 @@ def newton(model: NeoHookeMixed, cons: Constraints, z0: np.ndarray, eps: float,
     z = enforce(z, eps, active)
     last_inc = np.inf
     alpha_last = 0.0
-    full_last = float("nan")  # the scaled increment of the last full Newton step (before the line search)
+    full_last = None  # the scaled increment of the last full Newton step (before the line search)
+    res_prev = np.inf
+    floor = False
     r_next = None  # the accepted line-search trial's residual (reused: bit-identical, -7% CPU)
     K = None
     stalled = 0  # consecutive iterations whose tiny full step the line search had to shorten
@@ -292,7 +302,7 @@ def newton(model: NeoHookeMixed, cons: Constraints, z0: np.ndarray, eps: float,
             z = enforce(z, eps, active)
             r = full_residual(z)
             last_inc = np.inf
-            stalled = 0
+            stalled, res_prev = 0, np.inf
         fixed = fixed_set(active)
         rf, res, merit = measure(r, fixed, z, eps)
         history.append(
@@ -304,11 +314,16 @@ def newton(model: NeoHookeMixed, cons: Constraints, z0: np.ndarray, eps: float,
             raise ConvergenceError("non-finite residual", history)
         if res < options.tol_res and (last_inc < options.tol_inc or res < 1e-3 * options.tol_res):
             break
-        if stalled >= options.floor_iters and res < options.floor_factor * options.tol_res:
-            history[-1]["floor"] = True
+        # a stalled step: shortened by the line search, tiny, and the residual fell by < 10%
+        stuck = alpha_last < 1.0 and full_last is not None and full_last < options.floor_increment
+        stalled = stalled + 1 if (stuck and res > 0.9 * res_prev) else 0
+        res_prev = res
+        if (options.floor_iters and stalled >= options.floor_iters
+                and res < options.floor_factor * options.tol_res):
+            history[-1]["floor"] = floor = True
             log.warning("%s: accepted at the residual floor: res %.2e (tol %.1e) after %d full steps below "
                         "%.1e that the line search had to shorten", label, res, options.tol_res, stalled,
-                        options.floor_inc)
+                        options.floor_increment)
             break
         if it == options.max_iter:
             raise ConvergenceError(f"Newton did not converge in {options.max_iter} iterations (res {res:.2e})", history)
@@ -354,7 +369,6 @@ def newton(model: NeoHookeMixed, cons: Constraints, z0: np.ndarray, eps: float,
 
         full_inc = float((np.abs(dz[: sp_.n_u]).reshape(-1, 2).max(axis=1) / sp_.node_h).max())
         alpha, zt, et, det = backtracking(trial, merit, options)
-        stalled = stalled + 1 if (alpha < 1.0 and full_inc < options.floor_inc) else 0
         if det <= options.min_det:
             raise ConvergenceError("state inverts (det F too small) for every step of the line search", history)
         r_next = last_trial.get("r")
@@ -368,4 +382,4 @@ def newton(model: NeoHookeMixed, cons: Constraints, z0: np.ndarray, eps: float,
         r = model.residual(z) - f
     return NewtonResult(z=z, eps=float(eps), active=active, iterations=it, history=history, energy=energy,
                         max_penetration=float(max(0.0, -gap.min())) if gap.size else 0.0,
-                        contact_force=np.where(active, cs.sign * r[cdofs], 0.0))
+                        contact_force=np.where(active, cs.sign * r[cdofs], 0.0), floor=floor)

@@ -66,6 +66,7 @@ class SlabBranchPoint(BranchPoint):
     far_shift: float
     unstable_modes: int
     seconds: float
+    newton_floor: bool = False  # the solve was accepted at the residual's floor (inner.core.newton)
 
 
 def transfer(state: CellState, src: SlabCell, dst: SlabCell) -> CellState:
@@ -88,7 +89,8 @@ def branch_point(cell: SlabCell, st: CellState, seconds: float = 0.0, stability:
         eps_energy_zero=st.eps - de / slope, h_bottom=cell.h_bottom(st), far_shift=cell.far_surface_shift(st),
         n_active=int(st.active.sum()), max_penetration=r.max_penetration if r else 0.0,
         iterations=r.iterations if r else 0,
-        unstable_modes=cell.unstable_modes(st) if stability else -1, seconds=seconds)
+        unstable_modes=cell.unstable_modes(st) if stability else -1, seconds=seconds,
+        newton_floor=bool(r.floor) if r else False)
 
 
 def trace_depths(cell: SlabCell, st: CellState, depths, stab_every: int = 0, progress=None,
