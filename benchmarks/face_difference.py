@@ -22,8 +22,9 @@ Takes seconds from stored branches. ``--run`` first computes, into ``--store``, 
 table uses that the store lacks (serially, one thread each): the unsupported slab at ``L = 1,
 1.5, 2, 2.4`` with one face and both faces and the sliding slab at ``L = 1`` on the default full mesh,
 and the ``L = 1`` pairs on ``n_seg = 12``, 3-12 minutes each on an idle core (about 75 minutes in
-all). docs/next_order.md, "Both faces against one face"; the output is
-docs/data/next_order/face_difference.md.
+all). The quick-mesh pairs come from the store of the next-order sweep
+(``docs/data/next_order_sweep.toml``), given as a ``DIR``. See docs/next_order.md, "Both faces
+against one face"; the output is docs/data/next_order/face_difference.md.
 """
 
 from __future__ import annotations
@@ -120,6 +121,36 @@ def main(argv=None):
     # the branch route ("direct") fails the control pair (its D and K off by 5-50 times the
     # energy route's error there): only the energy route is printed
     print_route(runs, found, "energy", rng)
+    print_raw(runs, found)
+
+
+RAW_DEPTHS = (0.003, 0.005, 0.01, 0.02, 0.03, 0.05)
+
+
+def print_raw(runs, found):
+    """The differences themselves, no fit: ``d/h**2`` at the stored depths nearest to
+    ``RAW_DEPTHS``, the theory's ``D + K h``, the gap in units of ``h**2/|alpha|`` (of the first
+    branch of the pair) and the local slope of ``d/h**2`` between neighbouring listed depths
+    (a model-free estimate of ``K`` there; the theory's is ``K``)."""
+    print("\nThe differences at stored depths (no fit): d/h^2 FE / theory (D + K h); gap in units of "
+          "h^2/|alpha|; local slope of d/h^2 (theory: K)\n")
+    print("| pair | L | mesh | " + " | ".join(f"h ~ {x:g}" for x in RAW_DEPTHS) + " |")
+    print("|---|---|---|" + "---|" * len(RAW_DEPTHS))
+    for label, ka, kb in found:
+        t = theory_parts(ka, kb, "energy")
+        ha, _, ya, _ = nof.arrays(runs[ka])
+        hb, _, yb, _ = nof.arrays(runs[kb])
+        h, d = shared_depth_difference(ha, ya, hb, yb)
+        alpha_a = abs(next_order(ka[1], ka[0], ka[2]).alpha)
+        idx = sorted({int(np.argmin(np.abs(h - x))) for x in RAW_DEPTHS})
+        cells, prev = [], None
+        for i in idx:
+            y, th = d[i] / h[i] ** 2, t["D"] + t["K"] * h[i]
+            slope = "" if prev is None else f"; slope {(y - prev[1]) / (h[i] - prev[0]):+.2f}"
+            cells.append(f"h {h[i]:.4f}: {y:+.4f} / {th:+.4f}; gap {(y - th) * alpha_a:+.3f}{slope}")
+            prev = (h[i], y)
+        mesh = f"{'quick' if ka[3] else 'full'} {ka[4][0]}"
+        print(f"| {label} | {ka[1]:g} | {mesh} | " + " | ".join(cells) + " |")
 
 
 def print_route(runs, found, route, rng):
