@@ -1,30 +1,35 @@
-"""Creases on both faces against one face of the same unsupported slab: the branch difference.
+"""Branch differences on one tip mesh: both faces against one face, and one support against another.
 
-Two energy-route branches of the same slab and tip mesh, one with creases on the top face only
-and one with creases on both faces, differ at each shared depth by what the bottom face's
-creases do to the top crease; the FE's ``eps_c`` error at the tip cancels exactly
+Two energy-route branches on the same tip mesh, traced through the same depths, differ at each
+depth by what their patterns do differently; the FE's ``eps_c`` error at the top tip cancels
+to the extent that it is the same in both cells
 (:func:`sulcasym.finite_depth.shared_depth_difference`), so the difference's ``h**2`` and
-``h**3`` coefficients are measured with no offset fitted. The theory's are ``D = 1/(2
-alpha_both) - 1/(2 alpha_one)`` and ``K = kappa_E,both - kappa_E,one`` (its depth part, and its
-quadrupole part, almost all of it the bottom creases' quadrupoles: ``b (Mq_both - Mq_one)``).
-The control pair, free against sliding with one face at ``L = 1`` (a narrow cell: the support
-hardly matters), must give the theory's near-zero ``D`` and ``K``.
+``h**3`` coefficients are measured with no offset fitted (a fit with a free constant checks
+that it cancels). The theory's are ``D = 1/(2 alpha_a) - 1/(2 alpha_b)`` and ``K = kappa_E,a -
+kappa_E,b``, split into a depth part and a quadrupole part ``b dMq``. Pairs: both faces minus
+one face of the unsupported slab (what the bottom face's creases do to the top crease), free
+minus sliding with one face (at ``L <= 1`` a control: the support hardly matters, so ``D`` and
+``K`` must be near zero) and bonded minus sliding. For each pair with a lever ``|dMq| >= 0.2``
+the table also gives the ``b`` that would make the theory's ``K`` the FE's.
 
 Each directory is searched for stored ``simulate --json`` records (``*.json`` with a
-``branch``); branches pair up when they have the same slab period, mesh resolution and fine
-mesh. For each pair the resolved difference fits (:func:`sulcasym.finite_depth.resolved_fits`,
-extra powers by AICc, windows ``h_hi = 0.04 .. 0.1``) give the median and range of ``D`` and
-``K``, and the same with a free constant (which must come out small: the offsets cancel).
+``branch``); branches pair up when they have the same period, mesh resolution and top-tip mesh
+(the bottom corner's refinement differs between a one-face and a both-faces cell by design).
+For each pair the resolved difference fits (:func:`sulcasym.finite_depth.resolved_fits`, extra
+powers by AICc, windows ``h_hi = 0.04 .. 0.1``) give the median and range of ``D`` and ``K``; a
+second table lists the differences themselves at stored depths (no fit).
 
     python benchmarks/face_difference.py [DIR ...] [--store runs/face-difference] [--run]
 
 Takes seconds from stored branches. ``--run`` first computes, into ``--store``, the branches the
 table uses that the store lacks (serially, one thread each): the unsupported slab at ``L = 1,
-1.5, 2, 2.4`` with one face and both faces and the sliding slab at ``L = 1`` on the default full mesh,
-and the ``L = 1`` pairs on ``n_seg = 12``, 3-12 minutes each on an idle core (about 75 minutes in
-all). The quick-mesh pairs come from the store of the next-order sweep
-(``docs/data/next_order_sweep.toml``), given as a ``DIR``. See docs/next_order.md, "Both faces
-against one face"; the output is docs/data/next_order/face_difference.md.
+1.5, 2, 2.4`` with one face and both faces and the sliding slab at ``L = 1, 1.5, 2`` on the
+default full mesh, and the ``L = 1`` pairs on ``n_seg = 12``, 3-12 minutes each on an idle core
+(about 85 minutes in all). The bonded-minus-sliding pairs and the quick-mesh pairs come from
+other stores given as ``DIR``: the Fig. 1c sweep's with the next-order sweep
+(``docs/data/next_order_sweep.toml``), the unit-fan cells' (``benchmarks/unit_fan_cells.py``)
+and the ``n_seg = 12`` cells' (``benchmarks/tip_mesh_refinement.py``). See docs/next_order.md,
+"Both faces against one face"; the output is docs/data/next_order/face_difference.md.
 """
 
 from __future__ import annotations
@@ -38,6 +43,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 import next_order_fe as nof  # noqa: E402
+from sulcasym.constants import load_cached_constants  # noqa: E402
 from sulcasym.finite_depth import difference_fit, resolved_fits, shared_depth_difference  # noqa: E402
 from sulcasym.next_order import next_order  # noqa: E402
 
@@ -50,15 +56,21 @@ def load(dirs) -> dict:
 
 
 def pairs(runs: dict) -> list:
-    """``(label, key_a, key_b)``: both faces against one face (unsupported slab), and the
-    control (free against sliding, one face, ``L <= 1``), on the same mesh."""
+    """``(label, key_a, key_b)``: both faces against one face (unsupported slab), free against
+    sliding with one face (at ``L <= 1`` the control) and bonded against sliding, on the same
+    mesh."""
     out = []
     for k in sorted(runs):
         s, L, faces, *rest = k
         if s == "free" and faces == "both" and ("free", L, "one", *rest) in runs:
             out.append(("both - one", k, ("free", L, "one", *rest)))
-        if s == "free" and faces == "one" and L <= 1.0 and ("sliding", L, "one", *rest) in runs:
-            out.append(("free - sliding (control)", k, ("sliding", L, "one", *rest)))
+        if s == "free" and faces == "one" and ("sliding", L, "one", *rest) in runs:
+            # at L <= 1 a control (the support hardly matters); wider, a test of the same-face
+            # quadrupole term with the free slab's large Mq
+            out.append(("free - sliding (control)" if L <= 1.0 else "free - sliding, one face", k,
+                        ("sliding", L, "one", *rest)))
+        if s == "bonded" and faces == "one" and ("sliding", L, "one", *rest) in runs:
+            out.append(("bonded - sliding", k, ("sliding", L, "one", *rest)))
     return out
 
 
@@ -88,7 +100,8 @@ def analyse(runs: dict, ka, kb, route: str = "energy") -> dict:
     return out
 
 
-RUN_CASES = ([("free", L, f, 8) for L in (1.0, 1.5, 2.0, 2.4) for f in ("one", "both")] + [("sliding", 1.0, "one", 8)]
+RUN_CASES = ([("free", L, f, 8) for L in (1.0, 1.5, 2.0, 2.4) for f in ("one", "both")]
+             + [("sliding", L, "one", 8) for L in (1.0, 1.5, 2.0)]
              + [(s, 1.0, f, 12) for s, f in (("free", "one"), ("free", "both"), ("sliding", "one"))])
 
 
@@ -158,8 +171,8 @@ def print_route(runs, found, route, rng):
     what = "energy route: D of 1/(2 alpha), K of kappa_E" if route == "energy" else "branch: D of 1/alpha, K of kappa"
     print(f"\n{what}\n")
     print("| pair | L | mesh (n_seg, r_min, aspect) | shared depths | D theory / FE | K theory (depth + quadrupole) "
-          "/ FE | extra powers | with a free constant: D; K; constant |")
-    print("|---|---|---|---|---|---|---|---|")
+          "/ FE | extra powers | with a free constant: D; K; constant | b implied (no constant; with) |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for label, ka, kb in found:
         r = analyse(runs, ka, kb, route)
         t, f, g = r["theory"], r["fit"], r["fit_with_constant"]
@@ -167,7 +180,19 @@ def print_route(runs, found, route, rng):
         print(f"| {label} | {ka[1]:g} | {mesh} | {r['n_shared']} (h <= {r['h_max']:.2f}) | {t['D']:+.4f} / "
               f"{rng(f['D'], '+.4f')} | {t['K']:+.3f} ({t['K_depth']:+.3f} {t['K_quad']:+.3f}) / {rng(f['K'], '+.3f')} | "
               f"{'/'.join(map(str, f['n_extra']))} | {rng(g['D'], '+.4f')}; {rng(g['K'], '+.3f')}; "
-              f"{rng(g['offset'], '+.1e')} |")
+              f"{rng(g['offset'], '+.1e')} | {implied_b(t, f)}; {implied_b(t, g)} |")
+
+
+def implied_b(t: dict, fit: dict) -> str:
+    """The quadrupole strength that would make the theory's ``K`` equal the FE's, ``(K_fe -
+    K_depth) / dMq`` (``K_quad = b dMq``), median and range over the windows; ``-`` where the
+    pair's lever ``|dMq|`` is below 0.2 (energy route)."""
+    b = load_cached_constants().b
+    dmq = t["K_quad"] / b
+    if abs(dmq) < 0.2:
+        return "-"
+    vals = sorted((k - t["K_depth"]) / dmq for k in fit["K"])
+    return f"{vals[1]:+.2f} ({vals[0]:+.2f} .. {vals[2]:+.2f})"
 
 
 if __name__ == "__main__":
