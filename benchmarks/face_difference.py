@@ -43,7 +43,6 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 import next_order_fe as nof  # noqa: E402
-from sulcasym.constants import load_cached_constants  # noqa: E402
 from sulcasym.finite_depth import difference_fit, resolved_fits, shared_depth_difference  # noqa: E402
 from sulcasym.next_order import next_order  # noqa: E402
 
@@ -79,10 +78,10 @@ def theory_parts(ka, kb, route: str) -> dict:
     energy route (``1/(2 alpha)``, ``kappa_E``) or the branch (``1/alpha``, ``kappa``)."""
     ta, tb = next_order(ka[1], ka[0], ka[2]), next_order(kb[1], kb[0], kb[2])
     f = 0.5 if route == "energy" else 1.0  # kappa_E = kappa_depth/2 + b Mq; kappa = kappa_depth + 5/2 b Mq
-    return {"D": f / ta.alpha - f / tb.alpha, "K": f * (ta.kappa_depth - tb.kappa_depth)
-            + (1.0 if route == "energy" else 2.5) * ta.b * (ta.quadrupole_strain - tb.quadrupole_strain),
-            "K_depth": f * (ta.kappa_depth - tb.kappa_depth),
-            "K_quad": (1.0 if route == "energy" else 2.5) * ta.b * (ta.quadrupole_strain - tb.quadrupole_strain)}
+    dmq = ta.quadrupole_strain - tb.quadrupole_strain
+    q = 1.0 if route == "energy" else 2.5
+    return {"D": f / ta.alpha - f / tb.alpha, "K": f * (ta.kappa_depth - tb.kappa_depth) + q * ta.b * dmq,
+            "K_depth": f * (ta.kappa_depth - tb.kappa_depth), "K_quad": q * ta.b * dmq, "dMq": q * dmq}
 
 
 def analyse(runs: dict, ka, kb, route: str = "energy") -> dict:
@@ -162,7 +161,7 @@ def print_raw(runs, found):
             slope = "" if prev is None else f"; slope {(y - prev[1]) / (h[i] - prev[0]):+.2f}"
             cells.append(f"h {h[i]:.4f}: {y:+.4f} / {th:+.4f}; gap {(y - th) * alpha_a:+.3f}{slope}")
             prev = (h[i], y)
-        mesh = f"{'quick' if ka[3] else 'full'} {ka[4][0]}"
+        mesh = f"{'quick' if ka[3] else 'full'} {ka[4][0]}, fan {ka[5]}"
         print(f"| {label} | {ka[1]:g} | {mesh} | " + " | ".join(cells) + " |")
 
 
@@ -171,28 +170,29 @@ def print_route(runs, found, route, rng):
     what = "energy route: D of 1/(2 alpha), K of kappa_E" if route == "energy" else "branch: D of 1/alpha, K of kappa"
     print(f"\n{what}\n")
     print("| pair | L | mesh (n_seg, r_min, aspect) | shared depths | D theory / FE | K theory (depth + quadrupole) "
-          "/ FE | extra powers | with a free constant: D; K; constant | b implied (no constant; with) |")
+          "/ FE | extra powers | with a free constant: D; K; constant | b implied (no constant; with); dMq |")
     print("|---|---|---|---|---|---|---|---|---|")
     for label, ka, kb in found:
         r = analyse(runs, ka, kb, route)
         t, f, g = r["theory"], r["fit"], r["fit_with_constant"]
-        mesh = f"{'quick' if ka[3] else 'full'} {ka[4]}"
+        mesh = f"{'quick' if ka[3] else 'full'} {ka[4]}, fan {ka[5]}"
         print(f"| {label} | {ka[1]:g} | {mesh} | {r['n_shared']} (h <= {r['h_max']:.2f}) | {t['D']:+.4f} / "
               f"{rng(f['D'], '+.4f')} | {t['K']:+.3f} ({t['K_depth']:+.3f} {t['K_quad']:+.3f}) / {rng(f['K'], '+.3f')} | "
               f"{'/'.join(map(str, f['n_extra']))} | {rng(g['D'], '+.4f')}; {rng(g['K'], '+.3f')}; "
-              f"{rng(g['offset'], '+.1e')} | {implied_b(t, f)}; {implied_b(t, g)} |")
+              f"{rng(g['offset'], '+.1e')} | {implied_b(t, f)}; {implied_b(t, g)}; {t['dMq']:+.2f} |")
 
 
 def implied_b(t: dict, fit: dict) -> str:
     """The quadrupole strength that would make the theory's ``K`` equal the FE's, ``(K_fe -
-    K_depth) / dMq`` (``K_quad = b dMq``), median and range over the windows; ``-`` where the
-    pair's lever ``|dMq|`` is below 0.2 (energy route)."""
-    b = load_cached_constants().b
-    dmq = t["K_quad"] / b
+    K_depth) / dMq`` (``K_quad = b dMq``): at the median ``K`` and over its range across the
+    windows; ``-`` where the pair's lever ``|dMq|`` is below 0.2. With ``dMq``, so that the
+    range can be read against it (the spread of ``b`` is that of ``K`` over ``|dMq|``)."""
+    dmq = t["dMq"]
     if abs(dmq) < 0.2:
         return "-"
-    vals = sorted((k - t["K_depth"]) / dmq for k in fit["K"])
-    return f"{vals[1]:+.2f} ({vals[0]:+.2f} .. {vals[2]:+.2f})"
+    med, lo, hi = ((k - t["K_depth"]) / dmq for k in fit["K"])
+    lo, hi = min(lo, hi), max(lo, hi)
+    return f"{med:+.2f} ({lo:+.2f} .. {hi:+.2f})"
 
 
 if __name__ == "__main__":

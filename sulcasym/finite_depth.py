@@ -33,7 +33,7 @@ Fits (uniform weights in strain, over a window ``h_lo <= h <= h_hi``):
   on the same tip mesh, traced through the same depths, differ at each depth by the difference
   of their laws alone; the tip's ``eps_c`` error cancels to the extent that it is the same in
   both cells, so no offset is fitted (a free constant checks it; on the FE's branches it is
-  1e-9 .. 4e-8, but 2e-7 .. 6e-7 for some pairs: docs/next_order.md, "Both faces against one
+  below 6e-8, but 2e-7 .. 6e-7 for some pairs: docs/next_order.md, "Both faces against one
   face"). This isolates what the two patterns do
   differently (the other face's creases, for one face against both faces of the same slab)
   from everything they share.
