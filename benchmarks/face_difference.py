@@ -24,8 +24,8 @@ second table lists the differences themselves at stored depths (no fit).
 Takes seconds from stored branches. ``--run`` first computes, into ``--store``, the branches the
 table uses that the store lacks (serially, one thread each): the unsupported slab at ``L = 1,
 1.5, 2, 2.4`` with one face and both faces and the sliding slab at ``L = 1, 1.5, 2`` on the
-default full mesh, and the ``L = 1`` and 1.5 pairs on ``n_seg = 12``, 3-15 minutes each on an
-idle core (about 105 minutes in all). The bonded-minus-sliding pairs and the quick-mesh pairs
+default full mesh, the ``L = 1`` and 1.5 pairs on ``n_seg = 12`` and the ``L = 1.5`` ones on
+``n_seg = 16``, 3-50 minutes each on one core (about three hours in all). The bonded-minus-sliding pairs and the quick-mesh pairs
 come from other stores given as ``DIR``: the Fig. 1c sweep's with the next-order sweep
 (``docs/data/next_order_sweep.toml``), the unit-fan cells' (``benchmarks/unit_fan_cells.py``)
 and the ``n_seg = 12`` cells' (``benchmarks/tip_mesh_refinement.py``). See docs/next_order.md,
@@ -102,7 +102,7 @@ def analyse(runs: dict, ka, kb, route: str = "energy") -> dict:
 RUN_CASES = ([("free", L, f, 8) for L in (1.0, 1.5, 2.0, 2.4) for f in ("one", "both")]
              + [("sliding", L, "one", 8) for L in (1.0, 1.5, 2.0)]
              + [(s, 1.0, f, 12) for s, f in (("free", "one"), ("free", "both"), ("sliding", "one"))]
-             + [("free", 1.5, f, 12) for f in ("one", "both")])
+             + [(s, 1.5, f, n) for n in (12, 16) for s, f in (("free", "one"), ("free", "both"), ("sliding", "one"))])
 
 
 def run_missing(store: str) -> None:
