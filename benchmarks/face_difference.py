@@ -73,24 +73,26 @@ def pairs(runs: dict) -> list:
     return out
 
 
-def theory_parts(ka, kb, route: str) -> dict:
-    """The theory's ``D``, ``K`` and ``K``'s depth and quadrupole parts for a pair of keys:
-    energy route (``1/(2 alpha)``, ``kappa_E``) or the branch (``1/alpha``, ``kappa``)."""
+def theory_parts(ka, kb) -> dict:
+    """The theory's energy-route ``D`` (of ``1/(2 alpha)``), ``K`` (of ``kappa_E = kappa_depth/2
+    + b Mq``), ``K``'s depth and quadrupole parts, the lever ``dMq`` and ``|alpha|`` of the first
+    branch, for a pair of keys."""
     ta, tb = next_order(ka[1], ka[0], ka[2]), next_order(kb[1], kb[0], kb[2])
-    f = 0.5 if route == "energy" else 1.0  # kappa_E = kappa_depth/2 + b Mq; kappa = kappa_depth + 5/2 b Mq
     dmq = ta.quadrupole_strain - tb.quadrupole_strain
-    q = 1.0 if route == "energy" else 2.5
-    return {"D": f / ta.alpha - f / tb.alpha, "K": f * (ta.kappa_depth - tb.kappa_depth) + q * ta.b * dmq,
-            "K_depth": f * (ta.kappa_depth - tb.kappa_depth), "K_quad": q * ta.b * dmq, "dMq": q * dmq}
+    k_depth = 0.5 * (ta.kappa_depth - tb.kappa_depth)
+    return {"D": 0.5 / ta.alpha - 0.5 / tb.alpha, "K": k_depth + ta.b * dmq, "K_depth": k_depth,
+            "K_quad": ta.b * dmq, "dMq": dmq, "alpha_a": abs(ta.alpha)}
 
 
-def analyse(runs: dict, ka, kb, route: str = "energy") -> dict:
-    """The resolved difference fits of one pair and route, without and with a free constant."""
-    col = 2 if route == "energy" else 1
-    ha, ya = nof.arrays(runs[ka])[0], nof.arrays(runs[ka])[col]
-    hb, yb = nof.arrays(runs[kb])[0], nof.arrays(runs[kb])[col]
+def analyse(runs: dict, ka, kb) -> dict:
+    """One pair's energy-route difference at the shared depths (``h``, ``d``), the theory's
+    coefficients and the resolved difference fits, without and with a free constant. (The
+    branch route fails the control pair, its ``K`` off by 4-120 times the energy
+    route's error there, so it is not used.)"""
+    ha, _, ya, _ = nof.arrays(runs[ka])
+    hb, _, yb, _ = nof.arrays(runs[kb])
     h, d = shared_depth_difference(ha, ya, hb, yb)
-    out = {"n_shared": int(h.size), "h_max": float(h.max()), "theory": theory_parts(ka, kb, route)}
+    out = {"h": h, "d": d, "n_shared": int(h.size), "h_max": float(h.max()), "theory": theory_parts(ka, kb)}
     for name, const in (("fit", False), ("fit_with_constant", True)):
         fits = resolved_fits(lambda w, n: difference_fit(h, d, w, n, constant=const))
         out[name] = {q: (float(np.median(v)), float(min(v)), float(max(v)))
@@ -128,19 +130,20 @@ def main(argv=None):
     if not found:
         raise SystemExit(f"no pair of branches on the same mesh in {', '.join(dirs)} (use --run)")
 
-    def rng(t, fmt):
-        return f"{t[0]:{fmt}} ({t[1]:{fmt}} .. {t[2]:{fmt}})"
+    results = [(label, ka, analyse(runs, ka, kb)) for label, ka, kb in found]
+    print_fits(results)
+    print_raw(results)
 
-    # the branch route ("direct") fails the control pair (its D and K off by 5-50 times the
-    # energy route's error there): only the energy route is printed
-    print_route(runs, found, "energy", rng)
-    print_raw(runs, found)
+
+def rng(t, fmt):
+    """``median (min .. max)`` of a ``(median, min, max)`` triple."""
+    return f"{t[0]:{fmt}} ({t[1]:{fmt}} .. {t[2]:{fmt}})"
 
 
 RAW_DEPTHS = (0.003, 0.005, 0.01, 0.02, 0.03, 0.05)
 
 
-def print_raw(runs, found):
+def print_raw(results):
     """The differences themselves, no fit: ``d/h**2`` at the stored depths nearest to
     ``RAW_DEPTHS``, the theory's ``D + K h``, the gap in units of ``h**2/|alpha|`` (of the first
     branch of the pair) and the local slope of ``d/h**2`` between neighbouring listed depths
@@ -149,12 +152,9 @@ def print_raw(runs, found):
           "h^2/|alpha|; local slope of d/h^2 (theory: K)\n")
     print("| pair | L | mesh | " + " | ".join(f"h ~ {x:g}" for x in RAW_DEPTHS) + " |")
     print("|---|---|---|" + "---|" * len(RAW_DEPTHS))
-    for label, ka, kb in found:
-        t = theory_parts(ka, kb, "energy")
-        ha, _, ya, _ = nof.arrays(runs[ka])
-        hb, _, yb, _ = nof.arrays(runs[kb])
-        h, d = shared_depth_difference(ha, ya, hb, yb)
-        alpha_a = abs(next_order(ka[1], ka[0], ka[2]).alpha)
+    for label, ka, r in results:
+        t, h, d = r["theory"], r["h"], r["d"]
+        alpha_a = t["alpha_a"]
         idx = sorted({int(np.argmin(np.abs(h - x))) for x in RAW_DEPTHS})
         cells, prev = [], None
         for i in idx:
@@ -166,15 +166,13 @@ def print_raw(runs, found):
         print(f"| {label} | {ka[1]:g} | {mesh} | " + " | ".join(cells) + " |")
 
 
-def print_route(runs, found, route, rng):
-    """One markdown table of :func:`analyse` for every pair."""
-    what = "energy route: D of 1/(2 alpha), K of kappa_E" if route == "energy" else "branch: D of 1/alpha, K of kappa"
-    print(f"\n{what}\n")
+def print_fits(results):
+    """The markdown table of the resolved difference fits (:func:`analyse`) of every pair."""
+    print("\nenergy route: D of 1/(2 alpha), K of kappa_E\n")
     print("| pair | L | mesh (n_seg, r_min, aspect) | shared depths | D theory / FE | K theory (depth + quadrupole) "
           "/ FE | extra powers | with a free constant: D; K; constant | b implied (no constant; with); dMq |")
     print("|---|---|---|---|---|---|---|---|---|")
-    for label, ka, kb in found:
-        r = analyse(runs, ka, kb, route)
+    for label, ka, r in results:
         t, f, g = r["theory"], r["fit"], r["fit_with_constant"]
         mesh = f"{'quick' if ka[3] else 'full'} {ka[4]}, fan {ka[5]}"
         print(f"| {label} | {ka[1]:g} | {mesh} | {r['n_shared']} (h <= {r['h_max']:.2f}) | {t['D']:+.4f} / "

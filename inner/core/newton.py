@@ -275,6 +275,10 @@ def newton(model: NeoHookeMixed, cons: Constraints, z0: np.ndarray, eps: float,
             d[depth_dof] = 0.0
         return d
 
+    def scaled_increment(dz):
+        """``max |du| / h_node`` over the nodes (displacement dofs only)."""
+        return float((np.abs(dz[: sp_.n_u]).reshape(-1, 2).max(axis=1) / sp_.node_h).max())
+
     def gap_of(z, eps):
         return cs.gap(X1[cn] + z[cdofs], eps)
 
@@ -367,13 +371,12 @@ def newton(model: NeoHookeMixed, cons: Constraints, z0: np.ndarray, eps: float,
                 return measure(last_trial["r"], fixed, zt, et)[2]
             return zt, et, model.min_det(zt), merit_of
 
-        full_inc = float((np.abs(dz[: sp_.n_u]).reshape(-1, 2).max(axis=1) / sp_.node_h).max())
+        full_inc = scaled_increment(dz)
         alpha, zt, et, det = backtracking(trial, merit, options)
         if det <= options.min_det:
             raise ConvergenceError("state inverts (det F too small) for every step of the line search", history)
         r_next = last_trial.get("r")
-        du = np.abs(zt[: sp_.n_u] - z[: sp_.n_u])
-        last_inc = float((du.reshape(-1, 2).max(axis=1) / sp_.node_h).max())
+        last_inc = scaled_increment(zt - z)
         z, eps = zt, et
         alpha_last, full_last = alpha, full_inc
     gap = gap_of(z, eps)
