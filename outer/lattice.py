@@ -32,12 +32,12 @@ import numpy as np
 __all__ = ["polylog_neg", "lattice_sum", "lattice_sum_regular", "regular_lattice_sum",
            "ZETA_NEG"]
 
-#: ``zeta(-p)`` for ``p = 0, 1, 2, 3``.
-ZETA_NEG = (-0.5, -1.0 / 12.0, 0.0, 1.0 / 120.0)
+#: ``zeta(-p)`` for ``p = 0, 1, 2, 3, 4``.
+ZETA_NEG = (-0.5, -1.0 / 12.0, 0.0, 1.0 / 120.0, 0.0)
 
 
 def polylog_neg(p: int, w: np.ndarray) -> np.ndarray:
-    """``Li_{-p}(w) = sum_{n>=1} n**p w**n`` for ``|w| < 1``, ``p = 0..3``, in closed form."""
+    """``Li_{-p}(w) = sum_{n>=1} n**p w**n`` for ``|w| < 1``, ``p = 0..4``, in closed form."""
     w = np.asarray(w, dtype=complex)
     one = 1.0 - w
     if p == 0:
@@ -48,7 +48,9 @@ def polylog_neg(p: int, w: np.ndarray) -> np.ndarray:
         return w * (1.0 + w) / one**3
     if p == 3:
         return w * (1.0 + 4.0 * w + w**2) / one**4
-    raise ValueError(f"polylog_neg implemented for p = 0..3, got {p}")
+    if p == 4:
+        return w * (1.0 + w) * (1.0 + 10.0 * w + w**2) / one**5
+    raise ValueError(f"polylog_neg implemented for p = 0..4, got {p}")
 
 
 def lattice_sum(p: int, trig: str, x, depth, L: float | None) -> np.ndarray:

@@ -59,10 +59,10 @@ __all__ = [
 #: Components returned by the solver, with their trigonometric type in the even family.
 COMPONENTS = {
     "u1": "sin", "u2": "cos", "u11": "cos", "u12": "sin", "u21": "sin", "u22": "cos",
-    "q": "cos", "u111": "sin",
+    "q": "cos", "u111": "sin", "u1111": "cos",
 }
 #: Power of ``k`` of each component factor (see :func:`outer.modes.component_factors`).
-_POWER = {"u1": 1, "u2": 1, "u11": 2, "u12": 2, "u21": 2, "u22": 2, "q": 2, "u111": 3}
+_POWER = {"u1": 1, "u2": 1, "u11": 2, "u12": 2, "u21": 2, "u22": 2, "q": 2, "u111": 3, "u1111": 4}
 #: Components that change sign under the mirror ``X2 -> -H - X2`` (``u2 -> -u2``).
 _ODD_UNDER_REFLECTION = {"u2", "u12", "u21"}
 #: Power ``w`` of ``k`` in the modal load weight of each source kind.

@@ -146,7 +146,8 @@ def component_factors(k: np.ndarray, m: np.ndarray, lam: float) -> dict[str, np.
     """Mode coefficient of every field component per unit basis amplitude at ``phi = 1``.
 
     ``k`` broadcasts against ``m``. Keys: ``u1`` (sin), ``u2`` (cos), ``u11`` (cos), ``u12``
-    (sin), ``u21`` (sin), ``u22`` (cos), ``q`` (cos), ``u111`` (= d u1,1 / d X1, sin), ``t1``
+    (sin), ``u21`` (sin), ``u22`` (cos), ``q`` (cos), ``u111`` (= d u1,1 / d X1, sin), ``u1111`` (= d**2
+    u1,1 / d X1**2, cos: with ``u1 = f X1**3`` of the degree-3 field it is ``6 f``), ``t1``
     (``dS12 / mu``, sin) and ``t2`` (``dS22 / mu``, cos).
     """
     p0 = lam**-2
@@ -162,6 +163,7 @@ def component_factors(k: np.ndarray, m: np.ndarray, lam: float) -> dict[str, np.
         "u22": dU2,
         "q": Q,
         "u111": -(k**2) * U1,
+        "u1111": -(k**3) * U1,
         "t1": dU1 - p0 * k * U2,
         "t2": dU2 - p0 * k * U1 - lam * Q,
     }

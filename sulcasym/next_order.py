@@ -121,6 +121,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from inner.sulcus.far_field_response import degree3_coupling
 from outer.layer import Source, interaction_matrix, source_field
 from outer.thresholds import check_flat_stable
 
@@ -159,6 +160,7 @@ class NextOrderResult:
     far_surface_shift_coefficient: float
     b: float
     inverse_alpha_strain_derivative: float = float("nan")
+    degree3_amplitude: float = float("nan")
     gauge: str = DEPTH_GAUGE
 
     def kappa_with(self, b: float) -> float:
@@ -175,6 +177,15 @@ class NextOrderResult:
         alpha)**2 (1 + e_h h)``: ``e_h = 4 a R + 3 b Mq alpha = 2 alpha kappa_depth + 3 alpha b
         Mq`` (from ``E/N = m a A h_in**4 / 2 (1 + 3 B h_in / A)`` on the branch)."""
         return 2.0 * self.alpha * self.kappa_depth + 3.0 * self.alpha * self.b * self.quadrupole_strain
+
+    def quartic_energy_route(self, k3: float) -> float:
+        """``C_3`` of ``eps_0 - eps_c = ... + C_3 h**4`` from the degree-3 part of the dipoles'
+        regular field (module notes, "Beyond kappa"): ``C_3 = k3 S_3 / 2`` with ``S_3`` =
+        :attr:`degree3_amplitude` and ``k3`` the isolated sulcus' response, ``eps(h; S) -
+        eps(h; 0) = k3 S h**2`` in a degree-3 far field ``S F_3``
+        (``benchmarks/inner_degree2_response.py --degree 3``; not an inner constant: it is
+        measured, with its spread, in docs/next_order.md). The branch's is ``3 C_3``."""
+        return 0.5 * k3 * self.degree3_amplitude
 
     def leading_order_depth_limit(self, tol: float = 0.05) -> float:
         """Depth below which ``h**2 = alpha delta`` holds to ``tol``: ``|kappa h**3| <= tol
@@ -253,6 +264,7 @@ def expand(pattern, slab, dipoles: list, pin: tuple[float, float] | None, c: Inn
     M = interaction_matrix(dipoles, slab, eps_c, L, component="u11").sum(axis=1)
     U2 = interaction_matrix(dipoles, slab, eps_c, L, component="u2").sum(axis=1)
     Mq = interaction_matrix(quads, slab, eps_c, L, component="u11").sum(axis=1)
+    U3 = interaction_matrix(dipoles, slab, eps_c, L, component="u1111").sum(axis=1)
     if alpha is None:
         alpha = 1.0 / (c.a * M[0])
     shift0 = _u2_sum(pin, dipoles, slab, eps_c, L) if pin else 0.0
@@ -267,7 +279,8 @@ def expand(pattern, slab, dipoles: list, pin: tuple[float, float] | None, c: Inn
         kappa_quadrupole=k_quad, kappa_energy_route=0.5 * k_depth + b * float(Mq[0]),
         reduced_energy_coefficient=-2.0 * b * float(Mq[0]) * alpha, surface_shift=R,
         quadrupole_strain=float(Mq[0]), far_surface_shift_coefficient=c.a * far,
-        b=float(b) if not math.isnan(b) else float("nan"), inverse_alpha_strain_derivative=A_prime)
+        b=float(b) if not math.isnan(b) else float("nan"), inverse_alpha_strain_derivative=A_prime,
+        degree3_amplitude=c.a * float(U3[0]) / degree3_coupling(eps_c))
 
 
 def _inverse_alpha_slope(dipoles: list, slab, L: float, c: InnerConstants, d: float = 2.5e-3) -> float:

@@ -19,7 +19,7 @@ from outer.lattice import (
 L = 2.3
 X = np.array([0.3, -0.7, 1.1, 0.05])
 D = np.array([0.05, 0.2, 0.6, 0.01])  # depth mu*d > 0
-PT = [(p, trig) for p in range(4) for trig in ("sin", "cos")]
+PT = [(p, trig) for p in range(5) for trig in ("sin", "cos")]
 
 
 def _direct(p, trig, x, d, L, n_max):
@@ -81,18 +81,19 @@ def test_image_sums_conditionally_convergent_p0():
     assert np.max(np.abs(cos - (lattice_sum(0, "cos", X, D, L) + 1 / L))) < 1e-9
 
 
-@pytest.mark.parametrize("p", range(4))
+@pytest.mark.parametrize("p", range(5))
 def test_polylog_closed_forms(p):
+    # against mpmath's polylog (30 digits; the direct float sum loses ~1e-8 at p = 4, |w| = 0.95)
     w = np.array([0.3, -0.8 + 0.1j, 0.6 * np.exp(2.5j), 0.95j])
-    n = np.arange(1, 3000)
-    direct = np.array([np.sum(n**p * wi**n) for wi in w])
-    assert np.max(np.abs(polylog_neg(p, w) - direct)) < 1e-10 * np.max(np.abs(direct))
+    mp.mp.dps = 30
+    exact = np.array([complex(mp.polylog(-p, mp.mpc(wi.real, wi.imag))) for wi in w])
+    assert np.max(np.abs(polylog_neg(p, w) - exact)) < 1e-12 * np.max(np.abs(exact))
     with pytest.raises(ValueError):
-        polylog_neg(4, w)
+        polylog_neg(5, w)
 
 
 def test_zeta_values():
-    # zeta(-p) = -B_{p+1}/(p+1): -1/2, -1/12, 0, 1/120
+    # zeta(-p) = -B_{p+1}/(p+1): -1/2, -1/12, 0, 1/120, 0
     for p, z in enumerate(ZETA_NEG):
         assert abs(z - float(mp.zeta(-p))) < 1e-16
 

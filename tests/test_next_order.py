@@ -226,3 +226,24 @@ def test_bottom_face_sources_are_mirror_images_of_top_face_sources():
         for name, sign in (("u1", 1.0), ("u11", 1.0), ("u2", -1.0)):
             scale = np.max(np.abs(top[name]))
             assert np.max(np.abs(bot[name] - sign * top[name])) < 1e-9 * scale, (kind, name)
+
+
+@pytest.mark.parametrize("support, L, faces", [("free", 1.0, "both"), ("sliding", 0.5, "one"), ("bonded", 4.0, "one")])
+def test_degree3_amplitude_is_the_cubic_of_the_surface_displacement(constants, support, L, faces):
+    # reason: the degree-3 amplitude comes from the spectral solver's u1,111 component at the
+    # sulcus (own regular part plus every other dipole); independently, the cubic coefficient
+    # of the tangential surface displacement u1(X1, 0) near the sulcus over that of F_3 (whose
+    # u1 on the face is f X1**3, the only degree with a cubic there) must give the same. A
+    # least-squares odd quintic on |X1| <= 0.03 L leaves the septic term, ~ (0.03 L k)**4 ~ 1e-5
+    # of the cubic's coefficient with k = 2 pi / L: 1e-5 relative asked
+    p = Pattern(support=support, L=L, faces=faces)
+    srcs = p.sources()
+    xs = np.linspace(-0.03, 0.03, 13) * min(L, 1.0)
+    X = np.array([srcs[0].x1 + xs, np.zeros_like(xs)])
+    u1 = sum(source_field(X, Source(s.x1, s.face, s.kind, 1.0), p.slab, constants.eps_c, p.L,
+                          singular=(i != 0))["u1"] for i, s in enumerate(srcs))
+    cubic = np.polyfit(xs, u1, 5)[2]
+    f = homogeneous_solution(3, np.array([1.0, 0.0]), constants.eps_c).u[0]
+    r = next_order(L, support, faces, constants=constants)
+    assert r.degree3_amplitude == pytest.approx(constants.a * cubic / f, rel=1e-5)
+    assert r.quartic_energy_route(-2.0) == pytest.approx(-r.degree3_amplitude, rel=1e-12)

@@ -38,7 +38,7 @@ from ..core.newton import Constraints
 from .branch import follow_branch, nucleate, relax, transfer
 from .domain import SulcusDomain
 
-__all__ = ["DrivenSulcusDomain", "degree2_coupling", "degree2_threshold_slope", "response_branches",
+__all__ = ["DrivenSulcusDomain", "degree2_coupling", "degree3_coupling", "degree2_threshold_slope", "response_branches",
            "ResponseBranches"]
 
 
@@ -97,6 +97,13 @@ def degree2_coupling(eps: float, d: float = 1e-3) -> float:
     """``c_2 = u2,11`` of ``F_2`` at the origin (centred difference; ``F_2`` is quadratic)."""
     u2 = [homogeneous_solution(2, np.array([x, 0.0]), eps).u[1] for x in (-d, 0.0, d)]
     return float((u2[0] - 2 * u2[1] + u2[2]) / d**2)
+
+
+def degree3_coupling(eps: float) -> float:
+    """``u1,111`` of ``F_3`` at the origin, ``6 f`` with ``u1 = f X1**3`` on the face (``F_3``
+    is a homogeneous cubic, so ``f = u1(1, 0)``); a regular field's degree-3 amplitude, in
+    units of ``F_3``, is its ``u1,111`` at the sulcus over this."""
+    return 6.0 * float(homogeneous_solution(3, np.array([1.0, 0.0]), eps).u[0])
 
 
 def degree2_threshold_slope(a: float, b: float, eps_c: float) -> float:
