@@ -81,7 +81,34 @@ def theory_parts(ka, kb) -> dict:
     dmq = ta.quadrupole_strain - tb.quadrupole_strain
     k_depth = 0.5 * (ta.kappa_depth - tb.kappa_depth)
     return {"D": 0.5 / ta.alpha - 0.5 / tb.alpha, "K": k_depth + ta.b * dmq, "K_depth": k_depth,
-            "K_quad": ta.b * dmq, "dMq": dmq, "alpha_a": abs(ta.alpha)}
+            "K_quad": ta.b * dmq, "dMq": dmq, "alpha_a": abs(ta.alpha),
+            "dS3": ta.degree3_amplitude - tb.degree3_amplitude}
+
+
+LOG_WINDOWS = (0.04, 0.05, 0.08)
+
+
+def log_term_fits(h, d, t: dict, c1: float, h_lo: float = 0.003) -> dict:
+    """The difference against the theory's ``D h**2 + K h**3`` plus the degree-3 term
+    ``h**4 (A + B ln(1/h))`` (docs/next_order.md, "Beyond kappa"), whose log coefficient the
+    theory predicts, ``B = c1 dS3 / 2`` (``c1`` of ``benchmarks/inner_degree3_response.py``),
+    and whose constant ``A`` it does not. Per window ``[h_lo, h_hi]``: ``B_fe`` with ``D`` and
+    ``K`` held at the theory's (``A``, ``B`` free), and ``K_fe`` with ``D`` and ``B`` held
+    (``K``, ``A`` free). Returns ``B_pred`` and ``(median, min, max)`` of both over the windows."""
+    b_pred = 0.5 * c1 * t["dS3"]
+    bs, ks = [], []
+    for hi in LOG_WINDOWS:
+        m = (h >= h_lo) & (h <= hi)
+        if m.sum() < 5:
+            continue
+        hm, y = h[m], d[m] / h[m] ** 2 - t["D"]
+        L = hm**2 * np.log(1.0 / hm)
+        c, *_ = np.linalg.lstsq(np.column_stack([hm**2, L]), y - t["K"] * hm, rcond=None)
+        bs.append(float(c[1]))
+        c, *_ = np.linalg.lstsq(np.column_stack([hm, hm**2]), y - b_pred * L, rcond=None)
+        ks.append(float(c[0]))
+    stat = lambda v: (float(np.median(v)), float(min(v)), float(max(v))) if v else (np.nan,) * 3
+    return {"B_pred": b_pred, "B_fe": stat(bs), "K_fe": stat(ks)}
 
 
 def analyse(runs: dict, ka, kb) -> dict:
@@ -100,6 +127,9 @@ def analyse(runs: dict, ka, kb) -> dict:
         out[name]["n_extra"] = [f["n_extra"] for f in fits]
     return out
 
+
+DEGREE3_DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "docs", "data", "next_order",
+                            "degree3_response.json")
 
 RUN_CASES = ([("free", L, f, 8) for L in (1.0, 1.5, 2.0, 2.4) for f in ("one", "both")]
              + [("sliding", L, "one", 8) for L in (1.0, 1.5, 2.0)]
@@ -121,6 +151,8 @@ def main(argv=None):
     p.add_argument("dirs", nargs="*", help="more directories with stored simulate --json records")
     p.add_argument("--store", default="runs/face-difference", help="where --run keeps the branches it computes")
     p.add_argument("--run", action="store_true", help="compute the missing branches first")
+    p.add_argument("--degree3", default=DEGREE3_DATA,
+                   help="JSON of benchmarks/inner_degree3_response.py: its c1 (log slope) for the third table")
     args = p.parse_args(argv)
     if args.run:
         run_missing(args.store)
@@ -133,6 +165,41 @@ def main(argv=None):
     results = [(label, ka, analyse(runs, ka, kb)) for label, ka, kb in found]
     print_fits(results)
     print_raw(results)
+    c1 = degree3_log_slope(args.degree3)
+    if c1 is None:
+        print(f"\n(no {args.degree3}: the degree-3 table needs benchmarks/inner_degree3_response.py --out FILE)")
+    else:
+        print_log_term(results, c1, args.degree3)
+
+
+def degree3_log_slope(path: str) -> float | None:
+    """``c1`` of the joint fit at ``S R**2 = 0.01`` in a file of
+    ``benchmarks/inner_degree3_response.py`` (``None`` if the file is missing)."""
+    import json
+
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        return float(json.load(f)["fits"]["S R^2 = 0.01"]["c1"])
+
+
+def print_log_term(results, c1: float, path: str):
+    """The third table: the degree-3 term's log coefficient, predicted and fitted
+    (:func:`log_term_fits`), for the free-slab pairs and the control."""
+    print(f"\nThe degree-3 term h^4 (A + B ln(1/h)): B predicted = c1 dS3 / 2 with c1 = {c1:+.3f} ({path}); "
+          f"B fitted with D, K held at the theory's; K fitted with D, B held (windows h_hi = "
+          f"{', '.join(map(str, LOG_WINDOWS))}; median (min .. max))\n")
+    print("| pair | L | mesh | dS3 | B predicted | B FE, K held | FE / predicted | K FE, B held | K theory |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for label, ka, r in results:
+        if ka[0] != "free":
+            continue
+        t = r["theory"]
+        f = log_term_fits(r["h"], r["d"], t, c1)
+        ratio = f["B_fe"][0] / f["B_pred"] if abs(f["B_pred"]) > 1.0 else float("nan")
+        mesh = f"{'quick' if ka[3] else 'full'} {ka[4][0]}, fan {ka[5]}"
+        print(f"| {label} | {ka[1]:g} | {mesh} | {t['dS3']:+.2f} | {f['B_pred']:+.1f} | {rng(f['B_fe'], '+.1f')} | "
+              f"{ratio:.2f} | {rng(f['K_fe'], '+.2f')} | {t['K']:+.3f} |")
 
 
 def rng(t, fmt):

@@ -1,0 +1,90 @@
+"""The isolated sulcus in a degree-3 far field: the threshold shift and its logarithm.
+
+Runs :func:`inner.sulcus.far_field_response.response_branches` with ``degree=3`` (arc data
+``A(eps) X + S F_3(X; eps)``, the field following the strain) in discs of radius ``R = 0.5, 1,
+2`` with ``S R**2 = 0.01`` and ``0.02`` (both signs), and fits the odd part of the shift,
+
+    (eps(h; S) - eps(h; -S)) / (2 S h**2) = c0 + c1 ln(R / h),
+
+jointly over the discs (depths ``h >= 0.015``, where the shift is above the mesh's noise). In
+inner units the field is ``S h**2 F_3(Y)``, so a response through the crease's own degree
+``-3`` multipole alone would be ``k3 S h**2`` with ``k3`` constant. The logarithm is the
+outer region's share: the cubic (second-order) energy of the crease's dipole strain squared,
+``~ (a h**2 / r**2)**2``, in the degree-3 field's strain ``~ S r**2`` has the integrand ``dr /
+r`` for ``h << r << R``. In a slab the same term is ``S_3 h**4 (c0' + c1 ln(l / h)) / 2`` in
+``eps_0`` (``S_3`` = :attr:`sulcasym.next_order.NextOrderResult.degree3_amplitude`), with
+the same ``c1`` and a cutoff ``l`` of the slab's own (see docs/next_order.md, "Beyond
+kappa"). With ``F_3`` held at ``eps_c`` instead (``--fixed``) the branch at ``eps - eps_c ~
+0.005-0.02`` moves by about ``-0.5 S`` at every depth, which is not a degree-3 response.
+
+    python benchmarks/inner_degree3_response.py [--out FILE.json] [--n-theta 8] [--R 0.5 1 2]
+
+Single-threaded; about 5 minutes in all on one core (8 sectors, innermost ring 1e-5).
+"""
+
+import argparse
+import json
+import sys
+import time
+
+import numpy as np
+
+from inner.sulcus.far_field_response import response_branches
+from outer.fe.mesh import QuarterDiscSpec
+from sulcasym.constants import load_cached_constants
+
+DEPTHS = (0.05, 0.04, 0.035, 0.03, 0.025, 0.02, 0.015)
+
+
+def log_fit(rows, h_min: float = 0.015) -> dict:
+    """Joint least squares of ``odd / (S h**2) = c0 + c1 ln(R / h)`` over ``rows`` of ``(R, h,
+    odd / (S h**2))`` with ``h >= h_min``; ``c0``, ``c1``, the rms and the points used."""
+    R = np.concatenate([np.full(len(h), r) for r, h, _ in rows])
+    h = np.concatenate([np.asarray(h, float) for _, h, _ in rows])
+    y = np.concatenate([np.asarray(v, float) for _, _, v in rows])
+    m = h >= h_min
+    X = np.column_stack([np.ones(m.sum()), np.log(R[m] / h[m])])
+    c, *_ = np.linalg.lstsq(X, y[m], rcond=None)
+    return {"c0": float(c[0]), "c1": float(c[1]), "rms": float(np.sqrt(np.mean((X @ c - y[m]) ** 2))),
+            "n": int(m.sum())}
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--out", default=None)
+    p.add_argument("--n-theta", type=int, default=8)
+    p.add_argument("--R", type=float, nargs="+", default=[0.5, 1.0, 2.0])
+    p.add_argument("--fixed", action="store_true", help="F_3 held at eps_c instead of following eps")
+    args = p.parse_args(argv)
+    c = load_cached_constants()
+    t0 = time.perf_counter()
+    prog = lambda m: print(f"[{time.perf_counter() - t0:6.1f}s] {m}", flush=True)
+    runs, rows = {}, {0.01: [], 0.02: []}
+    h = np.array(DEPTHS)
+    for R in args.R:
+        spec = QuarterDiscSpec(R=R, r_min=1e-5, n_theta=args.n_theta, aspect=1.5)
+        seed = QuarterDiscSpec(R=R, r_min=1e-3, n_theta=4, aspect=1.5)
+        amps = [0.01 / R**2, 0.02 / R**2]
+        br = response_branches(spec, amps, depths=DEPTHS, degree=3, progress=prog, seed_spec=seed,
+                               eps_ref=c.eps_c if args.fixed else None)
+        runs[f"{R:g}"] = {"amplitudes": amps, "eps": {f"{S:+.6g}": list(v) for S, v in br.eps.items()}}
+        for SR2, S in zip((0.01, 0.02), amps):
+            y = br.odd_shift(S) / (S * h**2)
+            runs[f"{R:g}"][f"odd_over_S_h2 at S R^2 = {SR2:g}"] = y.tolist()
+            rows[SR2].append((R, h, y))
+            print(f"R = {R:g}, S = {S:g}: odd shift / (S h^2) = {', '.join(f'{v:+.3f}' for v in y)} "
+                  f"(h = {', '.join(f'{v:g}' for v in DEPTHS)})", flush=True)
+    fits = {f"S R^2 = {k:g}": log_fit(v) for k, v in rows.items()}
+    for k, f in fits.items():
+        print(f"{k}: odd / (S h^2) = {f['c0']:+.3f} {f['c1']:+.3f} ln(R/h), rms {f['rms']:.3f} over {f['n']} points")
+    out = {"command": "python " + " ".join(sys.argv), "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
+           "seconds": time.perf_counter() - t0, "depths": list(DEPTHS), "n_theta": args.n_theta,
+           "field": "fixed at eps_c" if args.fixed else "following eps", "eps_c": c.eps_c, "a": c.a,
+           "runs": runs, "fits": fits}
+    if args.out:
+        with open(args.out, "w") as fh:
+            json.dump(out, fh, indent=1)
+
+
+if __name__ == "__main__":
+    main()
