@@ -115,8 +115,9 @@ def lattice_sum_regular(p: int, trig: str, x, depth, L: float | None) -> np.ndar
         return np.zeros(np.broadcast(x, depth).shape)
     zeta = x + 1j * depth
     near = np.abs(zeta) < 0.25 * L
-    out = np.asarray(lattice_sum(p, trig, x, depth, L) - lattice_sum(p, trig, x, depth, None),
-                     dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):  # at the source: replaced by the series
+        out = np.asarray(lattice_sum(p, trig, x, depth, L) - lattice_sum(p, trig, x, depth, None),
+                         dtype=float)
     if np.any(near):
         t = 2j * np.pi * np.broadcast_to(zeta, out.shape)[near] / L
         series = np.polynomial.polynomial.polyval(t, _series_coefficients(p))

@@ -104,6 +104,17 @@ terms (mirror symmetry); the translation equation (symmetry); the change of ``a`
 quadrupole term vanishes for narrow supported cells (``zeta(-2) = 0``: a periodic row of
 quadrupoles on a half-space has no regular surface strain), where the depth term dominates.
 
+**Beyond kappa: the degree-3 field** (docs/next_order.md, "Beyond kappa"). The degree-3 part
+of the regular field, of amplitude ``S = S_3 h**2`` in units of ``F_3``
+(:attr:`NextOrderResult.degree3_amplitude`), is ``S h**2 F_3(Y)`` in inner units and moves
+``eps_0`` by ``(k3/2) S_3 h**4`` when the isolated sulcus' response is ``eps(h; S) - eps(h; 0)
+= k3 S h**2`` (:meth:`NextOrderResult.quartic_energy_route`). That response is not a constant:
+in discs of radius ``R`` it is ``c0 + c1 ln(R/h)``, the outer region's second-order energy
+(the dipole strain squared in the degree-3 strain, integrand ``dr/r``;
+``benchmarks/inner_degree3_response.py``). In a slab the cutoff is the slab's own, so the
+theory gives the coefficient ``c1 S_3 / 2`` of ``h**4 ln(1/h)`` in ``eps_0`` but not the
+``h**4`` term beside it. Neither is part of ``kappa``.
+
 **Against the FE** (docs/next_order.md, "Resolved fits"). The slab FE's energy-route branches
 bear out both terms once their own ``eps_c`` error and their ``h**4, h**5`` terms are fitted
 (:func:`sulcasym.finite_depth.resolved_fits`): one ``b`` for all wide cells is -0.55 (-0.70 ..
@@ -121,7 +132,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from inner.sulcus.far_field_response import degree3_coupling
 from outer.layer import Source, interaction_matrix, source_field
 from outer.thresholds import check_flat_stable
 
@@ -182,10 +192,23 @@ class NextOrderResult:
         """``C_3`` of ``eps_0 - eps_c = ... + C_3 h**4`` from the degree-3 part of the dipoles'
         regular field (module notes, "Beyond kappa"): ``C_3 = k3 S_3 / 2`` with ``S_3`` =
         :attr:`degree3_amplitude` and ``k3`` the isolated sulcus' response, ``eps(h; S) -
-        eps(h; 0) = k3 S h**2`` in a degree-3 far field ``S F_3``
-        (``benchmarks/inner_degree2_response.py --degree 3``; not an inner constant: it is
-        measured, with its spread, in docs/next_order.md). The branch's is ``3 C_3``."""
+        eps(h; 0) = k3 S h**2`` in a degree-3 far field ``S F_3``. ``k3`` is not a constant:
+        in a disc of radius ``R`` it is ``c0 + c1 ln(R/h)`` (``benchmarks/
+        inner_degree3_response.py``), and in a slab ``R`` is replaced by a cutoff of the
+        slab's own that the theory does not give; only ``c1`` carries over. The branch's
+        coefficient is ``3 C_3``."""
         return 0.5 * k3 * self.degree3_amplitude
+
+    def degree3_term(self, h, c0: float, c1: float, cutoff: float) -> np.ndarray:
+        """The degree-3 term of ``eps_0``, ``(S_3/2) (c0 + c1 ln(cutoff/h)) h**4``: the isolated
+        sulcus' response ``c0 + c1 ln(R/h)`` in a disc of radius ``R``
+        (``benchmarks/inner_degree3_response.py``) with ``R`` read as the slab's ``cutoff``.
+        The theory gives neither the cutoff nor ``c0`` for a slab; docs/next_order.md ("Beyond
+        kappa") measures the cutoff on the FE's branch differences (about ``min(L/2, H)``).
+        Add it to :meth:`energy_zero_strain` (``resummed=True``: the depth relation's own
+        ``h**4`` terms are then included, as in that measurement)."""
+        h = np.asarray(h, dtype=float)
+        return 0.5 * self.degree3_amplitude * (c0 + c1 * np.log(cutoff / h)) * h**4
 
     def leading_order_depth_limit(self, tol: float = 0.05) -> float:
         """Depth below which ``h**2 = alpha delta`` holds to ``tol``: ``|kappa h**3| <= tol
@@ -259,6 +282,8 @@ def expand(pattern, slab, dipoles: list, pin: tuple[float, float] | None, c: Inn
     layered ``slab`` of period ``pattern.L``; ``pin``: where the rigid vertical translation is
     fixed (unsupported slabs), else ``None``. Shared by :func:`next_order` and the film on a
     substrate (:func:`sulcasym.substrate.crease_next_order`); no stability check here."""
+    from inner.sulcus.far_field_response import degree3_coupling  # the FE stack: only when needed
+
     eps_c, L = c.eps_c, pattern.L
     quads = [Source(s.x1, s.face, "quadrupole", 1.0) for s in dipoles]
     M = interaction_matrix(dipoles, slab, eps_c, L, component="u11").sum(axis=1)

@@ -85,8 +85,8 @@ def test_image_sums_conditionally_convergent_p0():
 def test_polylog_closed_forms(p):
     # against mpmath's polylog (30 digits; the direct float sum loses ~1e-8 at p = 4, |w| = 0.95)
     w = np.array([0.3, -0.8 + 0.1j, 0.6 * np.exp(2.5j), 0.95j])
-    mp.mp.dps = 30
-    exact = np.array([complex(mp.polylog(-p, mp.mpc(wi.real, wi.imag))) for wi in w])
+    with mp.workdps(30):
+        exact = np.array([complex(mp.polylog(-p, mp.mpc(wi.real, wi.imag))) for wi in w])
     assert np.max(np.abs(polylog_neg(p, w) - exact)) < 1e-12 * np.max(np.abs(exact))
     with pytest.raises(ValueError):
         polylog_neg(5, w)

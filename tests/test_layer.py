@@ -78,11 +78,12 @@ def test_gradients_are_derivatives_of_displacement(slab, L, face, kind):
     f = _at(X1, X2, src, slab, L)
     scale = np.max(np.abs(f.grad))
     pairs = [("u11", "u1", 0), ("u12", "u1", 1), ("u21", "u2", 0), ("u22", "u2", 1),
-             ("u111", "u11", 0)]
+             ("u111", "u11", 0), ("u1111", "u111", 0)]
     for name, base, axis in pairs:
         def g(h, base=base, axis=axis):
             return _at(X1 + h * (axis == 0), X2 + h * (axis == 1), src, slab, L)[base]
-        err = np.max(np.abs(_d(g) - f[name])) / scale
+        # u1,111 is a derivative more than the gradient: relative to its own size where larger
+        err = np.max(np.abs(_d(g) - f[name])) / max(scale, float(np.max(np.abs(f[name]))))
         assert err < 1e-8, f"{name} vs FD of {base}: relative error {err:.2e}"
 
 
@@ -218,8 +219,8 @@ def test_top_bottom_mirror_of_free_slab(kind):
     t = _at(X1, X2, Source(0.0, "top", kind), Slab("free"), 2.0)
     b = _at(X1, -1.0 - X2, Source(0.0, "bottom", kind), Slab("free"), 2.0)
     scale = np.max(np.abs(t.u))
-    for name, sign in [("u1", 1), ("u2", -1), ("u11", 1), ("u12", -1), ("u22", 1), ("q", 1)]:
-        err = np.max(np.abs(t[name] - sign * b[name])) / scale
+    for name, sign in [("u1", 1), ("u2", -1), ("u11", 1), ("u12", -1), ("u22", 1), ("q", 1), ("u1111", 1)]:
+        err = np.max(np.abs(t[name] - sign * b[name])) / max(scale, float(np.max(np.abs(t[name]))))
         assert err < 1e-12, f"{name}: mirror mismatch {err:.2e}"
 
 
@@ -399,9 +400,11 @@ def test_isolated_quadrature_converges(monkeypatch):
     ref = source_field(X, src, slab, EPS, None, singular=False)
     ref_reg = regular_at_source(src, slab, EPS, None)
     for name in layer.COMPONENTS:
-        # u1,111 carries k**4: the panels' error grows with it (measured 6.7e-10 and 3.6e-10
-        # at the source point, where it is 0.98), so it gets 1e-9; the others 1e-11
-        tol = 1e-9 if name == "u1111" else 1e-11
+        # u1,111 carries k**4, which amplifies the round-off of the modal remainder (the
+        # k <= 80 reference drifts by ~1e-8 between cutoffs 25 and 120; measured differences
+        # up to 7.8e-10 on values ~1): 1e-8 relative to the largest value; the others 1e-11
+        scale = max(1.0, float(np.max(np.abs(ref[name])))) if name == "u1111" else 1.0
+        tol = 1e-8 * scale if name == "u1111" else 1e-11
         assert np.max(np.abs(base[name] - ref[name])) < tol, name
         assert abs(reg[name] - ref_reg[name]) < tol, name
     # and scipy.quad of the modal integrand of u11 at the source point, per unit moment

@@ -234,8 +234,9 @@ def test_degree3_amplitude_is_the_cubic_of_the_surface_displacement(constants, s
     # sulcus (own regular part plus every other dipole); independently, the cubic coefficient
     # of the tangential surface displacement u1(X1, 0) near the sulcus over that of F_3 (whose
     # u1 on the face is f X1**3, the only degree with a cubic there) must give the same. A
-    # least-squares odd quintic on |X1| <= 0.03 L leaves the septic term, ~ (0.03 L k)**4 ~ 1e-5
-    # of the cubic's coefficient with k = 2 pi / L: 1e-5 relative asked
+    # least-squares odd quintic on |X1| <= w = 0.03 min(L, 1) leaves the septic term, of
+    # relative size ~ (3!/7!) (k w)**4 ~ 1e-6 with k = 2 pi / L (measured 9e-7 at L = 0.5):
+    # 1e-5 relative asked
     p = Pattern(support=support, L=L, faces=faces)
     srcs = p.sources()
     xs = np.linspace(-0.03, 0.03, 13) * min(L, 1.0)
@@ -247,3 +248,17 @@ def test_degree3_amplitude_is_the_cubic_of_the_surface_displacement(constants, s
     r = next_order(L, support, faces, constants=constants)
     assert r.degree3_amplitude == pytest.approx(constants.a * cubic / f, rel=1e-5)
     assert r.quartic_energy_route(-2.0) == pytest.approx(-r.degree3_amplitude, rel=1e-12)
+
+
+def test_degree3_term_algebra(constants):
+    # reason: (S_3/2) (c0 + c1 ln(l/h)) h**4 exactly (closed form): at h = l only c0 is left,
+    # and its log slope d/d ln(1/h) of term/h**4 is c1 S_3 / 2; linear in (c0, c1) to round-off
+    r = next_order(1.0, "free", "both", constants=constants)
+    h = np.array([0.01, 0.02, 0.05])
+    assert r.degree3_term(0.5, 3.0, -1.8, 0.5) == pytest.approx(0.5 * r.degree3_amplitude * 3.0 * 0.5**4, rel=1e-14)
+    t = r.degree3_term(h, 3.0, -1.8, 0.5) / h**4
+    slope = np.diff(t) / np.diff(np.log(1 / h))
+    assert np.allclose(slope, 0.5 * r.degree3_amplitude * -1.8, rtol=1e-12)
+    both = r.degree3_term(h, 3.0, -1.8, 0.5)
+    parts = r.degree3_term(h, 3.0, 0.0, 0.5) + r.degree3_term(h, 0.0, -1.8, 0.5)
+    assert np.allclose(both, parts, rtol=1e-13)
