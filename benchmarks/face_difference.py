@@ -17,9 +17,14 @@ Each directory is searched for stored ``simulate --json`` records (``*.json`` wi
 (the bottom corner's refinement differs between a one-face and a both-faces cell by design).
 For each pair the resolved difference fits (:func:`sulcasym.finite_depth.resolved_fits`, extra
 powers by AICc, windows ``h_hi = 0.04 .. 0.1``) give the median and range of ``D`` and ``K``; a
-second table lists the differences themselves at stored depths (no fit).
+second table lists the differences themselves at stored depths (no fit). A third tests the
+degree-3 term beyond ``kappa`` (docs/next_order.md, "Beyond kappa"): the coefficient of ``h**4
+ln(1/h)`` predicted from the spectral ``dS_3`` and the inner solver's log slope ``c1`` (read
+from ``--degree3``, the output of ``benchmarks/inner_degree3_response.py``; default the
+committed ``docs/data/next_order/degree3_response.json``) against the FE's, and the FE's cubic
+with that coefficient held.
 
-    python benchmarks/face_difference.py [DIR ...] [--store runs/face-difference] [--run]
+    python benchmarks/face_difference.py [DIR ...] [--store runs/face-difference] [--run] [--degree3 FILE]
 
 Takes seconds from stored branches. ``--run`` first computes, into ``--store``, the branches the
 table uses that the store lacks (serially, one thread each): the unsupported slab at ``L = 1,
@@ -94,7 +99,8 @@ def log_term_fits(h, d, t: dict, c1: float, h_lo: float = 0.003) -> dict:
     theory predicts, ``B = c1 dS3 / 2`` (``c1`` of ``benchmarks/inner_degree3_response.py``),
     and whose constant ``A`` it does not. Per window ``[h_lo, h_hi]``: ``B_fe`` with ``D`` and
     ``K`` held at the theory's (``A``, ``B`` free), and ``K_fe`` with ``D`` and ``B`` held
-    (``K``, ``A`` free). Returns ``B_pred`` and ``(median, min, max)`` of both over the windows."""
+    (``K``, ``A`` free). Returns ``B_pred`` and ``(median, min, max)`` of both over the windows
+    (the cutoff that ``A`` implies: ``benchmarks/degree3_residuals.py``)."""
     b_pred = 0.5 * c1 * t["dS3"]
     bs, ks = [], []
     for hi in LOG_WINDOWS:
@@ -165,41 +171,52 @@ def main(argv=None):
     results = [(label, ka, analyse(runs, ka, kb)) for label, ka, kb in found]
     print_fits(results)
     print_raw(results)
-    c1 = degree3_log_slope(args.degree3)
-    if c1 is None:
-        print(f"\n(no {args.degree3}: the degree-3 table needs benchmarks/inner_degree3_response.py --out FILE)")
+    fit = degree3_fit(args.degree3)
+    if fit is None:
+        print(f"\n(no {args.degree3}: for the degree-3 table run benchmarks/inner_degree3_response.py --out FILE "
+              f"and pass --degree3 FILE)")
     else:
-        print_log_term(results, c1, args.degree3)
+        print_log_term(results, fit, args.degree3)
 
 
-def degree3_log_slope(path: str) -> float | None:
-    """``c1`` of the joint fit at ``S R**2 = 0.01`` in a file of
-    ``benchmarks/inner_degree3_response.py`` (``None`` if the file is missing)."""
+def degree3_fit(path: str) -> dict | None:
+    """``{"c0", "c1"}`` of the joint fit at ``S R**2 = 0.01`` in a file of
+    ``benchmarks/inner_degree3_response.py`` (``None`` if the file is missing; raises
+    ``SystemExit`` with one sentence if it lacks that fit)."""
     import json
 
     if not os.path.exists(path):
         return None
     with open(path) as f:
-        return float(json.load(f)["fits"]["S R^2 = 0.01"]["c1"])
+        try:
+            data = json.load(f)
+            fit = data["fits"]["S R^2 = 0.01"]
+            out = {"c0": float(fit["c0"]), "c1": float(fit["c1"])}
+        except (KeyError, TypeError, ValueError) as e:
+            raise SystemExit(f"--degree3 {path}: not an output of benchmarks/inner_degree3_response.py ({e!r})")
+    if data.get("field") != "following eps":
+        raise SystemExit(f"--degree3 {path}: the field must follow the strain (a run without --fixed)")
+    return out
 
 
-def print_log_term(results, c1: float, path: str):
+def print_log_term(results, fit: dict, path: str):
     """The third table: the degree-3 term's log coefficient, predicted and fitted
-    (:func:`log_term_fits`), for the free-slab pairs and the control."""
+    (:func:`log_term_fits`), for every pair with ``|dS3| >= 1``
+    (the ratio only where ``|B| >= 2``: below, e.g. the control pair, it is noise)."""
+    c1 = fit["c1"]
     print(f"\nThe degree-3 term h^4 (A + B ln(1/h)): B predicted = c1 dS3 / 2 with c1 = {c1:+.3f} ({path}); "
           f"B fitted with D, K held at the theory's; K fitted with D, B held (windows h_hi = "
           f"{', '.join(map(str, LOG_WINDOWS))}; median (min .. max))\n")
     print("| pair | L | mesh | dS3 | B predicted | B FE, K held | FE / predicted | K FE, B held | K theory |")
     print("|---|---|---|---|---|---|---|---|---|")
     for label, ka, r in results:
-        if ka[0] != "free":
-            continue
         t = r["theory"]
+        if abs(t["dS3"]) < 1.0:
+            continue
         f = log_term_fits(r["h"], r["d"], t, c1)
-        ratio = f["B_fe"][0] / f["B_pred"] if abs(f["B_pred"]) > 1.0 else float("nan")
         mesh = f"{'quick' if ka[3] else 'full'} {ka[4][0]}, fan {ka[5]}"
         print(f"| {label} | {ka[1]:g} | {mesh} | {t['dS3']:+.2f} | {f['B_pred']:+.1f} | {rng(f['B_fe'], '+.1f')} | "
-              f"{ratio:.2f} | {rng(f['K_fe'], '+.2f')} | {t['K']:+.3f} |")
+              f"{f['B_fe'][0] / f['B_pred'] if abs(f['B_pred']) >= 2.0 else float('nan'):.2f} | {rng(f['K_fe'], '+.2f')} | {t['K']:+.3f} |")
 
 
 def rng(t, fmt):

@@ -6,7 +6,10 @@ Runs :func:`inner.sulcus.far_field_response.response_branches` with ``degree=3``
 
     (eps(h; S) - eps(h; -S)) / (2 S h**2) = c0 + c1 ln(R / h),
 
-jointly over the discs (depths ``h >= 0.015``, where the shift is above the mesh's noise). In
+jointly over the discs (depths ``0.015 <= h <= 0.05``, where the shift is above the mesh's
+noise), once per amplitude. The discs' meshes are similar (``r_min``, sectors and ring ratio
+the same), so ``R`` and ``h`` enter through ``h/R`` alone: the three discs together cover
+``h/R = 0.0075 .. 0.1``. In
 inner units the field is ``S h**2 F_3(Y)``, so a response through the crease's own degree
 ``-3`` multipole alone would be ``k3 S h**2`` with ``k3`` constant. The logarithm is the
 outer region's share: the cubic (second-order) energy of the crease's dipole strain squared,
@@ -36,7 +39,7 @@ from sulcasym.constants import load_cached_constants
 DEPTHS = (0.05, 0.04, 0.035, 0.03, 0.025, 0.02, 0.015)
 
 
-def log_fit(rows, h_min: float = 0.015) -> dict:
+def log_fit(rows, h_min: float = min(DEPTHS)) -> dict:
     """Joint least squares of ``odd / (S h**2) = c0 + c1 ln(R / h)`` over ``rows`` of ``(R, h,
     odd / (S h**2))`` with ``h >= h_min``; ``c0``, ``c1``, the rms and the points used."""
     R = np.concatenate([np.full(len(h), r) for r, h, _ in rows])
@@ -77,7 +80,8 @@ def main(argv=None):
     fits = {f"S R^2 = {k:g}": log_fit(v) for k, v in rows.items()}
     for k, f in fits.items():
         print(f"{k}: odd / (S h^2) = {f['c0']:+.3f} {f['c1']:+.3f} ln(R/h), rms {f['rms']:.3f} over {f['n']} points")
-    out = {"command": "python " + " ".join(sys.argv), "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
+    out = {"command": "python benchmarks/inner_degree3_response.py " + " ".join(sys.argv[1:] if argv is None else argv),
+           "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
            "seconds": time.perf_counter() - t0, "depths": list(DEPTHS), "n_theta": args.n_theta,
            "field": "fixed at eps_c" if args.fixed else "following eps", "eps_c": c.eps_c, "a": c.a,
            "runs": runs, "fits": fits}
