@@ -110,7 +110,7 @@ def main(argv=None):
     if not used:
         raise SystemExit("no branch pair on one tip mesh in the stores: see benchmarks/face_difference.py")
     gammas = (float(np.median(used)), min(used), max(used))
-    print(f"c0 = {fit['c0']:+.3f}, c1 = {fit['c1']:+.3f} ({args.degree3})\n")
+    print(f"c0 = {fit['c0']:+.3f}, c1 = {fit['c1']:+.3f} ({os.path.relpath(args.degree3)})\n")
     print(f"The cutoff l from the branch differences (resummed two terms + degree-3 term, window h = {WINDOW[0]} .. "
           f"{WINDOW[1]}); gamma = l / min(L/2, 1)\n")
     print("| pair | L | mesh | l | gamma |")

@@ -134,7 +134,7 @@ def analyse(runs: dict, ka, kb) -> dict:
     return out
 
 
-DEGREE3_DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "docs", "data", "next_order",
+DEGREE3_DATA = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "docs", "data", "next_order",
                             "degree3_response.json")
 
 RUN_CASES = ([("free", L, f, 8) for L in (1.0, 1.5, 2.0, 2.4) for f in ("one", "both")]
@@ -204,7 +204,7 @@ def print_log_term(results, fit: dict, path: str):
     (:func:`log_term_fits`), for every pair with ``|dS3| >= 1``
     (the ratio only where ``|B| >= 2``: below, e.g. the control pair, it is noise)."""
     c1 = fit["c1"]
-    print(f"\nThe degree-3 term h^4 (A + B ln(1/h)): B predicted = c1 dS3 / 2 with c1 = {c1:+.3f} ({path}); "
+    print(f"\nThe degree-3 term h^4 (A + B ln(1/h)): B predicted = c1 dS3 / 2 with c1 = {c1:+.3f} ({os.path.relpath(path)}); "
           f"B fitted with D, K held at the theory's; K fitted with D, B held (windows h_hi = "
           f"{', '.join(map(str, LOG_WINDOWS))}; median (min .. max))\n")
     print("| pair | L | mesh | dS3 | B predicted | B FE, K held | FE / predicted | K FE, B held | K theory |")
