@@ -1,23 +1,25 @@
-"""The energy route against the theory with the degree-3 term: the cutoff, and item 1's residuals.
+"""The energy route against the theory with the degree-3 term: the cutoff, and the residuals.
 
-The degree-3 part of the other creases' field adds ``(S_3/2) (c0 + c1 ln(l/h)) h**4`` to
-``eps_0`` (docs/next_order.md, "Beyond kappa"; :meth:`sulcasym.next_order.NextOrderResult.
-degree3_term`). ``S_3`` is the spectral solver's and ``c0, c1`` are the isolated sulcus'
-response in a disc (``benchmarks/inner_degree3_response.py``, read from ``--degree3``). The
-cutoff ``l`` is not derived, so it is measured here. It is read from the ``h**4`` constant of
-every branch difference on one tip mesh (:mod:`face_difference`: the tip offset cancels), on
-top of the theory's two terms with the depth relation resummed, with the log coefficient held
-at the prediction. The ratio ``gamma = l / min(L/2, H)`` (``H = 1``, the thickness: half the
-distance to the nearest image of the crease, in the row or in the bottom) is then used for
-every single branch. The residuals of item 1 of issue 11 are recomputed from the stored
-branches: worst ``|eps_0 - law| / (h**2/|alpha|)`` for ``h <= 0.05``, with the branch's own
-offset (as in :func:`next_order_fe.resolved_table`). The laws are the leading order, the two
-terms, the two terms resummed, and the resummed two terms plus the degree-3 term at the median
-``gamma`` and at the ends of its range.
+The degree-3 part of the other creases' field adds ``(S_3/2) (c0 + c1/4 + c1 ln(l/h)) h**4``
+to ``eps_0`` (docs/next_order.md, "Beyond kappa";
+:meth:`sulcasym.next_order.NextOrderResult.degree3_term`). ``S_3`` is the spectral solver's
+and ``c0, c1`` are the isolated sulcus' response in a disc (``benchmarks/
+inner_degree3_response.py``, read from ``--degree3``). The cutoff ``l`` is not derived, so it
+is measured here. It is read from the ``h**4`` constant of every branch difference on one tip
+mesh (:mod:`face_difference`: the tip offset cancels), on top of the theory's two terms with
+the depth relation resummed, with the log coefficient held at the prediction. The ratio
+``gamma = l / min(L/2, H)`` (``H = 1``, the thickness) is then used for every single branch,
+so that check is not independent of the branches that fixed ``gamma``. The residuals are
+those of item 1 of issue 11 (the energy route within 10% of ``h**2/|alpha|`` for ``h <=
+0.05``), recomputed from the stored branches: worst ``|eps_0 - law| / (h**2/|alpha|)`` for
+``h <= 0.05``, with the branch's own offset (as in :func:`next_order_fe.resolved_table`). The
+laws are the leading order, the two terms, the two terms resummed, and the resummed two terms
+plus the degree-3 term at the median ``gamma`` and at the ends of its range.
 
     python benchmarks/degree3_residuals.py DIR [DIR ...] [--degree3 FILE]
 
-Takes seconds from stored branches (the stores of ``benchmarks/face_difference.py``).
+``DIR``: the stores of ``benchmarks/face_difference.py`` (docs/data/next_order/
+degree3_residuals.md names them). Takes seconds.
 """
 
 from __future__ import annotations
@@ -35,7 +37,8 @@ import next_order_fe as nof  # noqa: E402
 from sulcasym.constants import load_cached_constants  # noqa: E402
 from sulcasym.next_order import next_order  # noqa: E402
 
-#: The cases of item 3 of issue 11, and the unsupported slab at L = 1.5 and 2.
+#: The cases of item 3 of issue 11 (sliding L = 0.5 .. 8, bonded 2 and 4, unsupported 1 and 2.4,
+#: one and both faces), and the unsupported slab at L = 1.5 and 2 besides.
 CASES = ([("sliding", L, "one") for L in (0.5, 1.0, 2.0, 3.0, 4.29, 8.0)] + [("bonded", L, "one") for L in (2.0, 4.0)]
          + [("free", L, f) for L in (1.0, 1.5, 2.0, 2.4) for f in ("one", "both")])
 WINDOW = (0.003, 0.05)
@@ -50,14 +53,15 @@ def implied_cutoff(h, d, ta, tb, c0: float, c1: float, window=WINDOW) -> float:
     """The ``l`` for which the pair's difference ``d`` (``a - b`` at the depths ``h``) has the
     ``h**4`` constant of the resummed two terms plus the degree-3 term, the log coefficient held
     at ``c1 dS3/2``: one constant ``A`` of ``h**4`` fitted by least squares relative to
-    ``h**2``, then ``A = (dS3/2) (c0 + c1 ln l)``."""
+    ``h**2``, then ``A = (dS3/2) (c0 + c1/4 + c1 ln l)`` (the energy-route form of
+    :meth:`~sulcasym.next_order.NextOrderResult.degree3_term`)."""
     m = (h >= window[0]) & (h <= window[1])
     hm = h[m]
     dS3 = ta.degree3_amplitude - tb.degree3_amplitude
     law = ta.energy_zero_strain(hm, 0.0, resummed=True) - tb.energy_zero_strain(hm, 0.0, resummed=True)
     y = (d[m] - law) / hm**4 - 0.5 * c1 * dS3 * np.log(1.0 / hm)
     A = float(np.sum(y * hm**4) / np.sum(hm**4))
-    return float(np.exp((A / (0.5 * dS3) - c0) / c1))
+    return float(np.exp((A / (0.5 * dS3) - c0 - 0.25 * c1) / c1))
 
 
 def cutoffs(runs, constants, c0: float, c1: float) -> list:

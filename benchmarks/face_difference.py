@@ -99,22 +99,32 @@ def log_term_fits(h, d, t: dict, c1: float, h_lo: float = 0.003) -> dict:
     theory predicts, ``B = c1 dS3 / 2`` (``c1`` of ``benchmarks/inner_degree3_response.py``),
     and whose constant ``A`` it does not. Per window ``[h_lo, h_hi]``: ``B_fe`` with ``D`` and
     ``K`` held at the theory's (``A``, ``B`` free), and ``K_fe`` with ``D`` and ``B`` held
-    (``K``, ``A`` free). Returns ``B_pred`` and ``(median, min, max)`` of both over the windows
-    (the cutoff that ``A`` implies: ``benchmarks/degree3_residuals.py``)."""
+    (``K``, ``A`` free), and ``K``, ``B`` with all three free (``K`` and ``B`` trade against
+    each other then), with the rms of the ``K``-held fit over that of the all-free one.
+    Returns ``B_pred`` and ``(median, min, max)`` of each over the windows (the cutoff that
+    ``A`` implies: ``benchmarks/degree3_residuals.py``)."""
     b_pred = 0.5 * c1 * t["dS3"]
-    bs, ks = [], []
+    bs, ks, kf, bf, rr = [], [], [], [], []
     for hi in LOG_WINDOWS:
         m = (h >= h_lo) & (h <= hi)
         if m.sum() < 5:
             continue
         hm, y = h[m], d[m] / h[m] ** 2 - t["D"]
         L = hm**2 * np.log(1.0 / hm)
-        c, *_ = np.linalg.lstsq(np.column_stack([hm**2, L]), y - t["K"] * hm, rcond=None)
+        X = np.column_stack([hm**2, L])
+        c, *_ = np.linalg.lstsq(X, y - t["K"] * hm, rcond=None)
         bs.append(float(c[1]))
+        rms_held = float(np.sqrt(np.mean((X @ c - (y - t["K"] * hm)) ** 2)))
         c, *_ = np.linalg.lstsq(np.column_stack([hm, hm**2]), y - b_pred * L, rcond=None)
         ks.append(float(c[0]))
+        X = np.column_stack([hm, hm**2, L])
+        c, *_ = np.linalg.lstsq(X, y, rcond=None)
+        kf.append(float(c[0]))
+        bf.append(float(c[2]))
+        rr.append(rms_held / max(float(np.sqrt(np.mean((X @ c - y) ** 2))), 1e-300))
     stat = lambda v: (float(np.median(v)), float(min(v)), float(max(v))) if v else (np.nan,) * 3
-    return {"B_pred": b_pred, "B_fe": stat(bs), "K_fe": stat(ks)}
+    return {"B_pred": b_pred, "B_fe": stat(bs), "K_fe": stat(ks), "K_all_free": stat(kf), "B_all_free": stat(bf),
+            "rms_ratio": stat(rr)}
 
 
 def analyse(runs: dict, ka, kb) -> dict:
@@ -207,8 +217,9 @@ def print_log_term(results, fit: dict, path: str):
     print(f"\nThe degree-3 term h^4 (A + B ln(1/h)): B predicted = c1 dS3 / 2 with c1 = {c1:+.3f} ({os.path.relpath(path)}); "
           f"B fitted with D, K held at the theory's; K fitted with D, B held (windows h_hi = "
           f"{', '.join(map(str, LOG_WINDOWS))}; median (min .. max))\n")
-    print("| pair | L | mesh | dS3 | B predicted | B FE, K held | FE / predicted | K FE, B held | K theory |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("| pair | L | mesh | dS3 | B predicted | B FE, K held | FE / predicted | K FE, B held | K theory "
+          "| all free: K; B | rms, K held / all free |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for label, ka, r in results:
         t = r["theory"]
         if abs(t["dS3"]) < 1.0:
@@ -216,7 +227,8 @@ def print_log_term(results, fit: dict, path: str):
         f = log_term_fits(r["h"], r["d"], t, c1)
         mesh = f"{'quick' if ka[3] else 'full'} {ka[4][0]}, fan {ka[5]}"
         print(f"| {label} | {ka[1]:g} | {mesh} | {t['dS3']:+.2f} | {f['B_pred']:+.1f} | {rng(f['B_fe'], '+.1f')} | "
-              f"{f['B_fe'][0] / f['B_pred'] if abs(f['B_pred']) >= 2.0 else float('nan'):.2f} | {rng(f['K_fe'], '+.2f')} | {t['K']:+.3f} |")
+              f"{f['B_fe'][0] / f['B_pred'] if abs(f['B_pred']) >= 2.0 else float('nan'):.2f} | {rng(f['K_fe'], '+.2f')} | {t['K']:+.3f} | "
+              f"{rng(f['K_all_free'], '+.2f')}; {rng(f['B_all_free'], '+.1f')} | {rng(f['rms_ratio'], '.1f')} |")
 
 
 def rng(t, fmt):

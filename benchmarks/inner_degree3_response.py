@@ -12,17 +12,21 @@ the same), so ``R`` and ``h`` enter through ``h/R`` alone: the three discs toget
 ``h/R = 0.0075 .. 0.1``. In
 inner units the field is ``S h**2 F_3(Y)``, so a response through the crease's own degree
 ``-3`` multipole alone would be ``k3 S h**2`` with ``k3`` constant. The logarithm is the
-outer region's share: the cubic (second-order) energy of the crease's dipole strain squared,
-``~ (a h**2 / r**2)**2``, in the degree-3 field's strain ``~ S r**2`` has the integrand ``dr /
-r`` for ``h << r << R``. In a slab the same term is ``S_3 h**4 (c0' + c1 ln(l / h)) / 2`` in
-``eps_0`` (``S_3`` = :attr:`sulcasym.next_order.NextOrderResult.degree3_amplitude`), with
-the same ``c1`` and a cutoff ``l`` of the slab's own (see docs/next_order.md, "Beyond
-kappa"). With ``F_3`` held at ``eps_c`` instead (``--fixed``) the branch at ``eps - eps_c ~
-0.005-0.02`` moves by about ``-0.5 S`` at every depth, which is not a degree-3 response.
+outer region's share (an argument, not a derivation): the cubic term of the strain energy,
+with the crease's dipole strain squared, ``~ (a h**2 / r**2)**2``, times the degree-3 field's
+strain ``~ S r**2``, has the integrand ``dr / r`` for ``h << r << R`` (area element ``r dr``).
+In a slab the same term is ``(S_3/2) h**4 (c0 + c1/4 + c1 ln(l / h))`` in ``eps_0`` (``S_3`` =
+:attr:`sulcasym.next_order.NextOrderResult.degree3_amplitude`;
+:meth:`~sulcasym.next_order.NextOrderResult.degree3_term`), with the same ``c0, c1`` and a
+cutoff ``l`` of the slab's own (see docs/next_order.md, "Beyond kappa"). With ``F_3`` frozen
+at its ``eps_c`` value instead of scaled with the applied strain (``--fixed``), the odd shift
+is larger and noisier: the branch sits at ``eps - eps_c ~ 0.005-0.02`` in a finite disc, and
+the frozen field's mismatch with that state adds a response of its own (an artefact).
 
-    python benchmarks/inner_degree3_response.py [--out FILE.json] [--n-theta 8] [--R 0.5 1 2]
+    python benchmarks/inner_degree3_response.py [--out FILE.json] [--n-theta 8] [--R 0.5 1 2] [--fixed]
 
-Single-threaded; about 5 minutes in all on one core (8 sectors, innermost ring 1e-5).
+Single-threaded; about 2 minutes on one core with 8 sectors and the innermost ring at 1e-5
+(130 s with the other core busy).
 """
 
 import argparse
@@ -54,9 +58,9 @@ def log_fit(rows, h_min: float = min(DEPTHS)) -> dict:
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--out", default=None)
-    p.add_argument("--n-theta", type=int, default=8)
-    p.add_argument("--R", type=float, nargs="+", default=[0.5, 1.0, 2.0])
+    p.add_argument("--out", default=None, help="write the branches and fits to this JSON file")
+    p.add_argument("--n-theta", type=int, default=8, help="sectors of the disc mesh")
+    p.add_argument("--R", type=float, nargs="+", default=[0.5, 1.0, 2.0], help="disc radii")
     p.add_argument("--fixed", action="store_true", help="F_3 held at eps_c instead of following eps")
     args = p.parse_args(argv)
     c = load_cached_constants()

@@ -158,7 +158,8 @@ def next_order_json(n) -> dict:
     """The next-order keys of an ``alpha --json`` row, from a
     :class:`~sulcasym.next_order.NextOrderResult` (slab or film)."""
     return {"kappa": n.kappa, "kappa_energy_route": n.kappa_energy_route,
-            "reduced_energy_next_order": n.reduced_energy_coefficient, "b": n.b, "depth_gauge": n.gauge}
+            "reduced_energy_next_order": n.reduced_energy_coefficient, "b": n.b,
+            "degree3_amplitude": n.degree3_amplitude, "depth_gauge": n.gauge}
 
 
 def emit_json(data: dict, args=None) -> None:

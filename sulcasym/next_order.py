@@ -113,7 +113,7 @@ in discs of radius ``R`` it is ``c0 + c1 ln(R/h)``, the outer region's second-or
 (the dipole strain squared in the degree-3 strain, integrand ``dr/r``;
 ``benchmarks/inner_degree3_response.py``). In a slab the cutoff is the slab's own, so the
 theory gives the coefficient ``c1 S_3 / 2`` of ``h**4 ln(1/h)`` in ``eps_0`` but not the
-``h**4`` term beside it. Neither is part of ``kappa``.
+``h**4`` term beside it (:meth:`NextOrderResult.degree3_term`). Neither is part of ``kappa``.
 
 **Against the FE** (docs/next_order.md, "Resolved fits"). The slab FE's energy-route branches
 bear out both terms once their own ``eps_c`` error and their ``h**4, h**5`` terms are fitted
@@ -200,15 +200,20 @@ class NextOrderResult:
         return 0.5 * k3 * self.degree3_amplitude
 
     def degree3_term(self, h, c0: float, c1: float, cutoff: float) -> np.ndarray:
-        """The degree-3 term of ``eps_0``, ``(S_3/2) (c0 + c1 ln(cutoff/h)) h**4``: the isolated
-        sulcus' response ``c0 + c1 ln(R/h)`` in a disc of radius ``R``
-        (``benchmarks/inner_degree3_response.py``) with ``R`` read as the slab's ``cutoff``.
-        The theory gives neither the cutoff nor ``c0`` for a slab; docs/next_order.md ("Beyond
-        kappa") measures the cutoff on the FE's branch differences (about ``min(L/2, H)``).
-        Add it to :meth:`energy_zero_strain` (``resummed=True``: the depth relation's own
-        ``h**4`` terms are then included, as in that measurement)."""
+        """The degree-3 term of ``eps_0``, ``(S_3/2) (c0 + c1/4 + c1 ln(cutoff/h)) h**4``.
+
+        ``c0 + c1 ln(R/h)`` is the isolated sulcus' branch shift per ``S h**2`` in a disc of
+        radius ``R`` (``benchmarks/inner_degree3_response.py``). The interaction energy whose
+        branch that is, ``~ S h**4 (c0' + c1' ln(R/h))``, vanishes on the energy route at the
+        strain above, with ``R`` read as the slab's ``cutoff`` (the ``c1/4`` is the derivative
+        of the logarithm in the branch condition; with ``c1 = 0`` this is
+        :meth:`quartic_energy_route` with ``k3 = c0``). The theory gives the cutoff for a slab
+        no more than the disc's ``c0``; docs/next_order.md ("Beyond kappa") measures it on the
+        FE's branch differences (about ``0.7 min(L/2, H)``). Add it to
+        :meth:`energy_zero_strain` with ``resummed=True`` (the depth relation's own ``h**4``
+        terms are then included, as in that measurement)."""
         h = np.asarray(h, dtype=float)
-        return 0.5 * self.degree3_amplitude * (c0 + c1 * np.log(cutoff / h)) * h**4
+        return 0.5 * self.degree3_amplitude * (c0 + 0.25 * c1 + c1 * np.log(cutoff / h)) * h**4
 
     def leading_order_depth_limit(self, tol: float = 0.05) -> float:
         """Depth below which ``h**2 = alpha delta`` holds to ``tol``: ``|kappa h**3| <= tol

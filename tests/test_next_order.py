@@ -100,6 +100,7 @@ def test_alpha_json_carries_kappa(capsys, constants):
     r = next_order(2.0, "bonded", constants=constants)
     assert row["kappa"] == pytest.approx(r.kappa, rel=1e-12)
     assert row["kappa_energy_route"] == pytest.approx(r.kappa_energy_route, rel=1e-12)
+    assert row["degree3_amplitude"] == pytest.approx(r.degree3_amplitude, rel=1e-12)
     assert "x_r" in row["depth_gauge"]
 
 
@@ -251,11 +252,13 @@ def test_degree3_amplitude_is_the_cubic_of_the_surface_displacement(constants, s
 
 
 def test_degree3_term_algebra(constants):
-    # reason: (S_3/2) (c0 + c1 ln(l/h)) h**4 exactly (closed form): at h = l only c0 is left,
-    # and its log slope d/d ln(1/h) of term/h**4 is c1 S_3 / 2; linear in (c0, c1) to round-off
+    # reason: (S_3/2) (c0 + c1/4 + c1 ln(l/h)) h**4 exactly (closed form): at h = l only c0 +
+    # c1/4 is left, with c1 = 0 it is quartic_energy_route(c0), and its log slope d/d ln(1/h)
+    # of term/h**4 is c1 S_3 / 2; linear in (c0, c1) to round-off
     r = next_order(1.0, "free", "both", constants=constants)
     h = np.array([0.01, 0.02, 0.05])
-    assert r.degree3_term(0.5, 3.0, -1.8, 0.5) == pytest.approx(0.5 * r.degree3_amplitude * 3.0 * 0.5**4, rel=1e-14)
+    assert r.degree3_term(0.5, 3.0, -1.8, 0.5) == pytest.approx(0.5 * r.degree3_amplitude * 2.55 * 0.5**4, rel=1e-14)
+    assert r.degree3_term(0.02, 3.0, 0.0, 0.5) == pytest.approx(r.quartic_energy_route(3.0) * 0.02**4, rel=1e-14)
     t = r.degree3_term(h, 3.0, -1.8, 0.5) / h**4
     slope = np.diff(t) / np.diff(np.log(1 / h))
     assert np.allclose(slope, 0.5 * r.degree3_amplitude * -1.8, rtol=1e-12)
