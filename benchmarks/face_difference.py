@@ -211,15 +211,16 @@ def degree3_fit(path: str) -> dict | None:
 
 def print_log_term(results, fit: dict, path: str):
     """The third table: the degree-3 term's log coefficient, predicted and fitted
-    (:func:`log_term_fits`), for every pair with ``|dS3| >= 1``
+    (:func:`log_term_fits`), and the quadrupole strength the cubic then implies
+    (:func:`implied_b`), for every pair with ``|dS3| >= 1``
     (the ratio only where ``|B| >= 2``: below, e.g. the control pair, it is noise)."""
     c1 = fit["c1"]
     print(f"\nThe degree-3 term h^4 (A + B ln(1/h)): B predicted = c1 dS3 / 2 with c1 = {c1:+.3f} ({os.path.relpath(path)}); "
           f"B fitted with D, K held at the theory's; K fitted with D, B held (windows h_hi = "
           f"{', '.join(map(str, LOG_WINDOWS))}; median (min .. max))\n")
     print("| pair | L | mesh | dS3 | B predicted | B FE, K held | FE / predicted | K FE, B held | K theory "
-          "| all free: K; B | rms, K held / all free |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+          "| b implied, B held | all free: K; B | rms, K held / all free |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for label, ka, r in results:
         t = r["theory"]
         if abs(t["dS3"]) < 1.0:
@@ -228,7 +229,8 @@ def print_log_term(results, fit: dict, path: str):
         mesh = f"{'quick' if ka[3] else 'full'} {ka[4][0]}, fan {ka[5]}"
         print(f"| {label} | {ka[1]:g} | {mesh} | {t['dS3']:+.2f} | {f['B_pred']:+.1f} | {rng(f['B_fe'], '+.1f')} | "
               f"{f['B_fe'][0] / f['B_pred'] if abs(f['B_pred']) >= 2.0 else float('nan'):.2f} | {rng(f['K_fe'], '+.2f')} | {t['K']:+.3f} | "
-              f"{rng(f['K_all_free'], '+.2f')}; {rng(f['B_all_free'], '+.1f')} | {rng(f['rms_ratio'], '.1f')} |")
+              f"{implied_b(t, {'K': f['K_fe']})} | {rng(f['K_all_free'], '+.2f')}; {rng(f['B_all_free'], '+.1f')} | "
+              f"{rng(f['rms_ratio'], '.1f')} |")
 
 
 def rng(t, fmt):
