@@ -2,8 +2,9 @@
 
 The degree-3 part of the other creases' field adds ``(S_3/2) (c0 + c1/4 + c1 ln(l/h)) h**4``
 to ``eps_0`` (docs/next_order.md, "Beyond kappa";
-:meth:`sulcasym.next_order.NextOrderResult.degree3_term`). ``S_3`` is the spectral solver's
-and ``c0, c1`` are the isolated sulcus' response in a disc (``benchmarks/
+:meth:`sulcasym.next_order.NextOrderResult.degree3_term`). ``S_3`` is the spectral solver's,
+``c1 = 2 a I / m`` is derived (:func:`inner.sulcus.far_field_response.degree3_log_slope`) and
+``c0`` is the isolated sulcus' response in a disc at that ``c1`` (``benchmarks/
 inner_degree3_response.py``, read from ``--degree3``). The cutoff ``l`` is not derived, so it
 is measured here. It is read from the ``h**4`` constant of every branch difference on one tip
 mesh (:mod:`face_difference`: the tip offset cancels), on top of the theory's two terms with
@@ -114,7 +115,9 @@ def main(argv=None):
     if not used:
         raise SystemExit("no branch pair on one tip mesh in the stores: see benchmarks/face_difference.py")
     gammas = (float(np.median(used)), min(used), max(used))
-    print(f"c0 = {fit['c0']:+.3f}, c1 = {fit['c1']:+.3f} ({os.path.relpath(args.degree3)})\n")
+    print(f"c1 = {fit['c1']:+.3f} (derived, 2 a I / m), c0 = {fit['c0']:+.3f} (the discs of "
+          f"{os.path.relpath(args.degree3)} at that c1; their own fit: c0 = {fit['c0_measured']:+.3f}, "
+          f"c1 = {fit['c1_measured']:+.3f})\n")
     print(f"The cutoff l from the branch differences (resummed two terms + degree-3 term, window h = {WINDOW[0]} .. "
           f"{WINDOW[1]}); gamma = l / min(L/2, 1)\n")
     print("| pair | L | mesh | l | gamma |")

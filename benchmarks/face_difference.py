@@ -19,10 +19,11 @@ For each pair the resolved difference fits (:func:`sulcasym.finite_depth.resolve
 powers by AICc, windows ``h_hi = 0.04 .. 0.1``) give the median and range of ``D`` and ``K``; a
 second table lists the differences themselves at stored depths (no fit). A third tests the
 degree-3 term beyond ``kappa`` (docs/next_order.md, "Beyond kappa"): the coefficient of ``h**4
-ln(1/h)`` predicted from the spectral ``dS_3`` and the inner solver's log slope ``c1`` (read
-from ``--degree3``, the output of ``benchmarks/inner_degree3_response.py``; default the
-committed ``docs/data/next_order/degree3_response.json``) against the FE's, and the FE's cubic
-with that coefficient held.
+ln(1/h)`` predicted from the spectral ``dS_3`` and the derived log slope ``c1 = 2 a I / m``
+(:func:`inner.sulcus.far_field_response.degree3_log_slope`; ``--degree3``, the output of
+``benchmarks/inner_degree3_response.py``, default the committed
+``docs/data/next_order/degree3_response.json``, gives the measured one for comparison) against
+the FE's, and the FE's cubic with that coefficient held.
 
     python benchmarks/face_difference.py [DIR ...] [--store runs/face-difference] [--run] [--degree3 FILE]
 
@@ -190,10 +191,16 @@ def main(argv=None):
 
 
 def degree3_fit(path: str) -> dict | None:
-    """``{"c0", "c1"}`` of the joint fit at ``S R**2 = 0.01`` in a file of
-    ``benchmarks/inner_degree3_response.py`` (``None`` if the file is missing; raises
-    ``SystemExit`` with one sentence if it lacks that fit)."""
+    """The degree-3 constants: ``c1`` derived (:func:`inner.sulcus.far_field_response.
+    degree3_log_slope`, ``2 a I / m``) and ``c0`` from the inner solver's discs at that ``c1``
+    (``c0 = mean(odd/(S h**2) - c1 ln(R/h))`` over the runs at ``S R**2 = 0.01`` of a file of
+    ``benchmarks/inner_degree3_response.py``), with the file's own joint fit as
+    ``c0_measured``, ``c1_measured``. ``None`` if the file is missing; ``SystemExit`` with one
+    sentence if it is not such a file or its field did not follow the strain."""
     import json
+
+    from inner.sulcus.far_field_response import degree3_log_slope
+    from sulcasym.constants import load_cached_constants
 
     if not os.path.exists(path):
         return None
@@ -201,12 +208,17 @@ def degree3_fit(path: str) -> dict | None:
         try:
             data = json.load(f)
             fit = data["fits"]["S R^2 = 0.01"]
-            out = {"c0": float(fit["c0"]), "c1": float(fit["c1"])}
+            depths = np.array(data["depths"], dtype=float)
+            rows = [(float(R), np.array(run["odd_over_S_h2 at S R^2 = 0.01"], dtype=float))
+                    for R, run in data["runs"].items()]
         except (KeyError, TypeError, ValueError) as e:
             raise SystemExit(f"--degree3 {path}: not an output of benchmarks/inner_degree3_response.py ({e!r})")
     if data.get("field") != "following eps":
         raise SystemExit(f"--degree3 {path}: the field must follow the strain (a run without --fixed)")
-    return out
+    c = load_cached_constants()
+    c1 = degree3_log_slope(c.a, c.eps_c)
+    c0 = float(np.mean(np.concatenate([y - c1 * np.log(R / depths) for R, y in rows])))
+    return {"c0": c0, "c1": c1, "c0_measured": float(fit["c0"]), "c1_measured": float(fit["c1"])}
 
 
 def print_log_term(results, fit: dict, path: str):
@@ -215,7 +227,8 @@ def print_log_term(results, fit: dict, path: str):
     (:func:`implied_b`), for every pair with ``|dS3| >= 1``
     (the ratio only where ``|B| >= 2``: below, e.g. the control pair, it is noise)."""
     c1 = fit["c1"]
-    print(f"\nThe degree-3 term h^4 (A + B ln(1/h)): B predicted = c1 dS3 / 2 with c1 = {c1:+.3f} ({os.path.relpath(path)}); "
+    print(f"\nThe degree-3 term h^4 (A + B ln(1/h)): B predicted = c1 dS3 / 2 with the derived c1 = 2 a I / m = "
+          f"{c1:+.3f} (the inner solver measures {fit['c1_measured']:+.3f}, {os.path.relpath(path)}); "
           f"B fitted with D, K held at the theory's; K fitted with D, B held (windows h_hi = "
           f"{', '.join(map(str, LOG_WINDOWS))}; median (min .. max))\n")
     print("| pair | L | mesh | dS3 | B predicted | B FE, K held | FE / predicted | K FE, B held | K theory "

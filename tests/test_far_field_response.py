@@ -71,3 +71,53 @@ def test_threshold_shift_in_a_degree2_field_has_the_quadrupole_slope():
     pred = degree2_threshold_slope(c.a, c.b, c.eps_c)
     assert k1 < 0
     assert abs(k1 - pred) < 0.035
+
+
+def test_degree3_angular_integral_is_converged_and_the_log_slope_is_its_formula():
+    # reason: the integrand of I is smooth and periodic in the mirror-extended angle, so the
+    # trapezoid rule converges geometrically: 41 and 2001 nodes must agree to 1e-10 relative;
+    # c1 = 2 a I / m is the closed form of the derivation (round-off)
+    from inner.sulcus.far_field_response import degree3_angular_integral, degree3_log_slope
+    from outer.layer import moment_per_amplitude
+
+    eps, a = 0.3525, -1.058
+    I = degree3_angular_integral(eps, n=2001)
+    assert degree3_angular_integral(eps, n=41) == pytest.approx(I, rel=1e-10)
+    assert degree3_log_slope(a, eps) == pytest.approx(2 * a * I / moment_per_amplitude(eps), rel=1e-14)
+
+
+def test_degree3_log_slope_agrees_with_the_measured_one():
+    # reason: the derived c1 = 2 a I / m (-1.89) against the inner solver's, measured by
+    # benchmarks/inner_degree3_response.py in discs of three radii (committed data: -1.80 on 8
+    # sectors at S R^2 = 0.01; -1.70 on 6 sectors, -1.98 at twice the amplitude without its
+    # outlier, about -1.74 extrapolated to S -> 0). Tolerance 12%: the measured spread over those
+    # variants is -1.70 .. -2.0 about the prediction
+    import json
+    import pathlib
+
+    from inner.sulcus.far_field_response import degree3_log_slope
+    from sulcasym.constants import load_cached_constants
+
+    c = load_cached_constants()
+    path = pathlib.Path(__file__).parents[1] / "docs" / "data" / "next_order" / "degree3_response.json"
+    measured = json.loads(path.read_text())["fits"]["S R^2 = 0.01"]["c1"]
+    assert measured == pytest.approx(degree3_log_slope(c.a, c.eps_c), rel=0.12)
+
+
+@pytest.mark.slow
+def test_threshold_shift_in_a_degree3_field_has_the_derived_log_slope():
+    # reason: the branch shift per S h^2 in a degree-3 field is c0 + c1 ln(R/h) with the derived
+    # c1 = 2 a I / m = -1.89; one disc (R = 1, 8 sectors, S = 0.01) over h = 0.015 .. 0.05 gave
+    # -1.83 (2026-12-20). Tolerance 15%: one disc spans only ln(0.05/0.015) = 1.2 in the
+    # logarithm, and the amplitude moves c1 by ~10%. ~1 CPU-minute
+    from inner.sulcus.far_field_response import degree3_log_slope, response_branches
+    from sulcasym.constants import load_cached_constants
+
+    c = load_cached_constants()
+    spec = QuarterDiscSpec(R=1.0, r_min=1e-5, n_theta=8, aspect=1.5)
+    seed = QuarterDiscSpec(R=1.0, r_min=1e-3, n_theta=4, aspect=1.5)
+    h = np.array([0.05, 0.04, 0.03, 0.02, 0.015])
+    br = response_branches(spec, [0.01], depths=tuple(h), degree=3, eps_ref=None, seed_spec=seed)
+    y = br.odd_shift(0.01) / (0.01 * h**2)
+    c1 = np.polyfit(np.log(1.0 / h), y, 1)[0]
+    assert c1 == pytest.approx(degree3_log_slope(c.a, c.eps_c), rel=0.15)

@@ -20,7 +20,31 @@ the uniform increment couples to its dipole ``P = m a h**2`` with energy ``P (ep
 :func:`degree2_threshold_slope` is that prediction; :func:`response_branches` measures the
 left-hand side (odd part in ``S``, which removes the ``O(S**2)`` nonlinear response of the flat
 domain) on the package's inner FE. The slope measured this way is a value of ``b`` that does
-not use the annulus integrals of :mod:`inner.quadrupole`. A degree-0 field (``n = 0``, a rigid
+not use the annulus integrals of :mod:`inner.quadrupole`.
+
+**The degree-3 field.** In inner units ``S F_3`` is ``S h**2 F_3(Y)``, a perturbation ``S
+h**2``. Its response is not only through the crease's degree ``-3`` multipole: the outer region
+adds a logarithm. For the incompressible neo-Hookean solid in 2D, ``W = |F|**2/2`` is
+quadratic and ``det(A + grad u) = 1 + cof A : grad u + det grad u``. So the only cubic term of
+the Lagrangian ``W - (p0 + q)(det F - 1)`` is ``-q det grad u``. With the crease's far field
+``u_d = a h**2 F_-1`` and the imposed ``S F_3`` (first-order fields suffice for the cubic
+energy), the part linear in ``S`` is
+
+    W_3 = -S a**2 h**4 int [q_3 det grad F_-1 + q_-1 M(grad F_-1, grad F_3)] dA
+        = -S a**2 h**4 I ln(R/h) + (terms without the logarithm),
+
+because the integrand is homogeneous of degree ``-2`` (``dA = r dr dtheta``: ``int dr/r``
+between the inner region, ``r ~ h``, and the disc, ``r ~ R``). The crease's energy is ``E = m a
+h**2 (eps - eps_c) + W_3``, and its branch ``dE/dh = 0`` is
+
+    eps - eps_c = S h**2 (c0 + c1 ln(R/h)),   c1 = 2 a I / m
+
+(:func:`degree3_log_slope`: -1.89 at ``eps_c``). ``c0`` needs the inner solution and is
+measured (``benchmarks/inner_degree3_response.py``, which also measures ``c1``: -1.80, and
+-1.70 .. -2.0 over its variants). A degree-2 field gives ``dr/r**2`` instead, which the inner
+region dominates (the clean ``b`` term above); degree 3 is the first with a logarithm.
+
+A degree-0 field (``n = 0``, a rigid
 translation) must leave the branch unchanged when ``h`` is measured from the translated surface:
 :func:`response_branches` with ``degree=0`` checks the depth renormalisation's premise.
 """
@@ -38,7 +62,8 @@ from ..core.newton import Constraints
 from .branch import follow_branch, nucleate, relax, transfer
 from .domain import SulcusDomain
 
-__all__ = ["DrivenSulcusDomain", "degree2_coupling", "degree3_coupling", "degree2_threshold_slope", "response_branches",
+__all__ = ["DrivenSulcusDomain", "degree2_coupling", "degree3_coupling", "degree3_angular_integral",
+           "degree3_log_slope", "degree2_threshold_slope", "response_branches",
            "ResponseBranches"]
 
 
@@ -104,6 +129,30 @@ def degree3_coupling(eps: float) -> float:
     is a homogeneous cubic, so ``f = u1(1, 0)``); a regular field's degree-3 amplitude, in
     units of ``F_3``, is its ``u1,111`` at the sulcus over this."""
     return 6.0 * float(homogeneous_solution(3, np.array([1.0, 0.0]), eps).u[0])
+
+
+def degree3_angular_integral(eps: float, n: int = 2001) -> float:
+    """``I = int_{-pi}^{0} r**2 [q_3 det grad F_-1 + q_-1 M(grad F_-1, grad F_3)] dtheta`` at any
+    ``r`` (the integrand is homogeneous of degree ``-2``): the angular part of the cubic
+    Lagrangian's (dipole, dipole, degree-3) term (module notes; ``M(A, B) = A11 B22 + A22 B11 -
+    A12 B21 - A21 B12``, the mixed part of ``det(A + B)``). The integrand is smooth and
+    ``pi``-periodic in the mirror-extended angle, so the trapezoid rule converges
+    geometrically."""
+    th = np.linspace(-np.pi, 0.0, n)
+    X = np.stack([np.cos(th), np.sin(th)])
+    d, t = homogeneous_solution(-1, X, eps), homogeneous_solution(3, X, eps)
+    A, B = d.grad, t.grad
+    det_a = A[0, 0] * A[1, 1] - A[0, 1] * A[1, 0]
+    mixed = A[0, 0] * B[1, 1] + A[1, 1] * B[0, 0] - A[0, 1] * B[1, 0] - A[1, 0] * B[0, 1]
+    return float(np.trapezoid(t.q * det_a + d.q * mixed, th))
+
+
+def degree3_log_slope(a: float, eps_c: float) -> float:
+    """Predicted ``c1`` of the branch shift in a degree-3 far field, ``(eps(h; S) - eps(h; -S))
+    / (2 S h**2) = c0 + c1 ln(R/h)``: ``c1 = 2 a I / m`` (module notes, "The degree-3 field")
+    with ``I`` = :func:`degree3_angular_integral` and ``m`` the dipole's moment per unit
+    amplitude."""
+    return 2.0 * a * degree3_angular_integral(eps_c) / moment_per_amplitude(eps_c)
 
 
 def degree2_threshold_slope(a: float, b: float, eps_c: float) -> float:
