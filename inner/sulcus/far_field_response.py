@@ -27,8 +27,8 @@ h**2``. Its response is not only through the crease's degree ``-3`` multipole: t
 adds a logarithm. For the incompressible neo-Hookean solid in 2D, ``W = |F|**2/2`` is
 quadratic and ``det(A + grad u) = 1 + cof A : grad u + det grad u``. So the only cubic term of
 the Lagrangian ``W - (p0 + q)(det F - 1)`` is ``-q det grad u``. With the crease's far field
-``u_d = a h**2 F_-1`` and the imposed ``S F_3`` (first-order fields suffice for the cubic
-energy), the part linear in ``S`` is
+``u_d = a h**2 F_-1`` and the imposed ``S F_3`` (the energy is stationary in the fields, so
+first-order fields give it correctly to third order), the part linear in ``S`` is
 
     W_3 = -S a**2 h**4 int [q_3 det grad F_-1 + q_-1 M(grad F_-1, grad F_3)] dA
         = -S a**2 h**4 I ln(R/h) + (terms without the logarithm),
