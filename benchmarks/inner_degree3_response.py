@@ -9,13 +9,13 @@ Runs :func:`inner.sulcus.far_field_response.response_branches` with ``degree=3``
 jointly over the discs (depths ``0.015 <= h <= 0.05``, where the shift is above the mesh's
 noise), once per amplitude. The discs' meshes are similar (``r_min``, sectors and ring ratio
 the same), so ``R`` and ``h`` enter through ``h/R`` alone: the three discs together cover
-``h/R = 0.0075 .. 0.1``. In
-inner units the field is ``S h**2 F_3(Y)``, so a response through the crease's own degree
-``-3`` multipole alone would be ``k3 S h**2`` with ``k3`` constant. The logarithm is the
-outer region's share (derived in :mod:`inner.sulcus.far_field_response`, whose
-:func:`~inner.sulcus.far_field_response.degree3_log_slope` predicts ``c1``): the cubic term of the strain energy,
-with the crease's dipole strain squared, ``~ (a h**2 / r**2)**2``, times the degree-3 field's
-strain ``~ S r**2``, has the integrand ``dr / r`` for ``h << r << R`` (area element ``r dr``).
+``h/R = 0.0075 .. 0.1``. In inner units the field is ``S h**2 F_3(Y)``, so a response through
+the crease's own degree ``-3`` multipole alone would be ``k3 S h**2`` with ``k3`` constant.
+The logarithm is the outer region's share, derived in :mod:`inner.sulcus.far_field_response`
+(:func:`~inner.sulcus.far_field_response.degree3_log_slope` predicts ``c1``): the cubic term
+of the strain energy, with the crease's dipole strain squared, ``~ (a h**2 / r**2)**2``, times
+the degree-3 field's strain ``~ S r**2``, has the integrand ``dr / r`` for ``h << r << R``
+(area element ``r dr``).
 In a slab the same term is ``(S_3/2) h**4 (c0 + c1/4 + c1 ln(l / h))`` in ``eps_0`` (``S_3`` =
 :attr:`sulcasym.next_order.NextOrderResult.degree3_amplitude`;
 :meth:`~sulcasym.next_order.NextOrderResult.degree3_term`), with the same ``c0, c1`` and a
