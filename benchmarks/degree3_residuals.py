@@ -72,9 +72,7 @@ def cutoffs(runs, constants, c0: float, c1: float) -> list:
         ta, tb = next_order(ka[1], ka[0], ka[2], constants), next_order(kb[1], kb[0], kb[2], constants)
         if abs(ta.degree3_amplitude - tb.degree3_amplitude) < 1.0:
             continue
-        ha, _, ya, _ = nof.arrays(runs[ka])
-        hb, _, yb, _ = nof.arrays(runs[kb])
-        h, d = fd.shared_depth_difference(ha, ya, hb, yb)
+        h, d = fd.pair_difference(runs, ka, kb)
         ell = implied_cutoff(h, d, ta, tb, c0, c1)
         out.append((label, ka, ell, ell / scale(ka[1])))
     return out

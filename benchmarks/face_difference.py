@@ -128,14 +128,19 @@ def log_term_fits(h, d, t: dict, c1: float, h_lo: float = 0.003) -> dict:
             "rms_ratio": stat(rr)}
 
 
+def pair_difference(runs: dict, ka, kb) -> tuple[np.ndarray, np.ndarray]:
+    """``(h, eps_0,a - eps_0,b)`` at the depths both branches of the pair visited."""
+    ha, _, ya, _ = nof.arrays(runs[ka])
+    hb, _, yb, _ = nof.arrays(runs[kb])
+    return shared_depth_difference(ha, ya, hb, yb)
+
+
 def analyse(runs: dict, ka, kb) -> dict:
     """One pair's energy-route difference at the shared depths (``h``, ``d``), the theory's
     coefficients and the resolved difference fits, without and with a free constant. (The
     branch route fails the control pair, its ``K`` off by 4-120 times the energy
     route's error there, so it is not used.)"""
-    ha, _, ya, _ = nof.arrays(runs[ka])
-    hb, _, yb, _ = nof.arrays(runs[kb])
-    h, d = shared_depth_difference(ha, ya, hb, yb)
+    h, d = pair_difference(runs, ka, kb)
     out = {"h": h, "d": d, "n_shared": int(h.size), "h_max": float(h.max()), "theory": theory_parts(ka, kb)}
     for name, const in (("fit", False), ("fit_with_constant", True)):
         fits = resolved_fits(lambda w, n: difference_fit(h, d, w, n, constant=const))

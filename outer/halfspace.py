@@ -110,6 +110,7 @@ from .prestress import HomogeneousState
 
 __all__ = [
     "HalfSpaceField",
+    "degree3_coupling",
     "derive_stream_function_operator",
     "dipole_field",
     "dipole_moment_per_amplitude",
@@ -324,6 +325,13 @@ def traction_free_dimension(degree: int, eps: float, symmetric: bool = True) -> 
     T = T / np.where(scale > 0, scale, 1.0)
     sv = np.linalg.svd(T, compute_uv=False)
     return len(fields) - int(np.sum(sv > 1e-9 * max(1.0, sv.max(initial=0.0))))
+
+
+def degree3_coupling(eps: float) -> float:
+    """``u1,111`` of the degree-3 solution ``F_3`` at the origin, ``6 f`` with ``u1 = f X1**3``
+    on the face (``F_3`` is a homogeneous cubic, so ``f = u1(1, 0)``); a regular field's
+    degree-3 amplitude, in units of ``F_3``, is its ``u1,111`` at the sulcus over this."""
+    return 6.0 * float(homogeneous_solution(3, np.array([1.0, 0.0]), eps).u[0])
 
 
 def dipole_moment_per_amplitude(eps: float) -> float:

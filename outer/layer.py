@@ -51,6 +51,7 @@ __all__ = [
     "field",
     "regular_at_source",
     "interaction_matrix",
+    "interaction_matrices",
     "regular_surface_strain",
     "regular_surface_strains",
     "COMPONENTS",
@@ -357,18 +358,29 @@ def interaction_matrix(sources, slab: Slab, eps: float, L: float | None = None,
     Diagonal entries are regular parts (:func:`regular_at_source`); off-diagonal entries include
     ``j``'s periodic images. Sources on the same face must not coincide (mod ``L``).
     """
+    return interaction_matrices(sources, slab, eps, L, (component,))[component]
+
+
+def interaction_matrices(sources, slab: Slab, eps: float, L: float | None = None,
+                         components=("u11",)) -> dict[str, np.ndarray]:
+    """:func:`interaction_matrix` for several components at once, ``{component: M}``: each
+    source's field is evaluated once for all of them."""
     sources = list(sources)
     n = len(sources)
-    M = np.zeros((n, n))
+    out = {c: np.zeros((n, n)) for c in components}
     for j, sj in enumerate(sources):
         unit = Source(sj.x1, sj.face, sj.kind, 1.0)
         for i, si in enumerate(sources):
             if i == j:
-                M[i, i] = regular_at_source(unit, slab, eps, L)[component]
+                reg = regular_at_source(unit, slab, eps, L)
+                for c in components:
+                    out[c][i, i] = reg[c]
                 continue
             X = np.array([[si.x1], [slab.face_X2(si.face)]])
-            M[i, j] = source_field(X, unit, slab, eps, L)[component][0]
-    return M
+            f = source_field(X, unit, slab, eps, L)
+            for c in components:
+                out[c][i, j] = f[c][0]
+    return out
 
 
 def regular_surface_strain(slab: Slab, eps: float, L: float | None = None,

@@ -132,7 +132,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from outer.layer import Source, interaction_matrix, source_field
+from outer.halfspace import degree3_coupling
+from outer.layer import Source, interaction_matrices, interaction_matrix, source_field
 from outer.thresholds import check_flat_stable
 
 from .constants import InnerConstants, load_cached_constants
@@ -287,14 +288,11 @@ def expand(pattern, slab, dipoles: list, pin: tuple[float, float] | None, c: Inn
     layered ``slab`` of period ``pattern.L``; ``pin``: where the rigid vertical translation is
     fixed (unsupported slabs), else ``None``. Shared by :func:`next_order` and the film on a
     substrate (:func:`sulcasym.substrate.crease_next_order`); no stability check here."""
-    from inner.sulcus.far_field_response import degree3_coupling  # the FE stack: only when needed
-
     eps_c, L = c.eps_c, pattern.L
     quads = [Source(s.x1, s.face, "quadrupole", 1.0) for s in dipoles]
-    M = interaction_matrix(dipoles, slab, eps_c, L, component="u11").sum(axis=1)
-    U2 = interaction_matrix(dipoles, slab, eps_c, L, component="u2").sum(axis=1)
+    d = {k: m.sum(axis=1) for k, m in interaction_matrices(dipoles, slab, eps_c, L, ("u11", "u2", "u1111")).items()}
+    M, U2, U3 = d["u11"], d["u2"], d["u1111"]
     Mq = interaction_matrix(quads, slab, eps_c, L, component="u11").sum(axis=1)
-    U3 = interaction_matrix(dipoles, slab, eps_c, L, component="u1111").sum(axis=1)
     if alpha is None:
         alpha = 1.0 / (c.a * M[0])
     shift0 = _u2_sum(pin, dipoles, slab, eps_c, L) if pin else 0.0

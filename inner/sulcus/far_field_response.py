@@ -55,7 +55,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from outer.halfspace import homogeneous_solution
+from outer.halfspace import degree3_coupling, homogeneous_solution
 from outer.layer import moment_per_amplitude
 
 from ..core.newton import Constraints
@@ -122,13 +122,6 @@ def degree2_coupling(eps: float, d: float = 1e-3) -> float:
     """``c_2 = u2,11`` of ``F_2`` at the origin (centred difference; ``F_2`` is quadratic)."""
     u2 = [homogeneous_solution(2, np.array([x, 0.0]), eps).u[1] for x in (-d, 0.0, d)]
     return float((u2[0] - 2 * u2[1] + u2[2]) / d**2)
-
-
-def degree3_coupling(eps: float) -> float:
-    """``u1,111`` of ``F_3`` at the origin, ``6 f`` with ``u1 = f X1**3`` on the face (``F_3``
-    is a homogeneous cubic, so ``f = u1(1, 0)``); a regular field's degree-3 amplitude, in
-    units of ``F_3``, is its ``u1,111`` at the sulcus over this."""
-    return 6.0 * float(homogeneous_solution(3, np.array([1.0, 0.0]), eps).u[0])
 
 
 def degree3_angular_integral(eps: float, n: int = 2001) -> float:
