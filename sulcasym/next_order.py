@@ -115,6 +115,20 @@ in discs of radius ``R`` it is ``c0 + c1 ln(R/h)``, the outer region's second-or
 theory gives the coefficient ``c1 S_3 / 2`` of ``h**4 ln(1/h)`` in ``eps_0`` but not the
 ``h**4`` term beside it (:meth:`NextOrderResult.degree3_term`). Neither is part of ``kappa``.
 
+**The whole ``h**4`` term but one constant** (docs/next_order.md, "The outer cubic energy").
+The same cubic Lagrangian term over the slab cell, with the full first-order field of all the
+dipoles, is the outer energy ``(a h**2)**3 J`` per sulcus (:func:`outer.cubic.pattern_cubic_energy`,
+the Hadamard finite part at the sulcus with the logarithm referred to unit length). It replaces
+the cutoff: on the energy route
+
+    eps_0 - eps_c = (two terms) + [(S_3/2) (kappa_3 + c1 ln(1/h)) - (a**2/m) J] h**4,
+
+(:meth:`NextOrderResult.quartic_term`; ``next_order(..., cubic=True)`` computes ``J``, about a
+second per pattern). Everything but ``kappa_3`` is derived. ``kappa_3`` is the crease's own
+constant in that referral (the disc's ``c0 + c1/4`` plus the disc's own image terms); it is not
+computed here and is read from the FE's supported branch pairs in
+``benchmarks/degree3_residuals.py``.
+
 **Against the FE** (docs/next_order.md, "Resolved fits"). The slab FE's energy-route branches
 bear out both terms once their own ``eps_c`` error and their ``h**4, h**5`` terms are fitted
 (:func:`sulcasym.finite_depth.resolved_fits`): one ``b`` for all wide cells is -0.55 (-0.70 ..
@@ -128,12 +142,13 @@ estimate and does not know it.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from outer.halfspace import degree3_coupling
-from outer.layer import Source, interaction_matrices, interaction_matrix, source_field
+from outer.cubic import pattern_cubic_energy
+from outer.layer import Source, interaction_matrices, interaction_matrix, moment_per_amplitude, source_field
 from outer.thresholds import check_flat_stable
 
 from .constants import InnerConstants, load_cached_constants
@@ -172,6 +187,7 @@ class NextOrderResult:
     b: float
     inverse_alpha_strain_derivative: float = float("nan")
     degree3_amplitude: float = float("nan")
+    cubic_energy_coefficient: float = float("nan")
     gauge: str = DEPTH_GAUGE
 
     def kappa_with(self, b: float) -> float:
@@ -215,6 +231,16 @@ class NextOrderResult:
         terms are then included, as in that measurement)."""
         h = np.asarray(h, dtype=float)
         return 0.5 * self.degree3_amplitude * (c0 + 0.25 * c1 + c1 * np.log(cutoff / h)) * h**4
+
+    def quartic_term(self, h, kappa3: float, c1: float) -> np.ndarray:
+        """The ``h**4`` term of ``eps_0``: ``[(S_3/2) (kappa3 + c1 ln(1/h)) + C_J] h**4`` with
+        ``C_J`` = :attr:`cubic_energy_coefficient` (``-(a**2/m) J``, the outer cubic energy;
+        ``next_order(..., cubic=True)``), ``c1`` the derived log slope
+        (:func:`inner.sulcus.far_field_response.degree3_log_slope`) and ``kappa3`` the crease's
+        constant (module notes, "The whole h**4 term but one constant"). Add it to
+        :meth:`energy_zero_strain` with ``resummed=True``. NaN unless ``J`` was computed."""
+        h = np.asarray(h, dtype=float)
+        return (0.5 * self.degree3_amplitude * (kappa3 + c1 * np.log(1.0 / h)) + self.cubic_energy_coefficient) * h**4
 
     def leading_order_depth_limit(self, tol: float = 0.05) -> float:
         """Depth below which ``h**2 = alpha delta`` holds to ``tol``: ``|kappa h**3| <= tol
@@ -269,17 +295,23 @@ def _u2_sum(X, sources, slab, eps_c, L) -> float:
 
 
 def next_order(L: float, support: str = "sliding", faces: str = "one",
-               constants: InnerConstants | None = None, alpha: float | None = None) -> NextOrderResult:
+               constants: InnerConstants | None = None, alpha: float | None = None,
+               cubic: bool = False) -> NextOrderResult:
     """``kappa`` and the next-order energy coefficient of a periodic pattern of equal sulci.
 
     ``alpha`` may be passed if already known (it is recomputed otherwise). Uses ``constants.b``;
     if it is not a number, the quadrupole terms are NaN (``kappa_depth`` is still returned).
-    Raises :class:`~outer.errors.ParameterError` like :func:`sulcasym.theory.alpha`.
+    ``cubic``: also the outer cubic energy's coefficient (:attr:`NextOrderResult.cubic_energy_coefficient`,
+    about a second). Raises :class:`~outer.errors.ParameterError` like :func:`sulcasym.theory.alpha`.
     """
     c = load_cached_constants() if constants is None else constants
     pattern = Pattern(support=support, L=L, faces=faces)
     check_flat_stable(pattern.slab, c.eps_c, pattern.L)
-    return expand(pattern, pattern.slab, pattern.sources(), pin_point(pattern), c, alpha)
+    result = expand(pattern, pattern.slab, pattern.sources(), pin_point(pattern), c, alpha)
+    if not cubic:
+        return result
+    J = pattern_cubic_energy(pattern, c.eps_c)
+    return replace(result, cubic_energy_coefficient=-(c.a**2 / moment_per_amplitude(c.eps_c)) * J)
 
 
 def expand(pattern, slab, dipoles: list, pin: tuple[float, float] | None, c: InnerConstants,

@@ -1,0 +1,126 @@
+"""The outer cubic energy's finite part (outer.cubic)."""
+
+import numpy as np
+import pytest
+
+from inner.sulcus.far_field_response import degree3_angular_integral
+from outer.cubic import (finite_part_energy, pattern_cubic_energy, singular_pieces, taylor_coefficients,
+                         trilinear)
+from outer.halfspace import homogeneous_solution
+from outer.layer import moment_per_amplitude, source_field
+from outer.pattern import Pattern
+from sulcasym.constants import InnerConstants
+from sulcasym.next_order import next_order
+
+EPS = 0.35252
+C = InnerConstants(eps_c=EPS, a=-1.058, b=-0.382)
+
+
+def _field(n, X, s=1.0):
+    f = homogeneous_solution(n, X, EPS)
+    return s * f.grad, s * f.q
+
+
+def _half_circle(n=2001):
+    th = np.linspace(-np.pi, 0.0, n)
+    return th, np.stack([np.cos(th), np.sin(th)])
+
+
+def test_trilinear_on_the_diagonal_is_the_cubic():
+    # T(u, u, u) must be -q det grad u (the Lagrangian's cubic term), to round-off
+    X = np.array([[0.3, -0.2, 0.7], [-0.4, -0.9, -0.1]])
+    u = tuple(a + b for a, b in zip(_field(-1, X), _field(3, X, 0.7)))
+    G, q = u
+    assert np.allclose(trilinear(u, u, u), -q * (G[0, 0] * G[1, 1] - G[0, 1] * G[1, 0]), rtol=1e-13, atol=0)
+
+
+def test_two_singular_angular_integrals_vanish_and_the_log_is_the_degree3_one():
+    # T(F, F, F) and T(F, T1, T1) integrate to zero over the angle (boundary terms, module notes);
+    # the only logarithm is 3 T(F, F, F_3), whose angular integral is -I of the derivation
+    th, X = _half_circle()
+    c = np.zeros(4)
+    c[1] = 1.0
+    p1 = singular_pieces(X, c, EPS)
+    fff = np.trapezoid(p1[-6], th)
+    ft1t1 = np.trapezoid(p1[-2], th)  # with c3 = 0 the p = -2 piece is 3 T(F, T1, T1) alone
+    scale = np.trapezoid(np.abs(p1[-4]), th)  # size of a non-vanishing piece, for the tolerance
+    assert abs(fff) < 1e-12 * scale and abs(ft1t1) < 1e-12 * scale
+    c = np.array([0.0, 0.0, 0.0, 1.0])
+    log = np.trapezoid(singular_pieces(X, c, EPS)[-2], th)
+    assert log == pytest.approx(-degree3_angular_integral(EPS), rel=1e-10)
+
+
+def _analytic_rectangle(s, width=0.6, depth=0.8, rho0=0.2):
+    """FP energy of U = F + s F_3 on [-width, width] x [-depth, 0] by the library's quadrature."""
+    def total(X):
+        return tuple(a + b for a, b in zip(_field(-1, X), _field(3, X, s)))
+
+    c = np.zeros(8)
+    c[3] = s
+    return finite_part_energy(total, c, EPS, width, depth, rho0)
+
+
+def _ray_rule(width, depth, g, n=4000):
+    """int g(theta) f(r_max(theta)) dtheta over the rectangle's rays, by a fine midpoint rule."""
+    corner = -np.arctan2(depth, width)
+    out = 0.0
+    for a, b in ((-0.5 * np.pi, corner), (corner, 0.0)):
+        th = a + (np.arange(n) + 0.5) * (b - a) / n
+        rmax = np.where(th > corner, width / np.cos(th), depth / np.abs(np.sin(th)))
+        out += np.sum(g(th, rmax)) * (b - a) / n
+    return 2.0 * out
+
+
+def test_finite_part_against_a_ray_by_ray_integral():
+    # an independent route: for homogeneous pieces the radial FP integral is closed-form on each
+    # ray, FP int_0^rmax r**(p+1) dr = rmax**(p+2)/(p+2) (p = -6) and ln(rmax) (p = -2)
+    width, depth = 0.6, 0.8
+
+    def dens(p, parts):
+        def g(th, rmax):
+            X = np.stack([np.cos(th), np.sin(th)])
+            val = parts(X)
+            return val * (np.log(rmax) if p == -2 else rmax ** (p + 2) / (p + 2))
+        return g
+
+    F = lambda X: _field(-1, X)  # noqa: E731
+    T3 = lambda X: _field(3, X)  # noqa: E731
+    j0 = _ray_rule(width, depth, dens(-6, lambda X: trilinear(F(X), F(X), F(X))))
+    j1 = _ray_rule(width, depth, dens(-2, lambda X: 3 * trilinear(F(X), F(X), T3(X))))
+    s = 1e-3
+    jp, jm = _analytic_rectangle(s, width, depth), _analytic_rectangle(-s, width, depth)
+    # J(s) = j0 + s j1 + s^2 j2 + s^3 j3; the odd part over s is j1 to O(s^2) (j3 is bounded)
+    assert 0.5 * (jp + jm) == pytest.approx(j0, rel=1e-5, abs=1e-6 * abs(j1))
+    assert (jp - jm) / (2 * s) == pytest.approx(j1, rel=1e-5)
+
+
+def test_taylor_coefficients_are_the_spectral_ones():
+    # c0 is the surface shift R, c1 lam^2 the regular strain sum, c3 = S_3/a (next_order)
+    p = Pattern("sliding", 2.0)
+    t = next_order(2.0, "sliding", "one", C)
+    srcs = p.sources()
+    c = taylor_coefficients(lambda X: sum(source_field(X, s, p.slab, EPS, 2.0, singular=False).u for s in srcs),
+                            EPS, 0.25)
+    M = 1.0 / (C.a * t.alpha)
+    assert c[0] == pytest.approx(t.surface_shift, rel=1e-7)
+    assert c[1] * (1.0 - EPS) ** 2 == pytest.approx(M, rel=1e-7)
+    assert c[3] == pytest.approx(t.degree3_amplitude / C.a, rel=1e-5)
+
+
+@pytest.mark.parametrize("pattern", [Pattern("sliding", 2.0), Pattern("free", 1.0, "both")])
+def test_pattern_energy_does_not_depend_on_the_split(pattern):
+    # the disc of the Taylor series and the spectral outside must join without a seam
+    a = pattern_cubic_energy(pattern, EPS, rho0_fraction=0.15)
+    b = pattern_cubic_energy(pattern, EPS, rho0_fraction=0.3)
+    assert a == pytest.approx(b, rel=1e-6)
+
+
+def test_next_order_carries_the_cubic_coefficient():
+    # C_J = -(a^2/m) J, and the quartic term adds (S_3/2)(kappa3 + c1 ln(1/h)) to it
+    t = next_order(2.0, "sliding", "one", C, cubic=True)
+    J = pattern_cubic_energy(Pattern("sliding", 2.0), EPS)
+    assert t.cubic_energy_coefficient == pytest.approx(-(C.a**2 / moment_per_amplitude(EPS)) * J, rel=1e-12)
+    h = 0.03
+    want = (0.5 * t.degree3_amplitude * (1.7 - 1.9 * np.log(1 / h)) + t.cubic_energy_coefficient) * h**4
+    assert float(t.quartic_term(h, 1.7, -1.9)) == pytest.approx(want, rel=1e-12)
+    assert np.isnan(next_order(2.0, "sliding", "one", C).cubic_energy_coefficient)
