@@ -17,10 +17,20 @@ those of item 1 of issue 11 (the energy route within 10% of ``h**2/|alpha|`` for
 laws are the leading order, the two terms, the two terms resummed, and the resummed two terms
 plus the degree-3 term at the median ``gamma`` and at the ends of its range.
 
-    python benchmarks/degree3_residuals.py DIR [DIR ...] [--degree3 FILE]
+**The h**4 term with the outer cubic energy** (sixth round). The cutoff rule is replaced by the
+outer cubic energy ``J`` (:func:`outer.cubic.pattern_cubic_energy`, no parameter) and the
+crease's constant ``kappa_3`` (:meth:`sulcasym.next_order.NextOrderResult.quartic_term`). Each
+pair's ``A`` gives an implied ``kappa_3``, over the narrow window and, with a free ``h**5``
+term, over ``h <= 0.08`` (:data:`WIDE`). The inner solver's ``kappa_3`` comes from the discs
+(``--degree3`` clamped, ``--transparent``: ``benchmarks/inner_degree3_response.py``). The
+single branches are compared with the law at the inner solver's ``kappa_3`` (nothing read from
+the FE) and at the median of the bonded - sliding pairs (so the unsupported slab is out of
+sample).
+
+    python benchmarks/degree3_residuals.py DIR [DIR ...] [--degree3 FILE] [--transparent FILE]
 
 ``DIR``: the stores of ``benchmarks/face_difference.py`` (docs/data/next_order/
-degree3_residuals.md names them). Takes seconds.
+degree3_residuals.md names them). Takes about a minute (``J`` for 16 patterns).
 """
 
 from __future__ import annotations
@@ -50,41 +60,90 @@ def scale(L: float) -> float:
     return min(0.5 * L, 1.0)
 
 
-def implied_cutoff(h, d, ta, tb, c0: float, c1: float, window=WINDOW) -> float:
-    """The ``l`` for which the pair's difference ``d`` (``a - b`` at the depths ``h``) has the
-    ``h**4`` constant of the resummed two terms plus the degree-3 term, the log coefficient held
-    at ``c1 dS3/2``: one constant ``A`` of ``h**4`` fitted by least squares relative to
-    ``h**2``, then ``A = (dS3/2) (c0 + c1/4 + c1 ln l)`` (the energy-route form of
-    :meth:`~sulcasym.next_order.NextOrderResult.degree3_term`)."""
+def pair_constant(h, d, ta, tb, c1: float, window=WINDOW, fifth: bool = False):
+    """The ``h**4`` constant ``A`` of the pair's difference ``d`` (``a - b`` at the depths
+    ``h``) on top of the resummed two terms, the log coefficient held at ``c1 dS3/2``: ``d - law
+    = (A + (c1 dS3/2) ln(1/h)) h**4``, ``A`` fitted by least squares relative to ``h**2``.
+    ``fifth``: with a free ``C5 h**5`` beside it; returns ``(A, C5)``."""
     m = (h >= window[0]) & (h <= window[1])
     hm = h[m]
     dS3 = ta.degree3_amplitude - tb.degree3_amplitude
     law = ta.energy_zero_strain(hm, 0.0, resummed=True) - tb.energy_zero_strain(hm, 0.0, resummed=True)
     y = (d[m] - law) / hm**4 - 0.5 * c1 * dS3 * np.log(1.0 / hm)
-    A = float(np.sum(y * hm**4) / np.sum(hm**4))
+    if not fifth:
+        return float(np.sum(y * hm**4) / np.sum(hm**4))
+    co, *_ = np.linalg.lstsq(np.column_stack([hm**2, hm**3]), y * hm**2, rcond=None)
+    return float(co[0]), float(co[1])
+
+
+def implied_cutoff(A: float, dS3: float, c0: float, c1: float) -> float:
+    """The ``l`` of ``A = (dS3/2) (c0 + c1/4 + c1 ln l)`` (the energy-route form of
+    :meth:`~sulcasym.next_order.NextOrderResult.degree3_term`)."""
     return float(np.exp((A / (0.5 * dS3) - c0 - 0.25 * c1) / c1))
 
 
-def cutoffs(runs, constants, c0: float, c1: float) -> list:
-    """``(label, key, l, gamma)`` for every pair with ``|dS3| >= 1``."""
+def implied_kappa3(A: float, ta, tb) -> float:
+    """The ``kappa_3`` of ``A = (dS3/2) kappa_3 + dC_J`` (the energy-route form of
+    :meth:`~sulcasym.next_order.NextOrderResult.quartic_term`, the outer cubic energy's
+    coefficient ``C_J`` computed)."""
+    dS3 = ta.degree3_amplitude - tb.degree3_amplitude
+    return (A - (ta.cubic_energy_coefficient - tb.cubic_energy_coefficient)) / (0.5 * dS3)
+
+
+class Theory(dict):
+    """``next_order(L, support, faces, cubic=True)`` per case, computed once."""
+
+    def __init__(self, constants):
+        super().__init__()
+        self.constants = constants
+
+    def __missing__(self, key):
+        self[key] = next_order(key[1], key[0], key[2], self.constants, cubic=True)
+        return self[key]
+
+
+#: The wider window of the fits with an ``h**5`` term (which the narrow one cannot resolve).
+WIDE = (0.003, 0.08)
+
+
+def pair_fits(runs, theory: Theory, c0: float, c1: float) -> list:
+    """Per pair with ``|dS3| >= 1``: ``(label, key_a, key_b, A, l, gamma, kappa_3, kappa_3
+    with an h**5 term over WIDE, its C5/(dS3/2))``."""
     out = []
     for label, ka, kb in fd.pairs(runs):
-        ta, tb = next_order(ka[1], ka[0], ka[2], constants), next_order(kb[1], kb[0], kb[2], constants)
-        if abs(ta.degree3_amplitude - tb.degree3_amplitude) < 1.0:
+        ta, tb = theory[ka[:3]], theory[kb[:3]]
+        dS3 = ta.degree3_amplitude - tb.degree3_amplitude
+        if abs(dS3) < 1.0:
             continue
         h, d = fd.pair_difference(runs, ka, kb)
-        ell = implied_cutoff(h, d, ta, tb, c0, c1)
-        out.append((label, ka, ell, ell / scale(ka[1])))
+        A = pair_constant(h, d, ta, tb, c1)
+        A5, C5 = pair_constant(h, d, ta, tb, c1, WIDE, fifth=True)
+        ell = implied_cutoff(A, dS3, c0, c1)
+        out.append((label, ka, kb, A, ell, ell / scale(ka[1]), implied_kappa3(A, ta, tb),
+                    implied_kappa3(A5, ta, tb), C5 / (0.5 * dS3)))
     return out
 
 
-def residuals(runs, constants, c0: float, c1: float, gammas) -> list:
-    """Per stored branch of :data:`CASES`: the worst residuals for ``h <= 0.05`` (own offset)."""
+def inner_kappa3(path: str) -> float | None:
+    """``kappa_3`` at ``S R**2 = 0.01`` of a file of ``benchmarks/inner_degree3_response.py``
+    (``None`` if missing or written before it carried ``kappa3``)."""
+    import json
+
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        return json.load(f).get("fits", {}).get("S R^2 = 0.01", {}).get("kappa3")
+
+
+def residuals(runs, theory: Theory, c0: float, c1: float, gammas, kappas) -> list:
+    """Per stored branch of :data:`CASES`: the worst residuals for ``h <= 0.05`` (own offset),
+    with the degree-3 term at each ``gamma`` and with the outer cubic energy at each ``kappa_3``."""
+    constants = theory.constants
     rows = []
     for k in sorted(runs):
         if (k[0], k[1], k[2]) not in CASES:
             continue
-        th = next_order(k[1], k[0], k[2], constants)
+        th = theory[k[:3]]
         h, _, eps0, _ = nof.arrays(runs[k])
         t = nof.resolved_table([k], [th], [(h, eps0, th.alpha, th.kappa_energy_route)], constants.eps_c)
         r0 = t["rows"][0]
@@ -93,8 +152,10 @@ def residuals(runs, constants, c0: float, c1: float, gammas) -> list:
         u = hm**2 / abs(th.alpha)
         base = th.energy_zero_strain(hm, constants.eps_c, resummed=True)
         deg3 = [float(np.max(np.abs((y - base - th.degree3_term(hm, c0, c1, g * scale(k[1]))) / u))) for g in gammas]
+        quartic = [float(np.max(np.abs((y - base - th.quartic_term(hm, q, c1)) / u))) for q in kappas]
         rows.append({"key": k, "fan": nof.record_fan(runs[k]), "leading": r0["worst_leading"],
-                     "two_term": r0["worst_two_term"], "resummed": r0["worst_resummed"], "degree3": deg3})
+                     "two_term": r0["worst_two_term"], "resummed": r0["worst_resummed"], "degree3": deg3,
+                     "quartic": quartic})
     return rows
 
 
@@ -102,38 +163,69 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("dirs", nargs="+", help="directories with stored simulate --json records")
     p.add_argument("--degree3", default=fd.DEGREE3_DATA, help="JSON of benchmarks/inner_degree3_response.py")
+    p.add_argument("--transparent", default=os.path.join(os.path.dirname(fd.DEGREE3_DATA),
+                                                         "degree3_response_transparent.json"),
+                   help="JSON of benchmarks/inner_degree3_response.py --transparent (optional)")
     args = p.parse_args(argv)
     fit = fd.degree3_fit(args.degree3)
     if fit is None:
         raise SystemExit(f"--degree3 {args.degree3}: no such file (run benchmarks/inner_degree3_response.py --out FILE)")
     c = load_cached_constants()
     runs = fd.load(args.dirs)
-    cut = cutoffs(runs, c, fit["c0"], fit["c1"])
-    used = [g for *_, g in cut]
+    theory = Theory(c)
+    fits = pair_fits(runs, theory, fit["c0"], fit["c1"])
+    used = [f[5] for f in fits]
+    k_clamped = inner_kappa3(args.degree3)
+    k_transparent = inner_kappa3(args.transparent)
+    if k_clamped is None:
+        raise SystemExit(f"--degree3 {args.degree3}: no kappa3 (rerun benchmarks/inner_degree3_response.py --out FILE)")
     if not used:
         raise SystemExit("no branch pair on one tip mesh in the stores: see benchmarks/face_difference.py")
     gammas = (float(np.median(used)), min(used), max(used))
+    supported = [f[6] for f in fits if f[0].startswith("bonded")]
+    kappas = (k_clamped, float(np.median(supported)))
     print(f"c1 = {fit['c1']:+.3f} (derived, 2 a I / m), c0 = {fit['c0']:+.3f} (the discs of "
           f"{os.path.relpath(args.degree3)} at that c1; their own fit: c0 = {fit['c0_measured']:+.3f}, "
           f"c1 = {fit['c1_measured']:+.3f})\n")
-    print(f"The cutoff l from the branch differences (resummed two terms + degree-3 term, window h = {WINDOW[0]} .. "
-          f"{WINDOW[1]}); gamma = l / min(L/2, 1)\n")
-    print("| pair | L | mesh | l | gamma |")
-    print("|---|---|---|---|---|")
-    for label, k, ell, g in cut:
+    print(f"Each pair's h^4 constant A (on top of the resummed two terms, log coefficient c1 dS3/2 held, window h = "
+          f"{WINDOW[0]} .. {WINDOW[1]}) read two ways: as the cutoff l of the degree-3 term, A = (dS3/2) (c0 + c1/4 + "
+          f"c1 ln l), gamma = l / min(L/2, 1); and as the crease's constant kappa_3 once the outer cubic energy is "
+          f"computed, A = (dS3/2) kappa_3 + dC_J\n")
+    print("| pair | L | mesh | dS3 | A | dC_J | l | gamma | kappa_3 | kappa_3 with h^5 (h <= 0.08) | C5/(dS3/2) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for label, k, kb, A, ell, g, q, q5, c5 in fits:
         mesh = f"{'quick' if k[3] else 'full'} {k[4][0]}, fan {k[5]}"
-        print(f"| {label} | {k[1]:g} | {mesh} | {ell:.3f} | {g:.3f} |")
-    print(f"\ngamma: median {gammas[0]:.3f} over {len(used)} pairs, range {gammas[1]:.3f} .. {gammas[2]:.3f}\n")
-    print("Worst |eps_0 - law| / (h^2/|alpha|) for h <= 0.05, each branch's own offset; degree-3: the resummed two "
-          "terms plus the degree-3 term with l = gamma min(L/2, 1), gamma = median (min .. max)\n")
-    print("| case | mesh | leading | two terms | two terms resummed | + degree-3 term |")
-    print("|---|---|---|---|---|---|")
-    for r in residuals(runs, c, fit["c0"], fit["c1"], gammas):
+        ta, tb = theory[k[:3]], theory[kb[:3]]
+        dS3 = ta.degree3_amplitude - tb.degree3_amplitude
+        print(f"| {label} | {k[1]:g} | {mesh} | {dS3:+.2f} | {A:+.2f} | "
+              f"{ta.cubic_energy_coefficient - tb.cubic_energy_coefficient:+.2f} | {ell:.3f} | {g:.3f} | {q:+.3f} | "
+              f"{q5:+.3f} | {c5:+.1f} |")
+    allk = [f[6] for f in fits]
+    wide = [f[7] for f in fits if f[1][1] != 2.4]
+    print(f"\ngamma: median {gammas[0]:.3f} over {len(used)} pairs, range {gammas[1]:.3f} .. {gammas[2]:.3f}")
+    print(f"kappa_3: median {kappas[1]:+.3f} over the {len(supported)} bonded - sliding pairs, range {min(supported):+.3f} .. "
+          f"{max(supported):+.3f}; over all {len(allk)} pairs median {np.median(allk):+.3f}, range {min(allk):+.3f} .. "
+          f"{max(allk):+.3f}; with an h^5 term over h <= {WIDE[1]}: median {np.median(wide):+.3f}, range "
+          f"{min(wide):+.3f} .. {max(wide):+.3f} over the {len(wide)} pairs at L != 2.4")
+    print(f"kappa_3 from the inner solver (benchmarks/inner_degree3_response.py, S R^2 = 0.01): {k_clamped:+.3f} "
+          f"(clamped arc, {os.path.relpath(args.degree3)})" + (
+              f", {k_transparent:+.3f} (arc transparent to the dipole, {os.path.relpath(args.transparent)})"
+              if k_transparent is not None else "") + "\n")
+    print("Worst |eps_0 - law| / (h^2/|alpha|) for h <= 0.05, each branch's own offset. Degree-3: the resummed two "
+          "terms plus the degree-3 term with l = gamma min(L/2, 1), gamma = median (min .. max) over all pairs. h^4 "
+          "term: the resummed two terms plus the h^4 term with the outer cubic energy computed and kappa_3 from the "
+          "inner solver (clamped disc: no parameter from the FE), or kappa_3 = the median over the bonded - sliding "
+          "pairs only (the unsupported slab's branches and sliding L = 0.5, 1 are out of sample)\n")
+    print("| case | mesh | leading | two terms | two terms resummed | + degree-3 term | + h^4 term, kappa_3 inner | "
+          "+ h^4 term, kappa_3 supported pairs |")
+    print("|---|---|---|---|---|---|---|---|")
+    for r in residuals(runs, theory, fit["c0"], fit["c1"], gammas, kappas):
         k = r["key"]
         mesh = f"{'quick' if k[3] else 'full'} {k[4][0]}, fan {r['fan']}"
-        d = r["degree3"]
+        d, qv = r["degree3"], r["quartic"]
         print(f"| {k[0]} L = {k[1]:g}, {k[2]} face{'s' if k[2] == 'both' else ''} | {mesh} | {r['leading']:.3f} | "
-              f"{r['two_term']:.3f} | {r['resummed']:.3f} | **{d[0]:.3f}** ({min(d):.3f} .. {max(d):.3f}) |")
+              f"{r['two_term']:.3f} | {r['resummed']:.3f} | {d[0]:.3f} ({min(d):.3f} .. {max(d):.3f}) | "
+              f"**{qv[0]:.3f}** | {qv[1]:.3f} |")
 
 
 if __name__ == "__main__":

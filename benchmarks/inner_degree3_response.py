@@ -24,7 +24,16 @@ at its ``eps_c`` value instead of scaled with the applied strain (``--fixed``), 
 is larger and noisier: the branch sits at ``eps - eps_c ~ 0.005-0.02`` in a finite disc, and
 the frozen field's mismatch with that state adds a response of its own (an artefact).
 
-    python benchmarks/inner_degree3_response.py [--out FILE.json] [--n-theta 8] [--R 0.5 1 2] [--fixed]
+With ``--transparent`` the arc also carries the crease's own dipole field ``a h**2 F_-1`` at
+each depth, so the disc holds no image of it: the branch stays at ``eps_c`` and the odd part is
+the crease's own response with the outer share referred to the disc radius, ``c0 + c1 ln(R/h)``
+with no image terms, up to the disc's own term (the arc data move with ``h``). Both set-ups give the crease's constant
+``kappa_3`` of :meth:`sulcasym.next_order.NextOrderResult.quartic_term` through
+:func:`inner.sulcus.far_field_response.kappa3_from_disc`, with the disc integrals ``X1, X2``
+(:func:`~inner.sulcus.far_field_response.disc_image_integrals`, on the unit disc's mesh); the
+output gives ``c0`` at the derived ``c1`` and ``kappa_3`` per amplitude.
+
+    python benchmarks/inner_degree3_response.py [--out FILE.json] [--n-theta 8] [--R 0.5 1 2] [--fixed] [--transparent]
 
 Single-threaded; about 2 minutes on one core with 8 sectors and the innermost ring at 1e-5
 (130 s with the other core busy).
@@ -37,7 +46,9 @@ import time
 
 import numpy as np
 
-from inner.sulcus.far_field_response import response_branches
+from inner.sulcus.domain import SulcusDomain
+from inner.sulcus.far_field_response import (degree3_log_slope, disc_image_integrals, kappa3_from_disc,
+                                             response_branches)
 from outer.fe.mesh import QuarterDiscSpec
 from sulcasym.constants import load_cached_constants
 
@@ -57,12 +68,21 @@ def log_fit(rows, h_min: float = min(DEPTHS)) -> dict:
             "n": int(m.sum())}
 
 
+def c0_at(rows, c1: float, h_min: float = min(DEPTHS)) -> float:
+    """``c0 = mean(odd/(S h**2) - c1 ln(R/h))`` over ``rows`` of ``(R, h, odd/(S h**2))``."""
+    vals = [np.asarray(y, float) - c1 * np.log(R / np.asarray(h, float)) for R, h, y in rows]
+    hs = np.concatenate([np.asarray(h, float) for _, h, _ in rows])
+    return float(np.mean(np.concatenate(vals)[hs >= h_min]))
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--out", default=None, help="write the branches and fits to this JSON file")
     p.add_argument("--n-theta", type=int, default=8, help="sectors of the disc mesh")
     p.add_argument("--R", type=float, nargs="+", default=[0.5, 1.0, 2.0], help="disc radii")
     p.add_argument("--fixed", action="store_true", help="F_3 held at eps_c instead of following eps")
+    p.add_argument("--transparent", action="store_true",
+                   help="the arc also carries the crease's own dipole a h^2 F_-1 (no image of it in the disc)")
     args = p.parse_args(argv)
     c = load_cached_constants()
     t0 = time.perf_counter()
@@ -74,7 +94,8 @@ def main(argv=None):
         seed = QuarterDiscSpec(R=R, r_min=1e-3, n_theta=4, aspect=1.5)
         amps = [0.01 / R**2, 0.02 / R**2]
         br = response_branches(spec, amps, depths=DEPTHS, degree=3, progress=prog, seed_spec=seed,
-                               eps_ref=c.eps_c if args.fixed else None)
+                               eps_ref=c.eps_c if args.fixed else None,
+                               transparent_a=c.a if args.transparent else None)
         runs[f"{R:g}"] = {"amplitudes": amps, "eps": {f"{S:+.6g}": list(v) for S, v in br.eps.items()}}
         for SR2, S in zip((0.01, 0.02), amps):
             y = br.odd_shift(S) / (S * h**2)
@@ -83,13 +104,21 @@ def main(argv=None):
             print(f"R = {R:g}, S = {S:g}: odd shift / (S h^2) = {', '.join(f'{v:+.3f}' for v in y)} "
                   f"(h = {', '.join(f'{v:g}' for v in DEPTHS)})", flush=True)
     fits = {f"S R^2 = {k:g}": log_fit(v) for k, v in rows.items()}
-    for k, f in fits.items():
-        print(f"{k}: odd / (S h^2) = {f['c0']:+.3f} {f['c1']:+.3f} ln(R/h), rms {f['rms']:.3f} over {f['n']} points")
+    c1 = degree3_log_slope(c.a, c.eps_c)
+    X1, X2 = disc_image_integrals(SulcusDomain(QuarterDiscSpec(R=1.0, r_min=1e-5, n_theta=args.n_theta, aspect=1.5)),
+                                  c.eps_c)
+    print(f"disc terms (unit disc, {args.n_theta} sectors): X1 = {X1:+.5f}, X2 = {X2:+.5f}; derived c1 = {c1:+.4f}")
+    for (k, f), v in zip(fits.items(), rows.values()):
+        f["c0_at_derived_c1"] = c0d = c0_at(v, c1)
+        f["kappa3"] = kappa3_from_disc(c0d, c1, c.a, c.eps_c, X1, X2, args.transparent)
+        print(f"{k}: odd / (S h^2) = {f['c0']:+.3f} {f['c1']:+.3f} ln(R/h), rms {f['rms']:.3f} over {f['n']} points; "
+              f"c0 = {c0d:+.3f} at the derived c1; kappa_3 = {f['kappa3']:+.3f}")
     out = {"command": "python benchmarks/inner_degree3_response.py " + " ".join(sys.argv[1:] if argv is None else argv),
            "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
            "seconds": time.perf_counter() - t0, "depths": list(DEPTHS), "n_theta": args.n_theta,
            "field": "fixed at eps_c" if args.fixed else "following eps", "eps_c": c.eps_c, "a": c.a,
-           "runs": runs, "fits": fits}
+           "arc": "transparent to the dipole (a h^2 F_-1 on the arc)" if args.transparent else "clamped",
+           "disc_terms": {"X1": X1, "X2": X2}, "derived_c1": c1, "runs": runs, "fits": fits}
     if args.out:
         with open(args.out, "w") as fh:
             json.dump(out, fh, indent=1)

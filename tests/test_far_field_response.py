@@ -121,3 +121,51 @@ def test_threshold_shift_in_a_degree3_field_has_the_derived_log_slope():
     y = br.odd_shift(0.01) / (0.01 * h**2)
     c1 = np.polyfit(np.log(1.0 / h), y, 1)[0]
     assert c1 == pytest.approx(degree3_log_slope(c.a, c.eps_c), rel=0.15)
+
+
+def test_transparent_arc_carries_the_dipole_on_the_prescribed_nodes():
+    # reason: with arc_dipole D the prescribed values gain D F_-1(X; eps) on every prescribed
+    # node but the tip (there the depth is prescribed and F_-1 is singular); on the mirror axis
+    # u1 of F_-1 vanishes, so the mirror condition is kept. Exact data: 1e-14
+    spec = QuarterDiscSpec(R=1.0, r_min=1e-2, n_theta=4, aspect=1.5)
+    dom = DrivenSulcusDomain(spec, 0.01, 3, None)
+    e = 0.351
+    c0 = dom.constraints()
+    v0 = c0.values(e)
+    dom.arc_dipole = 0.003
+    c = dom.constraints()
+    dd = c.dirichlet
+    X = dom.space.node_x[:, dd // 2]
+    away = np.hypot(X[0], X[1]) > 1e-12
+    F = homogeneous_solution(-1, X[:, away], e).u[(dd % 2)[away], np.arange(away.sum())]
+    diff = c.values(e) - v0
+    assert np.allclose(diff[away], 0.003 * F, rtol=0, atol=1e-14)
+    assert np.all(diff[~away] == 0.0)
+    far = np.isin(dd // 2, dom.far_nodes)
+    assert np.abs(diff[far]).max() > 1e-3  # the arc does carry it
+
+
+def test_disc_image_integrals_are_mesh_converged():
+    # reason: X1, X2 are integrals of bounded fields over the unit disc on the inner solver's
+    # graded mesh; 6 and 8 sectors agreed to 3e-4 (2026-12-21). Tolerance 2e-3
+    from inner.sulcus.domain import SulcusDomain
+    from inner.sulcus.far_field_response import disc_image_integrals
+
+    vals = [disc_image_integrals(SulcusDomain(QuarterDiscSpec(R=1.0, r_min=1e-5, n_theta=n, aspect=1.5)), 0.35252)
+            for n in (6, 8)]
+    assert vals[0] == pytest.approx(vals[1], rel=2e-3)
+
+
+def test_clamped_and_transparent_discs_give_one_kappa3():
+    # reason: kappa_3 is the crease's own constant; the clamped disc (image of the dipole) and
+    # the transparent one (arc data moving with h) reach it through different disc terms
+    # (kappa3_from_disc). The committed measurements (benchmarks/inner_degree3_response.py,
+    # S R^2 = 0.01, 8 sectors) gave +2.16 and +2.33 (2026-12-21). Tolerance 15%: c0 at the
+    # derived c1 carries the fits' rms of 0.1-0.25 and the disc meshes' noise
+    import json
+    import pathlib
+
+    d = pathlib.Path(__file__).parents[1] / "docs" / "data" / "next_order"
+    k = [json.loads((d / f).read_text())["fits"]["S R^2 = 0.01"]["kappa3"]
+         for f in ("degree3_response.json", "degree3_response_transparent.json")]
+    assert k[0] == pytest.approx(k[1], rel=0.15)

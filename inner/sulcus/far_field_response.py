@@ -44,6 +44,19 @@ measured (``benchmarks/inner_degree3_response.py``, which also measures ``c1``: 
 -1.70 .. -2.0 over its variants). A degree-2 field gives ``dr/r**2`` instead, which the inner
 region dominates (the clean ``b`` term above); degree 3 is the first with a logarithm.
 
+**The disc's own terms.** The disc is not the half-space: with the arc clamped to ``A X + S
+F_3`` the crease's dipole field has an image, ``a h**2 (F - G)`` with ``G`` regular and equal to
+``F`` on the arc, and the cubic energy's ``S``-linear part over the disc gains ``S a**2 h**4
+(X2 - 2 X1)`` (``X1 = int 3 T(F, G, F_3)``, ``X2 = int 3 T(G, G, F_3)``, both halves,
+:func:`disc_image_integrals`; no logarithm: the integrands are bounded). Written as the crease's
+own ``-S a**2 h**4 (I ln(1/h) + w)`` (the log referred to unit length, as in
+:mod:`outer.cubic`) plus these terms, the branch gives ``c0 = kappa_3 - c1/4 + (2a/m)(2 X1 -
+X2)`` at ``R = 1`` with ``kappa_3 = (2a/m) w``. With the arc transparent to the dipole (it also
+holds ``a h**2 F``, so there is no image: ``arc_dipole``), the energy has no such term, but the
+arc data move with ``h`` and the branch is the derivative at fixed arc data: ``c0 = kappa_3 -
+c1/4 + (2a/m) X1``. :func:`kappa3_from_disc` inverts both; the two set-ups measure the same
+``kappa_3`` (a check of the bookkeeping: ``benchmarks/inner_degree3_response.py``).
+
 A degree-0 field (``n = 0``, a rigid
 translation) must leave the branch unchanged when ``h`` is measured from the translated surface:
 :func:`response_branches` with ``degree=0`` checks the depth renormalisation's premise.
@@ -63,8 +76,8 @@ from .branch import follow_branch, nucleate, relax, transfer
 from .domain import SulcusDomain
 
 __all__ = ["DrivenSulcusDomain", "degree2_coupling", "degree3_coupling", "degree3_angular_integral",
-           "degree3_log_slope", "degree2_threshold_slope", "response_branches",
-           "ResponseBranches"]
+           "degree3_log_slope", "degree2_threshold_slope", "disc_image_integrals", "kappa3_from_disc",
+           "response_branches", "ResponseBranches"]
 
 
 class DrivenSulcusDomain(SulcusDomain):
@@ -74,6 +87,11 @@ class DrivenSulcusDomain(SulcusDomain):
     of the branch (a fixed ``eps_ref`` leaves a mismatch ``S (eps - eps_ref) dF/d eps`` on the
     arc, whose degree-1 part shifts the strain seen by the crease by ``O(S (eps - eps_ref))``,
     which mimics the ``S h`` signal because ``eps - eps_c ~ h**2``)."""
+
+    #: Amplitude ``D`` of a dipole field ``D F_-1(X; eps)`` added to the arc data only (not to
+    #: the initial guess); :func:`response_branches` sets it to ``a h**2`` at each depth when the
+    #: arc is to be transparent to the crease's own dipole.
+    arc_dipole: float = 0.0
 
     def __init__(self, spec, amplitude: float, degree: int = 2, eps_ref: float | None = 0.3525):
         self.amplitude, self.degree = float(amplitude), int(degree)
@@ -103,13 +121,29 @@ class DrivenSulcusDomain(SulcusDomain):
         d[: self.space.n_u] += self._dextra(eps)
         return d
 
+    def _arc_dipole(self, eps: float, dd: np.ndarray) -> np.ndarray:
+        """``arc_dipole F_-1(X; eps)`` at the prescribed dofs ``dd`` (every prescribed node but
+        the tip, where it is singular and the depth is prescribed; on the mirror axis its ``u1``
+        vanishes)."""
+        out = np.zeros(dd.size)
+        if self.arc_dipole == 0.0:
+            return out
+        X = self.space.node_x[:, dd // 2]
+        away = np.hypot(X[0], X[1]) > 1e-12
+        u = homogeneous_solution(-1, X[:, away], eps).u
+        out[away] = self.arc_dipole * u[(dd % 2)[away], np.arange(away.sum())]
+        return out
+
     def constraints(self, load=None) -> Constraints:
-        """The isolated sulcus' constraints with ``S F_degree(X; e)`` added to the prescribed
-        arc values (and their ``eps``-derivative and the predictor direction)."""
+        """The isolated sulcus' constraints with ``S F_degree(X; e)`` (and ``arc_dipole
+        F_-1(X; e)``) added to the prescribed arc values (and their ``eps``-derivative and the
+        predictor direction)."""
         c = super().constraints(load)
         dd = c.dirichlet
-        return replace(c, values=lambda e: c.values(e) + self._extra(e)[dd],
-                       dvalues=lambda e: c.dvalues(e) + self._dextra(e)[dd],
+        de = 1e-6
+        return replace(c, values=lambda e: c.values(e) + self._extra(e)[dd] + self._arc_dipole(e, dd),
+                       dvalues=lambda e: (c.dvalues(e) + self._dextra(e)[dd]
+                                          + (self._arc_dipole(e + de, dd) - self._arc_dipole(e - de, dd)) / (2 * de)),
                        direction=self.direction)
 
     def surface_shift(self) -> float:
@@ -148,6 +182,39 @@ def degree3_log_slope(a: float, eps_c: float) -> float:
     return 2.0 * a * degree3_angular_integral(eps_c) / moment_per_amplitude(eps_c)
 
 
+def disc_image_integrals(dom: SulcusDomain, eps: float) -> tuple[float, float]:
+    """``X1 = int 3 T(F, G, F_3)`` and ``X2 = int 3 T(G, G, F_3)`` over the half disc of
+    ``dom`` (both halves), ``F = F_-1``, ``G`` the regular field equal to ``F`` on the arc
+    (:func:`inner.sulcus.domain_correction.dirichlet_image`, negated) and ``T`` the cubic's
+    trilinear form (:func:`outer.cubic.trilinear`): the disc's own terms in the degree-3
+    response (:func:`kappa3_from_disc`). Quadrature on ``dom``'s mesh, whose grading resolves
+    ``F`` at the tip (the integrands are bounded there)."""
+    from outer.cubic import trilinear
+
+    from .domain_correction import dirichlet_image
+
+    s = dom.space
+    img = dirichlet_image(dom, eps, -1)
+    G = (-s.grad_u(img), -s.pressure(img))
+    F = homogeneous_solution(-1, s.xq, eps)
+    T3 = homogeneous_solution(3, s.xq, eps)
+    F, T3 = (F.grad, F.q), (T3.grad, T3.q)
+    X1 = 2.0 * float(np.sum(3.0 * trilinear(F, G, T3) * s.dx))
+    X2 = 2.0 * float(np.sum(3.0 * trilinear(G, G, T3) * s.dx))
+    return X1, X2
+
+
+def kappa3_from_disc(c0: float, c1: float, a: float, eps_c: float, X1: float, X2: float,
+                     transparent: bool = False) -> float:
+    """The crease's constant ``kappa_3`` of :meth:`sulcasym.next_order.NextOrderResult.quartic_term`
+    from a disc's fit ``odd / (S h**2) = c0 + c1 ln(R/h)`` (unit radius): ``kappa_3 = c0 + c1/4 -
+    (2a/m) (2 X1 - X2)`` for the clamped arc and ``c0 + c1/4 - (2a/m) X1`` for the arc
+    transparent to the dipole (module notes, "The disc's own terms"; ``X1, X2`` =
+    :func:`disc_image_integrals`)."""
+    f = 2.0 * a / moment_per_amplitude(eps_c)
+    return c0 + 0.25 * c1 - f * (X1 if transparent else 2.0 * X1 - X2)
+
+
 def degree2_threshold_slope(a: float, b: float, eps_c: float) -> float:
     """Predicted ``d eps / d(S h)`` of the branch in a degree-2 far field ``S F_2`` (notes)."""
     m, mq = moment_per_amplitude(eps_c), moment_per_amplitude(eps_c, "quadrupole")
@@ -177,10 +244,14 @@ class ResponseBranches:
 
 
 def response_branches(spec, amplitudes, depths=(0.04, 0.03, 0.02, 0.015, 0.01), degree: int = 2,
-                      eps_ref: float | None = 0.3525, seed_spec=None, progress=None) -> ResponseBranches:
+                      eps_ref: float | None = 0.3525, seed_spec=None, progress=None,
+                      transparent_a: float | None = None) -> ResponseBranches:
     """Depth-controlled branches of the sulcus in the far fields ``S F_degree`` for ``S`` in
     ``amplitudes`` (both signs of each are run). For ``degree = 0`` the depth is measured from
     the translated surface (the prescribed ``-u2(0)`` is ``h - S``, reported as ``h``).
+    ``transparent_a``: the arc also carries the crease's own dipole field ``a h**2 F_-1`` at
+    each depth ``h`` (``a = transparent_a``), so that the disc has no image of it (and the
+    branch stays at ``eps_c`` to the mesh's accuracy).
 
     One nucleation on ``seed_spec`` (default: 4 sectors, innermost ring 1e-3), transferred to
     every driven mesh; bounded and loud like :func:`inner.sulcus.branch.follow_branch`.
@@ -194,8 +265,17 @@ def response_branches(spec, amplitudes, depths=(0.04, 0.03, 0.02, 0.015, 0.01), 
     for S in sorted({s for A in amplitudes for s in (A, -A)}):
         dom = DrivenSulcusDomain(spec, S, degree, eps_ref)
         shift = dom.surface_shift()
+        if transparent_a is not None:
+            dom.arc_dipole = transparent_a * depths[0] ** 2
         st = relax(dom, transfer(st0, seed, dom), h=st0.h - shift)
-        pts, _ = follow_branch(dom, st, [h - shift for h in depths])
+        if transparent_a is None:
+            pts, _ = follow_branch(dom, st, [h - shift for h in depths])
+        else:  # the arc data changes with the depth: one point at a time
+            pts = []
+            for h in depths:
+                dom.arc_dipole = transparent_a * h**2
+                p, (st,) = follow_branch(dom, st, [h - shift])
+                pts += p
         out[S] = tuple(p.eps for p in pts)
         if progress:
             progress(f"S = {S:+g}: eps = {', '.join(f'{e:.6f}' for e in out[S])}")
