@@ -125,9 +125,11 @@ the cutoff: on the energy route
 
 (:meth:`NextOrderResult.quartic_term`; ``next_order(..., cubic=True)`` computes ``J``, about a
 second per pattern). Everything but ``kappa_3`` is derived. ``kappa_3`` is the crease's own
-constant in that referral (the disc's ``c0 + c1/4`` plus the disc's own image terms); it is not
-computed here and is read from the FE's supported branch pairs in
-``benchmarks/degree3_residuals.py``.
+constant in that referral, measured with the inner solver in discs whose own terms are removed
+(:func:`inner.sulcus.far_field_response.kappa3_from_disc`: +2.16 with the arc clamped, +2.34
+with it transparent to the dipole, ``benchmarks/inner_degree3_response.py``); the FE's branch
+pairs give 2.07 once an ``h**5`` term is allowed (1.69 without it;
+``benchmarks/degree3_residuals.py``). It is an argument here, not a cached constant.
 
 **Against the FE** (docs/next_order.md, "Resolved fits"). The slab FE's energy-route branches
 bear out both terms once their own ``eps_c`` error and their ``h**4, h**5`` terms are fitted
