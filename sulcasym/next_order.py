@@ -128,8 +128,8 @@ second per pattern). Everything but ``kappa_3`` is derived. ``kappa_3`` is the c
 constant in that referral, measured with the inner solver in discs whose own terms are removed
 (:func:`inner.sulcus.far_field_response.kappa3_from_disc`: +2.16 with the arc clamped, +2.34
 with it transparent to the dipole, ``benchmarks/inner_degree3_response.py``); the FE's branch
-pairs give 2.07 once an ``h**5`` term is allowed (1.69 without it;
-``benchmarks/degree3_residuals.py``). It is an argument here, not a cached constant.
+pairs are consistent with it once an ``h**5`` term is allowed (median 2.07 over 22 pairs; 1.62
+over ``h <= 0.05`` without it; ``benchmarks/degree3_residuals.py``). It is an argument here, not a cached constant.
 
 **Against the FE** (docs/next_order.md, "Resolved fits"). The slab FE's energy-route branches
 bear out both terms once their own ``eps_c`` error and their ``h**4, h**5`` terms are fitted

@@ -160,7 +160,7 @@ def test_clamped_and_transparent_discs_give_one_kappa3():
     # reason: kappa_3 is the crease's own constant; the clamped disc (image of the dipole) and
     # the transparent one (arc data moving with h) reach it through different disc terms
     # (kappa3_from_disc). The committed measurements (benchmarks/inner_degree3_response.py,
-    # S R^2 = 0.01, 8 sectors) gave +2.16 and +2.33 (2026-12-21). Tolerance 15%: c0 at the
+    # S R^2 = 0.01, 8 sectors) gave +2.16 and +2.34 (2026-12-21). Tolerance 15%: c0 at the
     # derived c1 carries the fits' rms of 0.1-0.25 and the disc meshes' noise
     import json
     import pathlib
