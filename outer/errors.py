@@ -6,7 +6,7 @@ caller would expect (``ParameterError`` is a ``ValueError``), so both ``except``
 
 from __future__ import annotations
 
-__all__ = ["SulcasymError", "ParameterError", "ConvergenceError"]
+__all__ = ["SulcasymError", "ParameterError", "ConvergenceError", "convergence_chain"]
 
 
 class SulcasymError(Exception):
@@ -44,3 +44,34 @@ class ConvergenceError(RuntimeError, SulcasymError):
     def __init__(self, message: str, history: object = None):
         super().__init__(message)
         self.history = history
+
+
+def _plain(value):
+    """A JSON-safe copy of a history entry's value (numbers, strings, lists, dicts, None)."""
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if value is None or isinstance(value, (bool, str)):
+        return value
+    try:
+        f = float(value)
+    except (TypeError, ValueError):
+        return repr(value)
+    return f if f == f and abs(f) != float("inf") else repr(f)  # NaN, inf: JSON has neither
+
+
+def convergence_chain(exc: BaseException, last: int = 30) -> list[dict]:
+    """The :class:`ConvergenceError` s behind ``exc`` (itself, then the ones it was raised while
+    handling, e.g. a retry's first failure), each as ``{"message", "history"}`` with the last
+    ``last`` history entries made JSON-safe; empty if there is none. For records of failed
+    runs, so that a long run that fails leaves its diagnosis."""
+    out, seen = [], set()
+    while exc is not None and id(exc) not in seen:
+        seen.add(id(exc))
+        if isinstance(exc, ConvergenceError):
+            h = exc.history
+            tail = _plain(list(h)[-last:]) if isinstance(h, (list, tuple)) else _plain(h)
+            out.append({"message": str(exc), "history": tail})
+        exc = exc.__cause__ or exc.__context__
+    return out

@@ -19,7 +19,7 @@ import os
 import re
 import sys
 
-from outer.errors import ParameterError, SulcasymError
+from outer.errors import ParameterError, SulcasymError, convergence_chain
 from outer.fe.threads import single_threaded
 
 from . import __version__, cli_inner, cli_simulate, cli_theory, cli_thresholds
@@ -85,7 +85,7 @@ def main(argv: list[str] | None = None) -> int:
         except ParameterError as exc:
             return emit_error(cmd, str(exc), exc.parameter, want_json)
         except SulcasymError as exc:
-            return emit_error(cmd, str(exc), None, want_json)
+            return emit_error(cmd, str(exc), None, want_json, convergence_chain(exc))
         except (KeyboardInterrupt, BrokenPipeError):
             raise
         except Exception as exc:  # a bug, not bad input: one line, the traceback with -v

@@ -170,11 +170,15 @@ def emit_json(data: dict, args=None) -> None:
     print(json.dumps(json_safe(data), indent=2))
 
 
-def emit_error(command: str, message: str, parameter: str | None, want_json: bool) -> int:
-    """One line on stderr (and the error object on stdout with ``--json``); returns 2."""
+def emit_error(command: str, message: str, parameter: str | None, want_json: bool,
+               convergence: list | None = None) -> int:
+    """One line on stderr (and the error object on stdout with ``--json``, with the failed
+    iterations' ``convergence`` history when there is one); returns 2."""
     message = " ".join(message.split())
     print(f"sulcasym{' ' + command if command else ''}: error: {message}", file=sys.stderr)
     if want_json:
-        print(json.dumps({"error": message, "parameter": parameter,
-                          "sulcasym_version": __version__}))
+        out = {"error": message, "parameter": parameter, "sulcasym_version": __version__}
+        if convergence:
+            out["convergence"] = convergence
+        print(json.dumps(out))
     return 2

@@ -9,7 +9,8 @@ stores each finished task atomically (write to a temporary file, ``os.replace``)
 content address of its spec, the package version, the inner constants and the task function
 (:func:`task_key`), so a second run of the same sweep computes nothing and an interrupted sweep
 resumes where it stopped. A task that raises is stored as ``status = 'failed'`` with its
-message; a worker that dies mid-task is retried by the scheduler on another worker
+message (and, for a convergence failure, the last iterations of each failed solve under
+``convergence``: :func:`outer.errors.convergence_chain`); a worker that dies mid-task is retried by the scheduler on another worker
 (``distributed.scheduler.allowed-failures`` times) and then stored as failed: every grid point
 ends as exactly one row of :func:`sweep_table`.
 
@@ -37,7 +38,7 @@ import tomllib
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
-from outer.errors import ParameterError
+from outer.errors import ParameterError, convergence_chain
 from outer.validate import check_simulation_period
 from outer.modes import SUPPORTS
 
@@ -221,6 +222,9 @@ def _execute(task, spec: SimulationSpec, constants: InnerConstants) -> dict:
             outcome["record"] = task(spec, constants)
         except Exception as exc:  # recorded, the sweep goes on
             outcome.update(status="failed", error=f"{type(exc).__name__}: {exc}")
+            chain = convergence_chain(exc)
+            if chain:  # the iterations that failed (and any retry's), for diagnosis
+                outcome["convergence"] = chain
     outcome |= {"task_seconds": time.perf_counter() - t0, "task_cpu_seconds": time.thread_time() - c0}
     return outcome
 
