@@ -229,12 +229,14 @@ def fit_b(rows) -> dict:
 def run_specs(store: str, items, extra: dict | None = None) -> None:
     """Compute and store the branches of ``items`` (``(spec, file name)``) not yet in
     ``store``: serially, one thread each, the record of :func:`sulcasym.sweep.simulate_task`
-    with its wall time (and the fields of ``extra``), written atomically."""
+    with its wall time (and the fields of ``extra``), written atomically. A branch that fails to
+    converge leaves ``NAME.failed.json`` (its Newton histories) and stops the run."""
     for k in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
         os.environ.setdefault(k, "1")
     import time
 
     from inner.cache import write_text_atomic
+    from outer.errors import ConvergenceError, convergence_chain
     from sulcasym.cli_common import json_safe
     from sulcasym.sweep import simulate_task
 
@@ -245,7 +247,13 @@ def run_specs(store: str, items, extra: dict | None = None) -> None:
         if os.path.exists(path):
             continue
         t0 = time.perf_counter()
-        rec = simulate_task(spec, c)
+        try:
+            rec = simulate_task(spec, c)
+        except ConvergenceError as exc:  # keep the diagnosis of a long run beside the store
+            write_text_atomic(path + ".failed.json", json.dumps(
+                {"spec": json_safe(vars(spec)), "error": str(exc), "seconds": time.perf_counter() - t0,
+                 "convergence": convergence_chain(exc)}))
+            raise
         rec["task_seconds"] = time.perf_counter() - t0
         rec.update(extra or {})
         write_text_atomic(path, json.dumps(json_safe(rec)))
