@@ -183,7 +183,7 @@ def main(argv=None):
         raise SystemExit("no branch pair on one tip mesh in the stores: see benchmarks/face_difference.py")
     gammas = (float(np.median(used)), min(used), max(used))
     supported = [f[6] for f in fits if f[0].startswith("bonded")]
-    kappas = (k_clamped, float(np.median(supported)))
+    kappas = (k_clamped, k_transparent if k_transparent is not None else float("nan"), float(np.median(supported)))
     print(f"c1 = {fit['c1']:+.3f} (derived, 2 a I / m), c0 = {fit['c0']:+.3f} (the discs of "
           f"{os.path.relpath(args.degree3)} at that c1; their own fit: c0 = {fit['c0_measured']:+.3f}, "
           f"c1 = {fit['c1_measured']:+.3f})\n")
@@ -214,18 +214,19 @@ def main(argv=None):
     print("Worst |eps_0 - law| / (h^2/|alpha|) for h <= 0.05, each branch's own offset. Degree-3: the resummed two "
           "terms plus the degree-3 term with l = gamma min(L/2, 1), gamma = median (min .. max) over all pairs. h^4 "
           "term: the resummed two terms plus the h^4 term with the outer cubic energy computed and kappa_3 from the "
-          "inner solver (clamped disc: no parameter from the FE), or kappa_3 = the median over the bonded - sliding "
-          "pairs only (the unsupported slab's branches and sliding L = 0.5, 1 are out of sample)\n")
-    print("| case | mesh | leading | two terms | two terms resummed | + degree-3 term | + h^4 term, kappa_3 inner | "
-          "+ h^4 term, kappa_3 supported pairs |")
-    print("|---|---|---|---|---|---|---|---|")
+          "inner solver (clamped or transparent disc: no constant from the FE but the branch's offset), or kappa_3 = "
+          "the median over the bonded - sliding pairs only (the unsupported slab's branches and sliding L = 0.5, 1 are "
+          "out of sample)\n")
+    print("| case | mesh | leading | two terms | two terms resummed | + degree-3 term | + h^4 term, kappa_3 inner, "
+          "clamped | + h^4 term, kappa_3 inner, transparent | + h^4 term, kappa_3 supported pairs |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for r in residuals(runs, theory, fit["c0"], fit["c1"], gammas, kappas):
         k = r["key"]
         mesh = f"{'quick' if k[3] else 'full'} {k[4][0]}, fan {r['fan']}"
         d, qv = r["degree3"], r["quartic"]
         print(f"| {k[0]} L = {k[1]:g}, {k[2]} face{'s' if k[2] == 'both' else ''} | {mesh} | {r['leading']:.3f} | "
               f"{r['two_term']:.3f} | {r['resummed']:.3f} | {d[0]:.3f} ({min(d):.3f} .. {max(d):.3f}) | "
-              f"**{qv[0]:.3f}** | {qv[1]:.3f} |")
+              f"**{qv[0]:.3f}** | **{qv[1]:.3f}** | {qv[2]:.3f} |")
 
 
 if __name__ == "__main__":

@@ -33,7 +33,10 @@ with no image terms, up to the disc's own term (the arc data move with ``h``). B
 (:func:`~inner.sulcus.far_field_response.disc_image_integrals`, on the unit disc's mesh); the
 output gives ``c0`` at the derived ``c1`` and ``kappa_3`` per amplitude.
 
-    python benchmarks/inner_degree3_response.py [--out FILE.json] [--n-theta 8] [--R 0.5 1 2] [--fixed] [--transparent]
+``--theta T`` puts ``T a h**2 F_-1`` on the arc (0 clamped, 1 transparent): ``c0`` should then
+move by ``(2a/m)(X2 - X1) = +0.093`` per unit ``T`` (the disc terms' prediction).
+
+    python benchmarks/inner_degree3_response.py [--out FILE.json] [--n-theta 8] [--R 0.5 1 2] [--fixed] [--transparent | --theta T]
 
 Single-threaded; about 2 minutes on one core with 8 sectors and the innermost ring at 1e-5
 (130 s with the other core busy).
@@ -83,7 +86,10 @@ def main(argv=None):
     p.add_argument("--fixed", action="store_true", help="F_3 held at eps_c instead of following eps")
     p.add_argument("--transparent", action="store_true",
                    help="the arc also carries the crease's own dipole a h^2 F_-1 (no image of it in the disc)")
+    p.add_argument("--theta", type=float, default=None,
+                   help="the arc carries theta a h^2 F_-1 (0: clamped, 1: --transparent)")
     args = p.parse_args(argv)
+    theta = args.theta if args.theta is not None else (1.0 if args.transparent else 0.0)
     c = load_cached_constants()
     t0 = time.perf_counter()
     prog = lambda m: print(f"[{time.perf_counter() - t0:6.1f}s] {m}", flush=True)
@@ -95,7 +101,7 @@ def main(argv=None):
         amps = [0.01 / R**2, 0.02 / R**2]
         br = response_branches(spec, amps, depths=DEPTHS, degree=3, progress=prog, seed_spec=seed,
                                eps_ref=c.eps_c if args.fixed else None,
-                               transparent_a=c.a if args.transparent else None)
+                               transparent_a=theta * c.a if theta else None)
         runs[f"{R:g}"] = {"amplitudes": amps, "eps": {f"{S:+.6g}": list(v) for S, v in br.eps.items()}}
         for SR2, S in zip((0.01, 0.02), amps):
             y = br.odd_shift(S) / (S * h**2)
@@ -110,14 +116,15 @@ def main(argv=None):
     print(f"disc terms (unit disc, {args.n_theta} sectors): X1 = {X1:+.5f}, X2 = {X2:+.5f}; derived c1 = {c1:+.4f}")
     for (k, f), v in zip(fits.items(), rows.values()):
         f["c0_at_derived_c1"] = c0d = c0_at(v, c1)
-        f["kappa3"] = kappa3_from_disc(c0d, c1, c.a, c.eps_c, X1, X2, args.transparent)
+        f["kappa3"] = kappa3_from_disc(c0d, c1, c.a, c.eps_c, X1, X2, theta)
         print(f"{k}: odd / (S h^2) = {f['c0']:+.3f} {f['c1']:+.3f} ln(R/h), rms {f['rms']:.3f} over {f['n']} points; "
               f"c0 = {c0d:+.3f} at the derived c1; kappa_3 = {f['kappa3']:+.3f}")
     out = {"command": "python benchmarks/inner_degree3_response.py " + " ".join(sys.argv[1:] if argv is None else argv),
            "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
            "seconds": time.perf_counter() - t0, "depths": list(DEPTHS), "n_theta": args.n_theta,
            "field": "fixed at eps_c" if args.fixed else "following eps", "eps_c": c.eps_c, "a": c.a,
-           "arc": "transparent to the dipole (a h^2 F_-1 on the arc)" if args.transparent else "clamped",
+           "arc": "clamped" if not theta else f"carries theta a h^2 F_-1, theta = {theta:g}" + (
+               " (transparent to the dipole)" if theta == 1.0 else ""), "theta": theta,
            "disc_terms": {"X1": X1, "X2": X2}, "derived_c1": c1, "runs": runs, "fits": fits}
     if args.out:
         with open(args.out, "w") as fh:

@@ -50,13 +50,13 @@ def test_two_singular_angular_integrals_vanish_and_the_log_is_the_degree3_one():
     assert log == pytest.approx(-degree3_angular_integral(EPS), rel=1e-10)
 
 
-def _analytic_rectangle(s, width=0.6, depth=0.8, rho0=0.2):
-    """FP energy of U = F + s F_3 on [-width, width] x [-depth, 0] by the library's quadrature."""
+def _analytic_rectangle(n, s, width=0.6, depth=0.8, rho0=0.2):
+    """FP energy of U = F + s F_n on [-width, width] x [-depth, 0] by the library's quadrature."""
     def total(X):
-        return tuple(a + b for a, b in zip(_field(-1, X), _field(3, X, s)))
+        return tuple(a + b for a, b in zip(_field(-1, X), _field(n, X, s)))
 
     c = np.zeros(8)
-    c[3] = s
+    c[n] = s
     return finite_part_energy(total, c, EPS, width, depth, rho0)
 
 
@@ -71,24 +71,28 @@ def _ray_rule(width, depth, g, n=4000):
     return 2.0 * out
 
 
-def test_finite_part_against_a_ray_by_ray_integral():
+def _ray_fp(width, depth, p, piece):
+    """The ray-by-ray finite part of a piece homogeneous of degree p: FP int_0^rmax r**(p+1) dr
+    is rmax**(p+2)/(p+2), and ln(rmax) for p = -2."""
+    def g(th, rmax):
+        val = piece(np.stack([np.cos(th), np.sin(th)]))
+        return val * (np.log(rmax) if p == -2 else rmax ** (p + 2) / (p + 2))
+    return _ray_rule(width, depth, g)
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 4])
+def test_finite_part_against_a_ray_by_ray_integral(n):
     # an independent route: for homogeneous pieces the radial FP integral is closed-form on each
-    # ray, FP int_0^rmax r**(p+1) dr = rmax**(p+2)/(p+2) (p = -6) and ln(rmax) (p = -2)
+    # ray. U = F + s F_n: the part of J linear in s is FP int 3 T(F, F, F_n), homogeneous of
+    # degree p = n - 5 (n = 1, 2: power finite parts; 3: the logarithm; 4: integrable, the
+    # "degrees >= 4" remainder inside rho0); s = 0 gives T(F, F, F) (p = -6)
     width, depth = 0.6, 0.8
-
-    def dens(p, parts):
-        def g(th, rmax):
-            X = np.stack([np.cos(th), np.sin(th)])
-            val = parts(X)
-            return val * (np.log(rmax) if p == -2 else rmax ** (p + 2) / (p + 2))
-        return g
-
     F = lambda X: _field(-1, X)  # noqa: E731
-    T3 = lambda X: _field(3, X)  # noqa: E731
-    j0 = _ray_rule(width, depth, dens(-6, lambda X: trilinear(F(X), F(X), F(X))))
-    j1 = _ray_rule(width, depth, dens(-2, lambda X: 3 * trilinear(F(X), F(X), T3(X))))
+    Tn = lambda X: _field(n, X)  # noqa: E731
+    j0 = _ray_fp(width, depth, -6, lambda X: trilinear(F(X), F(X), F(X)))
+    j1 = _ray_fp(width, depth, n - 5, lambda X: 3 * trilinear(F(X), F(X), Tn(X)))
     s = 1e-3
-    jp, jm = _analytic_rectangle(s, width, depth), _analytic_rectangle(-s, width, depth)
+    jp, jm = _analytic_rectangle(n, s, width, depth), _analytic_rectangle(n, -s, width, depth)
     # J(s) = j0 + s j1 + s^2 j2 + s^3 j3; the odd part over s is j1 to O(s^2) (j3 is bounded)
     assert 0.5 * (jp + jm) == pytest.approx(j0, rel=1e-5, abs=1e-6 * abs(j1))
     assert (jp - jm) / (2 * s) == pytest.approx(j1, rel=1e-5)
@@ -110,8 +114,8 @@ def test_taylor_coefficients_are_the_spectral_ones():
 @pytest.mark.parametrize("pattern", [Pattern("sliding", 2.0), Pattern("free", 1.0, "both")])
 def test_pattern_energy_does_not_depend_on_the_split(pattern):
     # the disc of the Taylor series and the spectral outside must join without a seam
-    a = pattern_cubic_energy(pattern, EPS, rho0_fraction=0.15)
-    b = pattern_cubic_energy(pattern, EPS, rho0_fraction=0.3)
+    a = pattern_cubic_energy(pattern, EPS, n_theta=16, n_r=12, rho0_fraction=0.15)
+    b = pattern_cubic_energy(pattern, EPS, n_theta=16, n_r=12, rho0_fraction=0.3)
     assert a == pytest.approx(b, rel=1e-6)
 
 

@@ -145,27 +145,58 @@ def test_transparent_arc_carries_the_dipole_on_the_prescribed_nodes():
     assert np.abs(diff[far]).max() > 1e-3  # the arc does carry it
 
 
-def test_disc_image_integrals_are_mesh_converged():
-    # reason: X1, X2 are integrals of bounded fields over the unit disc on the inner solver's
-    # graded mesh; 6 and 8 sectors agreed to 3e-4 (2026-12-21). Tolerance 2e-3
+def _disc_terms(n_theta=8):
     from inner.sulcus.domain import SulcusDomain
     from inner.sulcus.far_field_response import disc_image_integrals
 
-    vals = [disc_image_integrals(SulcusDomain(QuarterDiscSpec(R=1.0, r_min=1e-5, n_theta=n, aspect=1.5)), 0.35252)
-            for n in (6, 8)]
-    assert vals[0] == pytest.approx(vals[1], rel=2e-3)
+    return disc_image_integrals(SulcusDomain(QuarterDiscSpec(R=1.0, r_min=1e-5, n_theta=n_theta, aspect=1.5)), 0.35252)
+
+
+def test_disc_image_integrals_are_mesh_converged_and_pinned():
+    # reason: X1, X2 are integrals of bounded fields over the unit disc on the inner solver's
+    # graded mesh; 6, 8 and 12 sectors agreed to 5e-4 (2026-12-21: -1.0662 / -1.1834 on 8).
+    # Tolerances: 2e-3 between meshes; 3e-3 against the values the docs and the committed
+    # kappa_3 use (a sign, a factor or a dropped mirror doubling moves them by 100%)
+    six, eight = _disc_terms(6), _disc_terms(8)
+    assert six == pytest.approx(eight, rel=2e-3)
+    assert eight == pytest.approx((-1.06619, -1.18336), rel=3e-3)
+
+
+def test_kappa3_from_disc_reproduces_the_committed_values():
+    # reason: the conversion c0 -> kappa_3 = c0 + c1/4 - (2a/m)[(2 - theta) X1 - (1 - theta) X2]
+    # with the committed disc fits (c0 at the derived c1: +3.384 clamped, +3.658 transparent)
+    # and the disc terms gave +2.161 and +2.342 (2026-12-21; hand check: 2a/m = -0.7902,
+    # corrections -0.750 and -0.843). Tolerance 1e-3 (the inputs' rounding)
+    from inner.sulcus.far_field_response import degree3_log_slope, kappa3_from_disc
+
+    a, eps = -1.058, 0.35252
+    c1 = degree3_log_slope(a, eps)
+    X1, X2 = -1.06619, -1.18336
+    assert kappa3_from_disc(3.384, c1, a, eps, X1, X2, 0.0) == pytest.approx(2.161, abs=1e-3)
+    assert kappa3_from_disc(3.658, c1, a, eps, X1, X2, 1.0) == pytest.approx(2.342, abs=1e-3)
 
 
 def test_clamped_and_transparent_discs_give_one_kappa3():
-    # reason: kappa_3 is the crease's own constant; the clamped disc (image of the dipole) and
-    # the transparent one (arc data moving with h) reach it through different disc terms
-    # (kappa3_from_disc). The committed measurements (benchmarks/inner_degree3_response.py,
-    # S R^2 = 0.01, 8 sectors) gave +2.16 and +2.34 (2026-12-21). Tolerance 15%: c0 at the
-    # derived c1 carries the fits' rms of 0.1-0.25 and the disc meshes' noise
+    # reason: kappa_3 is the crease's own constant; recomputed here from the committed branches
+    # (odd part at S R^2 = 0.01, c0 at the derived c1, the disc terms on this mesh) the clamped
+    # and transparent discs gave +2.16 and +2.34 (2026-12-21). Tolerance 15%: c0 carries the
+    # fits' rms of 0.1-0.25. (The two set-ups differ only by (2a/m)(X2 - X1) = +0.09, so this
+    # checks the measurements, not the disc terms: those are pinned above)
     import json
     import pathlib
 
+    from inner.sulcus.far_field_response import degree3_log_slope, kappa3_from_disc
+    from sulcasym.constants import load_cached_constants
+
+    c = load_cached_constants()
+    c1 = degree3_log_slope(c.a, c.eps_c)
+    X1, X2 = _disc_terms()
     d = pathlib.Path(__file__).parents[1] / "docs" / "data" / "next_order"
-    k = [json.loads((d / f).read_text())["fits"]["S R^2 = 0.01"]["kappa3"]
-         for f in ("degree3_response.json", "degree3_response_transparent.json")]
+    k = []
+    for name, theta in (("degree3_response.json", 0.0), ("degree3_response_transparent.json", 1.0)):
+        data = json.loads((d / name).read_text())
+        h = np.array(data["depths"])
+        vals = [np.array(run["odd_over_S_h2 at S R^2 = 0.01"]) - c1 * np.log(float(R) / h) for R, run in data["runs"].items()]
+        k.append(kappa3_from_disc(float(np.mean(vals)), c1, c.a, c.eps_c, X1, X2, theta))
     assert k[0] == pytest.approx(k[1], rel=0.15)
+    assert k[0] == pytest.approx(json.loads((d / "degree3_response.json").read_text())["fits"]["S R^2 = 0.01"]["kappa3"], abs=2e-3)

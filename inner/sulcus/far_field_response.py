@@ -54,8 +54,11 @@ own ``-S a**2 h**4 (I ln(1/h) + w)`` (the log referred to unit length, as in
 X2)`` at ``R = 1`` with ``kappa_3 = (2a/m) w``. With the arc transparent to the dipole (it also
 holds ``a h**2 F``, so there is no image: ``arc_dipole``), the energy has no such term, but the
 arc data move with ``h`` and the branch is the derivative at fixed arc data: ``c0 = kappa_3 -
-c1/4 + (2a/m) X1``. :func:`kappa3_from_disc` inverts both; the two set-ups measure the same
-``kappa_3`` (a check of the bookkeeping: ``benchmarks/inner_degree3_response.py``).
+c1/4 + (2a/m) X1``. In general, with ``theta a h**2 F`` on the arc, ``c0 = kappa_3 - c1/4 +
+(2a/m) [(2 - theta) X1 - (1 - theta) X2]``. :func:`kappa3_from_disc` inverts it. The clamped and
+transparent discs differ only by ``(2a/m)(X2 - X1)`` (+0.09), so their agreement tests the
+measurement more than the disc terms; a scan in ``theta`` tests the slope ``dc0/dtheta =
+(2a/m)(X2 - X1)`` (``benchmarks/inner_degree3_response.py --theta``).
 
 A degree-0 field (``n = 0``, a rigid
 translation) must leave the branch unchanged when ``h`` is measured from the translated surface:
@@ -205,14 +208,14 @@ def disc_image_integrals(dom: SulcusDomain, eps: float) -> tuple[float, float]:
 
 
 def kappa3_from_disc(c0: float, c1: float, a: float, eps_c: float, X1: float, X2: float,
-                     transparent: bool = False) -> float:
+                     theta: float = 0.0) -> float:
     """The crease's constant ``kappa_3`` of :meth:`sulcasym.next_order.NextOrderResult.quartic_term`
-    from a disc's fit ``odd / (S h**2) = c0 + c1 ln(R/h)`` (unit radius): ``kappa_3 = c0 + c1/4 -
-    (2a/m) (2 X1 - X2)`` for the clamped arc and ``c0 + c1/4 - (2a/m) X1`` for the arc
-    transparent to the dipole (module notes, "The disc's own terms"; ``X1, X2`` =
-    :func:`disc_image_integrals`)."""
+    from a disc's fit ``odd / (S h**2) = c0 + c1 ln(R/h)`` (unit radius) with the arc carrying
+    ``theta a h**2 F_-1`` (``theta = 0``: clamped, 1: transparent to the dipole): ``kappa_3 = c0
+    + c1/4 - (2a/m) [(2 - theta) X1 - (1 - theta) X2]`` (module notes, "The disc's own terms";
+    ``X1, X2`` = :func:`disc_image_integrals`)."""
     f = 2.0 * a / moment_per_amplitude(eps_c)
-    return c0 + 0.25 * c1 - f * (X1 if transparent else 2.0 * X1 - X2)
+    return c0 + 0.25 * c1 - f * ((2.0 - theta) * X1 - (1.0 - theta) * X2)
 
 
 def degree2_threshold_slope(a: float, b: float, eps_c: float) -> float:
