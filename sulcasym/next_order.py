@@ -115,7 +115,7 @@ in discs of radius ``R`` it is ``c0 + c1 ln(R/h)``, the outer region's second-or
 theory gives the coefficient ``c1 S_3 / 2`` of ``h**4 ln(1/h)`` in ``eps_0`` but not the
 ``h**4`` term beside it (:meth:`NextOrderResult.degree3_term`). Neither is part of ``kappa``.
 
-**The whole ``h**4`` term but one constant** (docs/next_order.md, "The outer cubic energy").
+**The outer cubic energy: the ``h**4`` term's outer part** (docs/next_order.md, "The outer cubic energy").
 The same cubic Lagrangian term over the slab cell, with the full first-order field of all the
 dipoles, is the outer energy ``(a h**2)**3 J`` per sulcus (:func:`outer.cubic.pattern_cubic_energy`,
 the Hadamard finite part at the sulcus with the logarithm referred to unit length). It replaces
@@ -124,10 +124,13 @@ the cutoff: on the energy route
     eps_0 - eps_c = (two terms) + [(S_3/2) (kappa_3 + c1 ln(1/h)) - (a**2/m) J] h**4,
 
 (:meth:`NextOrderResult.quartic_term`; ``next_order(..., cubic=True)`` computes ``J``, about a
-second per pattern). Everything but ``kappa_3`` is derived. ``kappa_3`` is the crease's own
+second per pattern). ``J`` and the log are derived; other ``h**4`` terms of the same order are
+left out (the strain dependence ``A'`` of :meth:`NextOrderResult.energy_zero_strain`, the
+quadrupoles' mutual energy and translation, the strain dependence of ``a``). ``kappa_3`` is the crease's own
 constant in that referral, measured with the inner solver in discs whose own terms are removed
 (:func:`inner.sulcus.far_field_response.kappa3_from_disc`: +2.16 with the arc clamped, +2.34
-with it transparent to the dipole, ``benchmarks/inner_degree3_response.py``); the FE's branch
+with it transparent to the dipole, 2.2-2.5 with the amplitude and set-up uncertainties,
+``benchmarks/inner_degree3_response.py``); the FE's branch
 pairs are consistent with it once an ``h**5`` term is allowed (median 2.07 over 22 pairs; 1.62
 over ``h <= 0.05`` without it; ``benchmarks/degree3_residuals.py``). It is an argument here, not a cached constant.
 
@@ -239,7 +242,7 @@ class NextOrderResult:
         ``C_J`` = :attr:`cubic_energy_coefficient` (``-(a**2/m) J``, the outer cubic energy;
         ``next_order(..., cubic=True)``), ``c1`` the derived log slope
         (:func:`inner.sulcus.far_field_response.degree3_log_slope`) and ``kappa3`` the crease's
-        constant (module notes, "The whole h**4 term but one constant"). Add it to
+        constant (module notes, "The outer cubic energy"). Add it to
         :meth:`energy_zero_strain` with ``resummed=True``. NaN unless ``J`` was computed."""
         h = np.asarray(h, dtype=float)
         return (0.5 * self.degree3_amplitude * (kappa3 + c1 * np.log(1.0 / h)) + self.cubic_energy_coefficient) * h**4
