@@ -31,7 +31,9 @@ with no image terms, up to the disc's own term (the arc data move with ``h``). B
 ``kappa_3`` of :meth:`sulcasym.next_order.NextOrderResult.quartic_term` through
 :func:`inner.sulcus.far_field_response.kappa3_from_disc`, with the disc integrals ``X1, X2``
 (:func:`~inner.sulcus.far_field_response.disc_image_integrals`, on the unit disc's mesh); the
-output gives ``c0`` at the derived ``c1`` and ``kappa_3`` per amplitude.
+output gives ``c0`` at the derived ``c1`` and ``kappa_3`` per amplitude, with the depths referred to
+the crease's local surface (:func:`~inner.sulcus.far_field_response.disc_c0`; also without,
+``kappa3_depth_h``).
 
 ``--theta T`` puts ``T a h**2 F_-1`` on the arc (0 clamped, 1 transparent): ``c0`` should then
 move by ``(2a/m)(X2 - X1) = +0.093`` per unit ``T`` (the disc terms' prediction).
@@ -50,7 +52,8 @@ import time
 import numpy as np
 
 from inner.sulcus.domain import SulcusDomain
-from inner.sulcus.far_field_response import (degree3_log_slope, disc_image_integrals, kappa3_from_disc,
+from inner.sulcus.domain_correction import dirichlet_image_coefficients
+from inner.sulcus.far_field_response import (degree3_log_slope, disc_c0, disc_image_integrals, kappa3_from_disc,
                                              response_branches)
 from outer.fe.mesh import QuarterDiscSpec
 from sulcasym.constants import load_cached_constants
@@ -69,13 +72,6 @@ def log_fit(rows, h_min: float = min(DEPTHS)) -> dict:
     c, *_ = np.linalg.lstsq(X, y[m], rcond=None)
     return {"c0": float(c[0]), "c1": float(c[1]), "rms": float(np.sqrt(np.mean((X @ c - y[m]) ** 2))),
             "n": int(m.sum())}
-
-
-def c0_at(rows, c1: float, h_min: float = min(DEPTHS)) -> float:
-    """``c0 = mean(odd/(S h**2) - c1 ln(R/h))`` over ``rows`` of ``(R, h, odd/(S h**2))``."""
-    vals = [np.asarray(y, float) - c1 * np.log(R / np.asarray(h, float)) for R, h, y in rows]
-    hs = np.concatenate([np.asarray(h, float) for _, h, _ in rows])
-    return float(np.mean(np.concatenate(vals)[hs >= h_min]))
 
 
 def main(argv=None):
@@ -111,21 +107,26 @@ def main(argv=None):
                   f"(h = {', '.join(f'{v:g}' for v in DEPTHS)})", flush=True)
     fits = {f"S R^2 = {k:g}": log_fit(v) for k, v in rows.items()}
     c1 = degree3_log_slope(c.a, c.eps_c)
-    X1, X2 = disc_image_integrals(SulcusDomain(QuarterDiscSpec(R=1.0, r_min=1e-5, n_theta=args.n_theta, aspect=1.5)),
-                                  c.eps_c)
-    print(f"disc terms (unit disc, {args.n_theta} sectors): X1 = {X1:+.5f}, X2 = {X2:+.5f}; derived c1 = {c1:+.4f}")
+    unit = SulcusDomain(QuarterDiscSpec(R=1.0, r_min=1e-5, n_theta=args.n_theta, aspect=1.5))
+    X1, X2 = disc_image_integrals(unit, c.eps_c)
+    d0 = dirichlet_image_coefficients(unit, c.eps_c).d0
+    print(f"disc terms (unit disc, {args.n_theta} sectors): X1 = {X1:+.5f}, X2 = {X2:+.5f}, d0 = {d0:+.5f}; "
+          f"derived c1 = {c1:+.4f}")
     for (k, f), v in zip(fits.items(), rows.values()):
-        f["c0_at_derived_c1"] = c0d = c0_at(v, c1)
-        f["kappa3"] = kappa3_from_disc(c0d, c1, c.a, c.eps_c, X1, X2, theta)
+        f["c0_at_derived_c1"] = c0d = disc_c0(v, c1, c.a, 0.0, 1.0, min(DEPTHS))  # h itself (theta = 1: no shift)
+        f["kappa3_depth_h"] = kappa3_from_disc(c0d, c1, c.a, c.eps_c, X1, X2, theta)
+        f["c0_at_derived_c1_h_in"] = c0i = disc_c0(v, c1, c.a, d0, theta, min(DEPTHS))
+        f["kappa3"] = kappa3_from_disc(c0i, c1, c.a, c.eps_c, X1, X2, theta)
         print(f"{k}: odd / (S h^2) = {f['c0']:+.3f} {f['c1']:+.3f} ln(R/h), rms {f['rms']:.3f} over {f['n']} points; "
-              f"c0 = {c0d:+.3f} at the derived c1; kappa_3 = {f['kappa3']:+.3f}")
+              f"at the derived c1: c0 = {c0d:+.3f} (kappa_3 = {f['kappa3_depth_h']:+.3f}), referred to h_in: "
+              f"c0 = {c0i:+.3f}, kappa_3 = {f['kappa3']:+.3f}")
     out = {"command": "python benchmarks/inner_degree3_response.py " + " ".join(sys.argv[1:] if argv is None else argv),
            "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
            "seconds": time.perf_counter() - t0, "depths": list(DEPTHS), "n_theta": args.n_theta,
            "field": "fixed at eps_c" if args.fixed else "following eps", "eps_c": c.eps_c, "a": c.a,
            "arc": "clamped" if not theta else f"carries theta a h^2 F_-1, theta = {theta:g}" + (
                " (transparent to the dipole)" if theta == 1.0 else ""), "theta": theta,
-           "disc_terms": {"X1": X1, "X2": X2}, "derived_c1": c1, "runs": runs, "fits": fits}
+           "disc_terms": {"X1": X1, "X2": X2, "d0": d0}, "derived_c1": c1, "runs": runs, "fits": fits}
     if args.out:
         with open(args.out, "w") as fh:
             json.dump(out, fh, indent=1)

@@ -164,7 +164,7 @@ def test_disc_image_integrals_are_mesh_converged_and_pinned():
 
 def test_kappa3_from_disc_reproduces_the_committed_values():
     # reason: the conversion c0 -> kappa_3 = c0 + c1/4 - (2a/m)[(2 - theta) X1 - (1 - theta) X2]
-    # with the committed disc fits (c0 at the derived c1: +3.384 clamped, +3.658 transparent)
+    # with the committed disc fits (c0 at the derived c1, depths h: +3.384 clamped, +3.658 transparent)
     # and the disc terms gave +2.161 and +2.342 (2026-12-21; hand check: 2a/m = -0.7902,
     # corrections -0.750 and -0.843). Tolerance 1e-3 (the inputs' rounding)
     from inner.sulcus.far_field_response import degree3_log_slope, kappa3_from_disc
@@ -176,27 +176,43 @@ def test_kappa3_from_disc_reproduces_the_committed_values():
     assert kappa3_from_disc(3.658, c1, a, eps, X1, X2, 1.0) == pytest.approx(2.342, abs=1e-3)
 
 
-def test_clamped_and_transparent_discs_give_one_kappa3():
-    # reason: kappa_3 is the crease's own constant; recomputed here from the committed branches
-    # (odd part at S R^2 = 0.01, c0 at the derived c1, the disc terms on this mesh) the clamped
-    # and transparent discs gave +2.16 and +2.34 (2026-12-21). Tolerance 15%: c0 carries the
-    # fits' rms of 0.1-0.25. (The two set-ups differ only by (2a/m)(X2 - X1) = +0.09, so this
-    # checks the measurements, not the disc terms: those are pinned above)
+def _committed_kappa3(name, theta, refer=True):
+    """kappa_3 recomputed from a committed disc run (odd part at S R^2 = 0.01, c0 at the derived
+    c1, depths referred to the crease's local surface unless ``refer`` is False)."""
     import json
     import pathlib
 
-    from inner.sulcus.far_field_response import degree3_log_slope, kappa3_from_disc
-    from sulcasym.constants import load_cached_constants
+    from inner.sulcus.far_field_response import degree3_log_slope, disc_c0, kappa3_from_disc
 
-    c = load_cached_constants()
-    c1 = degree3_log_slope(c.a, c.eps_c)
-    X1, X2 = _disc_terms()
-    d = pathlib.Path(__file__).parents[1] / "docs" / "data" / "next_order"
-    k = []
-    for name, theta in (("degree3_response.json", 0.0), ("degree3_response_transparent.json", 1.0)):
-        data = json.loads((d / name).read_text())
-        h = np.array(data["depths"])
-        vals = [np.array(run["odd_over_S_h2 at S R^2 = 0.01"]) - c1 * np.log(float(R) / h) for R, run in data["runs"].items()]
-        k.append(kappa3_from_disc(float(np.mean(vals)), c1, c.a, c.eps_c, X1, X2, theta))
-    assert k[0] == pytest.approx(k[1], rel=0.15)
-    assert k[0] == pytest.approx(json.loads((d / "degree3_response.json").read_text())["fits"]["S R^2 = 0.01"]["kappa3"], abs=2e-3)
+    data = json.loads((pathlib.Path(__file__).parents[1] / "docs" / "data" / "next_order" / name).read_text())
+    a, eps = data["a"], data["eps_c"]
+    c1 = degree3_log_slope(a, eps)
+    t = data["disc_terms"]
+    rows = [(R, data["depths"], run["odd_over_S_h2 at S R^2 = 0.01"]) for R, run in data["runs"].items()]
+    c0 = disc_c0(rows, c1, a, t["d0"] if refer else 0.0, theta if refer else 1.0)
+    return kappa3_from_disc(c0, c1, a, eps, t["X1"], t["X2"], theta), data
+
+
+def test_clamped_and_transparent_discs_give_one_kappa3():
+    # reason: kappa_3 is the crease's own constant; recomputed from the committed branches the
+    # clamped and transparent discs gave +2.30 and +2.34 (2026-12-21). Tolerance 8%: c0 carries
+    # the fits' rms of 0.1-0.25. The file's own value must be this recomputation (2e-3)
+    k0, d0 = _committed_kappa3("degree3_response.json", 0.0)
+    k1, _ = _committed_kappa3("degree3_response_transparent.json", 1.0)
+    assert k0 == pytest.approx(k1, rel=0.08)
+    assert k0 == pytest.approx(d0["fits"]["S R^2 = 0.01"]["kappa3"], abs=2e-3)
+
+
+def test_kappa3_does_not_depend_on_the_arc_once_depths_are_referred():
+    # reason: with theta a h^2 F_-1 on the arc (theta = 0, 1, 2, 4 at R = 1) the disc terms and
+    # the image's translation of the crease are the whole set-up dependence, so kappa_3 must not
+    # trend with theta. Measured (2026-12-21): slope -0.00 per unit theta with the depths
+    # referred to h_in, +0.13 without (disc terms alone). Tolerance 0.06 per unit theta, half
+    # the unreferred slope (theta = 4 is the noisiest run, rms 0.47)
+    runs = [("degree3_response_theta0.json", 0.0), ("degree3_response_transparent.json", 1.0),
+            ("degree3_response_theta2.json", 2.0), ("degree3_response_theta4.json", 4.0)]
+    th = np.array([t for _, t in runs])
+    k = np.array([_committed_kappa3(n, t)[0] for n, t in runs])
+    raw = np.array([_committed_kappa3(n, t, refer=False)[0] for n, t in runs])
+    assert abs(np.polyfit(th, k, 1)[0]) < 0.06
+    assert np.polyfit(th, raw, 1)[0] > 0.06  # the bias the referral removes is there

@@ -55,10 +55,14 @@ X2)`` at ``R = 1`` with ``kappa_3 = (2a/m) w``. With the arc transparent to the 
 holds ``a h**2 F``, so there is no image: ``arc_dipole``), the energy has no such term, but the
 arc data move with ``h`` and the branch is the derivative at fixed arc data: ``c0 = kappa_3 -
 c1/4 + (2a/m) X1``. In general, with ``theta a h**2 F`` on the arc, ``c0 = kappa_3 - c1/4 +
-(2a/m) [(2 - theta) X1 - (1 - theta) X2]``. :func:`kappa3_from_disc` inverts it. The clamped and
-transparent discs differ only by ``(2a/m)(X2 - X1)`` (+0.09), so their agreement tests the
-measurement more than the disc terms; a scan in ``theta`` tests the slope ``dc0/dtheta =
-(2a/m)(X2 - X1)`` (``benchmarks/inner_degree3_response.py --theta``).
+(2a/m) [(2 - theta) X1 - (1 - theta) X2]``. :func:`kappa3_from_disc` inverts it. The image also
+translates the crease's neighbourhood (degree 0, as in :mod:`inner.sulcus.domain_correction`),
+so the crease sits at the depth ``h_in = h (1 + (1 - theta) a d0 h/R)`` below its local surface
+and responds as the scale-free crease of that depth: :func:`disc_c0` refers the measured odd
+part to ``h_in``. Without that the fitted ``c0`` carries an ``O(h)`` bias that moves with
+``theta``: a scan in ``theta`` (``benchmarks/inner_degree3_response.py --theta``) rose by 0.19
+per unit ``theta`` against the disc terms' 0.093, and with ``h_in`` it is flat (the
+implied ``kappa_3`` within +-0.06 over ``theta = 0 .. 4``).
 
 A degree-0 field (``n = 0``, a rigid
 translation) must leave the branch unchanged when ``h`` is measured from the translated surface:
@@ -79,7 +83,7 @@ from .branch import follow_branch, nucleate, relax, transfer
 from .domain import SulcusDomain
 
 __all__ = ["DrivenSulcusDomain", "degree2_coupling", "degree3_coupling", "degree3_angular_integral",
-           "degree3_log_slope", "degree2_threshold_slope", "disc_image_integrals", "kappa3_from_disc",
+           "degree3_log_slope", "degree2_threshold_slope", "disc_image_integrals", "disc_c0", "kappa3_from_disc",
            "response_branches", "ResponseBranches"]
 
 
@@ -205,6 +209,24 @@ def disc_image_integrals(dom: SulcusDomain, eps: float) -> tuple[float, float]:
     X1 = 2.0 * float(np.sum(3.0 * trilinear(F, G, T3) * s.dx))
     X2 = 2.0 * float(np.sum(3.0 * trilinear(G, G, T3) * s.dx))
     return X1, X2
+
+
+def disc_c0(rows, c1: float, a: float, d0: float, theta: float = 0.0, h_min: float = 0.0) -> float:
+    """``c0`` of a disc's degree-3 response at the log slope ``c1``, with each depth referred to
+    the crease's local surface: ``mean(y (h/h_in)**2 - c1 ln(R/h_in))`` over ``rows`` of ``(R,
+    h, y = odd/(S h**2))`` with ``h >= h_min``, where ``h_in = h (1 + (1 - theta) a d0 h/R)`` is
+    the depth below the surface translated by the dipole's image (``d0`` =
+    :func:`inner.sulcus.domain_correction.dirichlet_image_coefficients`' ``d0``; the image is
+    ``(1 - theta)`` times the clamped one when the arc carries ``theta a h**2 F_-1``). The
+    response is the crease's at its own depth ``h_in`` (module notes, "The disc's own terms")."""
+    vals, hs = [], []
+    for R, h, y in rows:
+        R, h, y = float(R), np.asarray(h, float), np.asarray(y, float)
+        h_in = h * (1.0 + (1.0 - theta) * a * d0 * h / R)
+        vals.append(y * (h / h_in) ** 2 - c1 * np.log(R / h_in))
+        hs.append(h)
+    vals, hs = np.concatenate(vals), np.concatenate(hs)
+    return float(np.mean(vals[hs >= h_min]))
 
 
 def kappa3_from_disc(c0: float, c1: float, a: float, eps_c: float, X1: float, X2: float,
