@@ -203,7 +203,7 @@ def main(argv=None):
     allk = [f[6] for f in fits]
     wide = [f[7] for f in fits if f[1][1] != 2.4]
     print(f"\ngamma: median {gammas[0]:.3f} over {len(used)} pairs, range {gammas[1]:.3f} .. {gammas[2]:.3f}")
-    print(f"kappa_3: median {kappas[1]:+.3f} over the {len(supported)} bonded - sliding pairs, range {min(supported):+.3f} .. "
+    print(f"kappa_3: median {kappas[2]:+.3f} over the {len(supported)} bonded - sliding pairs, range {min(supported):+.3f} .. "
           f"{max(supported):+.3f}; over all {len(allk)} pairs median {np.median(allk):+.3f}, range {min(allk):+.3f} .. "
           f"{max(allk):+.3f}; with an h^5 term over h <= {WIDE[1]}: median {np.median(wide):+.3f}, range "
           f"{min(wide):+.3f} .. {max(wide):+.3f} over the {len(wide)} pairs at L != 2.4")

@@ -206,8 +206,8 @@ def test_clamped_and_transparent_discs_give_one_kappa3():
 def test_kappa3_does_not_depend_on_the_arc_once_depths_are_referred():
     # reason: with theta a h^2 F_-1 on the arc (theta = 0, 1, 2, 4 at R = 1) the disc terms and
     # the image's translation of the crease are the whole set-up dependence, so kappa_3 must not
-    # trend with theta. Measured (2026-12-21): slope -0.00 per unit theta with the depths
-    # referred to h_in, +0.13 without (disc terms alone). Tolerance 0.06 per unit theta, half
+    # trend with theta. Measured (2026-12-21): slope +0.00 per unit theta with the depths
+    # referred to h_in, +0.14 without (disc terms alone). Tolerance 0.06 per unit theta, half
     # the unreferred slope (theta = 4 is the noisiest run, rms 0.47)
     runs = [("degree3_response_theta0.json", 0.0), ("degree3_response_transparent.json", 1.0),
             ("degree3_response_theta2.json", 2.0), ("degree3_response_theta4.json", 4.0)]
