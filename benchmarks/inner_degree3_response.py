@@ -38,7 +38,7 @@ the crease's local surface (:func:`~inner.sulcus.far_field_response.disc_c0`; al
 ``--theta T`` puts ``T a h**2 F_-1`` on the arc (0 clamped, 1 transparent): ``c0`` should then
 move by ``(2a/m)(X2 - X1) = +0.093`` per unit ``T`` (the disc terms' prediction).
 
-    python benchmarks/inner_degree3_response.py [--out FILE.json] [--n-theta 8] [--R 0.5 1 2] [--fixed] [--transparent | --theta T]
+    python benchmarks/inner_degree3_response.py [--out FILE.json] [--n-theta 8] [--R 0.5 1 2] [--sr2 0.01 0.02] [--fixed] [--transparent | --theta T]
 
 Single-threaded; about 2 minutes on one core with 8 sectors and the innermost ring at 1e-5
 (130 s with the other core busy).
@@ -82,6 +82,8 @@ def main(argv=None):
     p.add_argument("--fixed", action="store_true", help="F_3 held at eps_c instead of following eps")
     p.add_argument("--transparent", action="store_true",
                    help="the arc also carries the crease's own dipole a h^2 F_-1 (no image of it in the disc)")
+    p.add_argument("--sr2", type=float, nargs="+", default=[0.01, 0.02],
+                   help="field amplitudes as S R^2 (both signs each; the slab's benchmarks read 0.01)")
     p.add_argument("--theta", type=float, default=None,
                    help="the arc carries theta a h^2 F_-1 (0: clamped, 1: --transparent)")
     args = p.parse_args(argv)
@@ -89,17 +91,17 @@ def main(argv=None):
     c = load_cached_constants()
     t0 = time.perf_counter()
     prog = lambda m: print(f"[{time.perf_counter() - t0:6.1f}s] {m}", flush=True)
-    runs, rows = {}, {0.01: [], 0.02: []}
+    runs, rows = {}, {x: [] for x in args.sr2}
     h = np.array(DEPTHS)
     for R in args.R:
         spec = QuarterDiscSpec(R=R, r_min=1e-5, n_theta=args.n_theta, aspect=1.5)
         seed = QuarterDiscSpec(R=R, r_min=1e-3, n_theta=4, aspect=1.5)
-        amps = [0.01 / R**2, 0.02 / R**2]
+        amps = [x / R**2 for x in args.sr2]
         br = response_branches(spec, amps, depths=DEPTHS, degree=3, progress=prog, seed_spec=seed,
                                eps_ref=c.eps_c if args.fixed else None,
                                transparent_a=theta * c.a if theta else None)
         runs[f"{R:g}"] = {"amplitudes": amps, "eps": {f"{S:+.6g}": list(v) for S, v in br.eps.items()}}
-        for SR2, S in zip((0.01, 0.02), amps):
+        for SR2, S in zip(args.sr2, amps):
             y = br.odd_shift(S) / (S * h**2)
             runs[f"{R:g}"][f"odd_over_S_h2 at S R^2 = {SR2:g}"] = y.tolist()
             rows[SR2].append((R, h, y))

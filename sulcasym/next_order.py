@@ -129,7 +129,7 @@ left out (the strain dependence ``A'`` of :meth:`NextOrderResult.energy_zero_str
 quadrupoles' mutual energy and translation, the strain dependence of ``a``). ``kappa_3`` is the crease's own
 constant in that referral, measured with the inner solver in discs whose own terms are removed
 (:func:`inner.sulcus.far_field_response.kappa3_from_disc`: +2.30 with the arc clamped, +2.34
-with it transparent to the dipole, 2.4-2.5 extrapolated to zero amplitude,
+with it transparent to the dipole, about 2.39 at zero amplitude,
 ``benchmarks/inner_degree3_response.py``); the FE's branch
 pairs are consistent with it once an ``h**5`` term is allowed (median 2.07 over 22 pairs; 1.62
 over ``h <= 0.05`` without it; ``benchmarks/degree3_residuals.py``). It is an argument here, not a cached constant.
