@@ -30,7 +30,7 @@ sample).
     python benchmarks/degree3_residuals.py DIR [DIR ...] [--degree3 FILE] [--transparent FILE]
 
 ``DIR``: the stores of ``benchmarks/face_difference.py`` (docs/data/next_order/
-degree3_residuals.md names them). Takes about a minute (``J`` for 16 patterns).
+degree3_residuals.md names them). Takes about 10 s (``J`` for 16 patterns).
 """
 
 from __future__ import annotations

@@ -115,7 +115,7 @@ def main(argv=None):
     print(f"disc terms (unit disc, {args.n_theta} sectors): X1 = {X1:+.5f}, X2 = {X2:+.5f}, d0 = {d0:+.5f}; "
           f"derived c1 = {c1:+.4f}")
     for (k, f), v in zip(fits.items(), rows.values()):
-        f["c0_at_derived_c1"] = c0d = disc_c0(v, c1, c.a, 0.0, 1.0, min(DEPTHS))  # h itself (theta = 1: no shift)
+        f["c0_at_derived_c1"] = c0d = disc_c0(v, c1, c.a, 0.0, theta, min(DEPTHS))  # d0 = 0: the depths h
         f["kappa3_depth_h"] = kappa3_from_disc(c0d, c1, c.a, c.eps_c, X1, X2, theta)
         f["c0_at_derived_c1_h_in"] = c0i = disc_c0(v, c1, c.a, d0, theta, min(DEPTHS))
         f["kappa3"] = kappa3_from_disc(c0i, c1, c.a, c.eps_c, X1, X2, theta)

@@ -114,7 +114,7 @@ def finite_part_energy(total, c, eps: float, width: float, depth: float, rho0: f
     if not 0.0 < rho0 < min(width, depth):
         raise ParameterError(f"rho0 = {rho0} must lie in (0, min(width, depth) = {min(width, depth)})")
     corner = -np.arctan2(depth, width)
-    total_int = 0.0
+    inner_x, inner_w, outer_x, outer_w = [], [], [], []  # points and weights (r dr dtheta)
     for t0, t1 in ((-0.5 * np.pi, corner), (corner, 0.0)):
         th, wth = _gauss(n_theta, t0, t1)
         for ti, wi in zip(th, wth):
@@ -122,13 +122,12 @@ def finite_part_energy(total, c, eps: float, width: float, depth: float, rho0: f
             edges = [0.0, rho0, *np.geomspace(rho0, rmax, 4)[1:]]
             for k, (ra, rb) in enumerate(zip(edges[:-1], edges[1:])):
                 r, wr = _gauss(n_r, ra, rb)
-                X = np.stack([r * np.cos(ti), r * np.sin(ti)])
-                if k == 0:
-                    val = _remainder(X, c, eps)
-                else:
-                    G, q = total(X)
-                    val = -q * (G[0, 0] * G[1, 1] - G[0, 1] * G[1, 0])
-                total_int += wi * np.sum(wr * r * val)
+                (inner_x if k == 0 else outer_x).append(np.stack([r * np.cos(ti), r * np.sin(ti)]))
+                (inner_w if k == 0 else outer_w).append(wi * wr * r)
+    # one evaluation each: the spectral field's modes are solved once for all outer points
+    total_int = float(np.sum(np.concatenate(inner_w) * _remainder(np.concatenate(inner_x, axis=1), c, eps)))
+    G, q = total(np.concatenate(outer_x, axis=1))
+    total_int += float(np.sum(np.concatenate(outer_w) * -q * (G[0, 0] * G[1, 1] - G[0, 1] * G[1, 0])))
     th, wth = _gauss(4 * n_theta, -0.5 * np.pi, 0.0)
     pieces = singular_pieces(np.stack([np.cos(th), np.sin(th)]), c, eps)
     fp = 0.0

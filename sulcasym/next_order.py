@@ -123,7 +123,7 @@ the cutoff: on the energy route
 
     eps_0 - eps_c = (two terms) + [(S_3/2) (kappa_3 + c1 ln(1/h)) - (a**2/m) J] h**4,
 
-(:meth:`NextOrderResult.quartic_term`; ``next_order(..., cubic=True)`` computes ``J``, about a
+(:meth:`NextOrderResult.quartic_term`; ``next_order(..., cubic=True)`` computes ``J``, a fraction of a
 second per pattern). ``J`` and the log are derived; other ``h**4`` terms of the same order are
 left out (the strain dependence ``A'`` of :meth:`NextOrderResult.energy_zero_strain`, the
 quadrupoles' mutual energy and translation, the strain dependence of ``a``). ``kappa_3`` is the crease's own
@@ -307,7 +307,7 @@ def next_order(L: float, support: str = "sliding", faces: str = "one",
     ``alpha`` may be passed if already known (it is recomputed otherwise). Uses ``constants.b``;
     if it is not a number, the quadrupole terms are NaN (``kappa_depth`` is still returned).
     ``cubic``: also the outer cubic energy's coefficient (:attr:`NextOrderResult.cubic_energy_coefficient`,
-    about a second). Raises :class:`~outer.errors.ParameterError` like :func:`sulcasym.theory.alpha`.
+    a fraction of a second). Raises :class:`~outer.errors.ParameterError` like :func:`sulcasym.theory.alpha`.
     """
     c = load_cached_constants() if constants is None else constants
     pattern = Pattern(support=support, L=L, faces=faces)

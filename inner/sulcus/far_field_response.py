@@ -75,12 +75,14 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from outer.cubic import trilinear
 from outer.halfspace import degree3_coupling, homogeneous_solution
 from outer.layer import moment_per_amplitude
 
 from ..core.newton import Constraints
 from .branch import follow_branch, nucleate, relax, transfer
 from .domain import SulcusDomain
+from .domain_correction import dirichlet_image
 
 __all__ = ["DrivenSulcusDomain", "degree2_coupling", "degree3_coupling", "degree3_angular_integral",
            "degree3_log_slope", "degree2_threshold_slope", "disc_image_integrals", "disc_c0", "kappa3_from_disc",
@@ -171,14 +173,13 @@ def degree3_angular_integral(eps: float, n: int = 2001) -> float:
     Lagrangian's (dipole, dipole, degree-3) term (module notes; ``M(A, B) = A11 B22 + A22 B11 -
     A12 B21 - A21 B12``, the mixed part of ``det(A + B)``). The integrand is smooth and
     ``pi``-periodic in the mirror-extended angle, so the trapezoid rule converges
-    geometrically."""
+    geometrically. The bracket is ``-3 T(F_-1, F_-1, F_3)`` with the cubic's trilinear form
+    :func:`outer.cubic.trilinear`."""
     th = np.linspace(-np.pi, 0.0, n)
     X = np.stack([np.cos(th), np.sin(th)])
     d, t = homogeneous_solution(-1, X, eps), homogeneous_solution(3, X, eps)
-    A, B = d.grad, t.grad
-    det_a = A[0, 0] * A[1, 1] - A[0, 1] * A[1, 0]
-    mixed = A[0, 0] * B[1, 1] + A[1, 1] * B[0, 0] - A[0, 1] * B[1, 0] - A[1, 0] * B[0, 1]
-    return float(np.trapezoid(t.q * det_a + d.q * mixed, th))
+    F, F3 = (d.grad, d.q), (t.grad, t.q)
+    return float(np.trapezoid(-3.0 * trilinear(F, F, F3), th))
 
 
 def degree3_log_slope(a: float, eps_c: float) -> float:
@@ -196,10 +197,6 @@ def disc_image_integrals(dom: SulcusDomain, eps: float) -> tuple[float, float]:
     trilinear form (:func:`outer.cubic.trilinear`): the disc's own terms in the degree-3
     response (:func:`kappa3_from_disc`). Quadrature on ``dom``'s mesh, whose grading resolves
     ``F`` at the tip (the integrands are bounded there)."""
-    from outer.cubic import trilinear
-
-    from .domain_correction import dirichlet_image
-
     s = dom.space
     img = dirichlet_image(dom, eps, -1)
     G = (-s.grad_u(img), -s.pressure(img))
