@@ -121,3 +121,45 @@ def test_linear_convergence_is_not_taken_for_a_floor(dom):
     res = [h["res"] for h in r.history]
     assert not r.floor and res[-1] < 1e-11 and any(1e-11 < x < 1e-10 for x in res)
     assert not any(h.get("floor") for h in r.history)
+
+
+def _replay(history, options):
+    """The first iteration of ``history`` (a stored :class:`ConvergenceError` history) at which
+    :class:`FloorWatch` accepts, or None."""
+    from inner.core.newton import FloorWatch
+
+    w = FloorWatch(options)
+    for e in history:
+        if w.update(e["res"], e["alpha"], e["full_inc"]):
+            return e["iter"]
+    return None
+
+
+def test_floor_watch_accepts_the_stored_n16_floor_and_not_a_descent():
+    # reason: the two Newton histories of the failed n_seg = 16 both-faces branch (committed
+    # data: residual oscillating in 2.2-4.9e-8 against tol_res 1e-8, eps constant to 1e-14,
+    # full steps 3e-7 .. 1e-5 that the line search shortened) are a floor; the default options
+    # must accept each within its 25 iterations (replayed: at iterations 12 and 9), and not
+    # with the former default floor_inc = 100 tol_inc = 1e-7 (the steps are larger). A history
+    # whose residual keeps falling by half per iteration in the same band must not be accepted.
+    import json
+    import os
+
+    from inner.core.newton import FloorWatch
+
+    path = os.path.join(os.path.dirname(__file__), "..", "docs", "data", "next_order", "free_L1.5_both_n16.failed.json")
+    with open(path) as f:
+        chain = json.load(f)["chain"]
+    opt = NewtonOptions()
+    assert opt.floor_increment == pytest.approx(1e-5, rel=1e-12)
+    for c in chain:
+        it = _replay(c["history"], opt)
+        assert it is not None and it <= c["history"][-1]["iter"]
+        assert max(e["res"] for e in c["history"] if e["iter"] >= it - 3) < opt.floor_factor * opt.tol_res
+        assert _replay(c["history"], NewtonOptions(floor_inc=1e-7)) is None
+    falling = [{"iter": i, "res": 9e-8 * 0.5**i, "alpha": 0.5, "full_inc": 1e-6} for i in range(4)]
+    assert _replay(falling, opt) is None
+    w = FloorWatch(opt)
+    assert not any(w.update(3e-8, 0.5, 1e-6) for _ in range(3)) and w.stalled == 2
+    w.reset()
+    assert w.stalled == 0 and w.best == np.inf

@@ -44,9 +44,13 @@ is left is at the precision of the residual and of the linear solves, not an err
 state. Such a state is accepted, with a warning and ``"floor": True`` in the last history entry
 (and :attr:`NewtonResult.floor`), after ``floor_iters`` consecutive iterations in which the line
 search had to shorten a full step whose scaled increment was below ``floor_inc`` (default
-``100 tol_inc``) and the residual fell by less than 10%, if the residual is below
-``floor_factor * tol_res``. Anything else still raises; ``floor_iters = 0`` switches the
-acceptance off. (A run with ``tol_res = 3e-8`` and no floor acceptance converges to the same
+``1e4 tol_inc = 1e-5``) and the residual stayed above 90% of the smallest since the stall began
+(:class:`FloorWatch`), if the residual is below ``floor_factor * tol_res``. Anything else still
+raises; ``floor_iters = 0`` switches the acceptance off. (On the finer ``n_seg = 16`` both-faces
+cell the floor is rougher: full steps of 3e-7 .. 1e-5 and a residual oscillating in 2.2-4.9e-8,
+``eps`` still constant to 1e-14; the earlier rule, ``100 tol_inc`` and a fall against the last
+step, never fired there and the branch failed twice, docs/data/next_order/
+free_L1.5_both_n16.failed.json.) (A run with ``tol_res = 3e-8`` and no floor acceptance converges to the same
 states by the ordinary test; docs/next_order.md compares the branches.)
 
 Redundant work avoided (docs/performance.md): the accepted line-search trial's residual is the
@@ -68,7 +72,7 @@ from outer.fe.linear import LinearSolver
 
 from .neohooke import NeoHookeMixed
 
-__all__ = ["NewtonOptions", "ContactSet", "Constraints", "NewtonResult", "newton", "backtracking"]
+__all__ = ["NewtonOptions", "FloorWatch", "ContactSet", "Constraints", "NewtonResult", "newton", "backtracking"]
 
 log = logging.getLogger(__name__)
 
@@ -85,12 +89,12 @@ class NewtonOptions:
     max_active_changes: int = 60
     floor_factor: float = 10.0
     floor_iters: int = 3
-    floor_inc: float | None = None  # None: 100 * tol_inc
+    floor_inc: float | None = None  # None: 1e4 * tol_inc
 
     @property
     def floor_increment(self) -> float:
         """The largest scaled full step counted as stalled at the floor."""
-        return 100.0 * self.tol_inc if self.floor_inc is None else self.floor_inc
+        return 1e4 * self.tol_inc if self.floor_inc is None else self.floor_inc
 
     def __post_init__(self):
         if self.max_iter < 1 or self.max_backtracks < 0:
@@ -99,6 +103,33 @@ class NewtonOptions:
             raise ParameterError("tolerances must be positive")
         if self.floor_factor < 1 or self.floor_iters < 0 or not self.floor_increment > 0:
             raise ParameterError("floor_factor must be >= 1, floor_iters >= 0 (0: off) and floor_inc > 0")
+
+
+class FloorWatch:
+    """The floor acceptance of :func:`newton` (module notes), one iteration at a time.
+
+    An iteration is *stuck* when the line search shortened the last full step (``alpha < 1``)
+    and that step's scaled increment was below :attr:`NewtonOptions.floor_increment`;
+    :attr:`stalled` counts consecutive stuck iterations whose residual stays above 90% of the
+    smallest residual since the stall began. Against the smallest so far, not the last: at the
+    floor the residual oscillates (2.2-4.9e-8 on the ``n_seg = 16`` both-faces cell,
+    docs/data/next_order/free_L1.5_both_n16.failed.json), so a test against the last step reset
+    the count on every rise. :meth:`update` is true when the state is to be accepted."""
+
+    def __init__(self, options: NewtonOptions):
+        self.options = options
+        self.reset()
+
+    def reset(self) -> None:
+        """Start afresh (a new active set)."""
+        self.stalled, self.best = 0, np.inf
+
+    def update(self, res: float, alpha_last: float, full_last: float | None) -> bool:
+        o = self.options
+        stuck = alpha_last < 1.0 and full_last is not None and full_last < o.floor_increment
+        self.stalled = self.stalled + 1 if (stuck and res > 0.9 * self.best) else 0
+        self.best = min(self.best, res) if stuck else res
+        return bool(o.floor_iters and self.stalled >= o.floor_iters and res < o.floor_factor * o.tol_res)
 
 
 @dataclass(frozen=True)
@@ -288,11 +319,10 @@ def newton(model: NeoHookeMixed, cons: Constraints, z0: np.ndarray, eps: float,
     last_inc = np.inf
     alpha_last = 0.0
     full_last = None  # the scaled increment of the last full Newton step (before the line search)
-    res_prev = np.inf
+    watch = FloorWatch(options)
     floor = False
     r_next = None  # the accepted line-search trial's residual (reused: bit-identical, -7% CPU)
     K = None
-    stalled = 0  # consecutive iterations whose tiny full step the line search had to shorten
     for it in range(options.max_iter + 1):
         r = r_next if r_next is not None else full_residual(z)
         r_next = None
@@ -306,7 +336,7 @@ def newton(model: NeoHookeMixed, cons: Constraints, z0: np.ndarray, eps: float,
             z = enforce(z, eps, active)
             r = full_residual(z)
             last_inc = np.inf
-            stalled, res_prev = 0, np.inf
+            watch.reset()
         fixed = fixed_set(active)
         rf, res, merit = measure(r, fixed, z, eps)
         history.append(
@@ -318,15 +348,10 @@ def newton(model: NeoHookeMixed, cons: Constraints, z0: np.ndarray, eps: float,
             raise ConvergenceError("non-finite residual", history)
         if res < options.tol_res and (last_inc < options.tol_inc or res < 1e-3 * options.tol_res):
             break
-        # a stalled step: shortened by the line search, tiny, and the residual fell by < 10%
-        stuck = alpha_last < 1.0 and full_last is not None and full_last < options.floor_increment
-        stalled = stalled + 1 if (stuck and res > 0.9 * res_prev) else 0
-        res_prev = res
-        if (options.floor_iters and stalled >= options.floor_iters
-                and res < options.floor_factor * options.tol_res):
+        if watch.update(res, alpha_last, full_last):
             history[-1]["floor"] = floor = True
             log.warning("%s: accepted at the residual floor: res %.2e (tol %.1e) after %d full steps below "
-                        "%.1e that the line search had to shorten", label, res, options.tol_res, stalled,
+                        "%.1e that the line search had to shorten", label, res, options.tol_res, watch.stalled,
                         options.floor_increment)
             break
         if it == options.max_iter:
