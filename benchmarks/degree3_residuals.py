@@ -46,6 +46,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import face_difference as fd  # noqa: E402
 import next_order_fe as nof  # noqa: E402
 from sulcasym.constants import load_cached_constants  # noqa: E402
+from inner.sulcus.far_field_response import degree4_log_coefficient  # noqa: E402
 from sulcasym.next_order import next_order  # noqa: E402
 
 #: The cases of item 3 of issue 11 (sliding L = 0.5 .. 8, bonded 2 and 4, unsupported 1 and 2.4,
@@ -124,6 +125,41 @@ def pair_fits(runs, theory: Theory, c0: float, c1: float) -> list:
     return out
 
 
+def degree4_fits(runs, theory: Theory, kappa3: float, c1: float, l4: float, window=WIDE) -> list:
+    """Per pair with ``|dS4| >= 1`` (the degree-4 amplitudes' difference): ``(label, key_a,
+    key_b, dS4, lambda4, lambda4 with the log)``, the constant of the pair's ``h**5`` term on
+    top of the resummed two terms and the ``h**4`` term at ``kappa3``: ``d - law = (lambda4 -
+    l ln(1/h)) dS4 h**5`` with ``l = 0`` and ``l = l4`` (the derived log), least squares
+    relative to ``h**2`` over ``window``."""
+    out = []
+    for label, ka, kb in fd.pairs(runs):
+        ta, tb = theory[ka[:3]], theory[kb[:3]]
+        dS4 = ta.degree4_amplitude - tb.degree4_amplitude
+        if abs(dS4) < 1.0:
+            continue
+        h, d = fd.pair_difference(runs, ka, kb)
+        m = (h >= window[0]) & (h <= window[1])
+        hm = h[m]
+        law = (ta.energy_zero_strain(hm, 0.0, resummed=True) + ta.quartic_term(hm, kappa3, c1)
+               - tb.energy_zero_strain(hm, 0.0, resummed=True) - tb.quartic_term(hm, kappa3, c1))
+        r, w = (d[m] - law) / (dS4 * hm**5), hm**6
+        lam = float(np.sum(w * r) / np.sum(w))
+        out.append((label, ka, kb, dS4, lam, lam + l4 * float(np.sum(w * np.log(1.0 / hm)) / np.sum(w))))
+    return out
+
+
+def inner_lambda4(path: str) -> float | None:
+    """``lambda4`` (with the log, ``P`` held) at ``S R**3 = 0.01`` and ``h >= 0.015`` of a file of
+    ``benchmarks/inner_degree4_response.py`` (``None`` if missing)."""
+    import json
+
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        rows = json.load(f).get("fits", {}).get("S R^3 = 0.01", [])
+    return next((r["lambda4"] for r in rows if abs(r["h_min"] - 0.015) < 1e-9), None)
+
+
 def inner_kappa3(path: str) -> float | None:
     """``kappa_3`` at ``S R**2 = 0.01`` of a file of ``benchmarks/inner_degree3_response.py``
     (``None`` if missing or written before it carried ``kappa3``)."""
@@ -135,9 +171,10 @@ def inner_kappa3(path: str) -> float | None:
         return json.load(f).get("fits", {}).get("S R^2 = 0.01", {}).get("kappa3")
 
 
-def residuals(runs, theory: Theory, c0: float, c1: float, gammas, kappas) -> list:
+def residuals(runs, theory: Theory, c0: float, c1: float, gammas, kappas, quintic=()) -> list:
     """Per stored branch of :data:`CASES`: the worst residuals for ``h <= 0.05`` (own offset),
-    with the degree-3 term at each ``gamma`` and with the outer cubic energy at each ``kappa_3``."""
+    with the degree-3 term at each ``gamma``, with the outer cubic energy at each ``kappa_3``
+    and, for each ``(kappa3, lambda4, l4)`` of ``quintic``, with the degree-4 term too."""
     constants = theory.constants
     rows = []
     for k in sorted(runs):
@@ -153,9 +190,11 @@ def residuals(runs, theory: Theory, c0: float, c1: float, gammas, kappas) -> lis
         base = th.energy_zero_strain(hm, constants.eps_c, resummed=True)
         deg3 = [float(np.max(np.abs((y - base - th.degree3_term(hm, c0, c1, g * scale(k[1]))) / u))) for g in gammas]
         quartic = [float(np.max(np.abs((y - base - th.quartic_term(hm, q, c1)) / u))) for q in kappas]
+        quint = [float(np.max(np.abs((y - base - th.quartic_term(hm, q, c1) - th.quintic_term(hm, lam, l4)) / u)))
+                 for q, lam, l4 in quintic]
         rows.append({"key": k, "fan": nof.record_fan(runs[k]), "leading": r0["worst_leading"],
                      "two_term": r0["worst_two_term"], "resummed": r0["worst_resummed"], "degree3": deg3,
-                     "quartic": quartic})
+                     "quartic": quartic, "quintic": quint})
     return rows
 
 
@@ -166,6 +205,8 @@ def main(argv=None):
     p.add_argument("--transparent", default=os.path.join(os.path.dirname(fd.DEGREE3_DATA),
                                                          "degree3_response_transparent.json"),
                    help="JSON of benchmarks/inner_degree3_response.py --transparent (optional)")
+    p.add_argument("--degree4", default=os.path.join(os.path.dirname(fd.DEGREE3_DATA), "degree4_response.json"),
+                   help="JSON of benchmarks/inner_degree4_response.py (optional)")
     args = p.parse_args(argv)
     fit = fd.degree3_fit(args.degree3)
     if fit is None:
@@ -220,13 +261,54 @@ def main(argv=None):
     print("| case | mesh | leading | two terms | two terms resummed | + degree-3 term | + h^4 term, kappa_3 inner, "
           "clamped | + h^4 term, kappa_3 inner, transparent | + h^4 term, kappa_3 supported pairs |")
     print("|---|---|---|---|---|---|---|---|---|")
-    for r in residuals(runs, theory, fit["c0"], fit["c1"], gammas, kappas):
+    l4 = degree4_log_coefficient(c.b, c.eps_c)
+    d4 = degree4_fits(runs, theory, k_clamped, fit["c1"], l4)
+    bs = [f for f in d4 if f[0].startswith("bonded")]
+    lam = (float(np.median([f[4] for f in bs])), float(np.median([f[5] for f in bs])))
+    lam_inner = inner_lambda4(args.degree4)
+    quintic = ((k_clamped, lam[0], 0.0), (k_clamped, lam[1], l4)) + (
+        ((k_clamped, lam_inner, l4),) if lam_inner is not None else ())
+    rows = residuals(runs, theory, fit["c0"], fit["c1"], gammas, kappas, quintic)
+    for r in rows:
         k = r["key"]
         mesh = f"{'quick' if k[3] else 'full'} {k[4][0]}, fan {r['fan']}"
         d, qv = r["degree3"], r["quartic"]
         print(f"| {k[0]} L = {k[1]:g}, {k[2]} face{'s' if k[2] == 'both' else ''} | {mesh} | {r['leading']:.3f} | "
               f"{r['two_term']:.3f} | {r['resummed']:.3f} | {d[0]:.3f} ({min(d):.3f} .. {max(d):.3f}) | "
               f"**{qv[0]:.3f}** | **{qv[1]:.3f}** | {qv[2]:.3f} |")
+    print(f"\nThe degree-4 term (seventh round): each pair's h^5 constant on top of the resummed two terms and the h^4 "
+          f"term at kappa_3 = {k_clamped:+.3f} (inner, clamped), d - law = (lambda4 - l ln(1/h)) dS4 h^5 over h = "
+          f"{WIDE[0]} .. {WIDE[1]}, without the log (l = 0) and with the derived one (l = l4 = b J_q / m = {l4:+.3f}); "
+          f"S_4 = a c_4 (NextOrderResult.degree4_amplitude)\n")
+    print("| pair | L | mesh | dS4 | lambda4 | lambda4 with the log |")
+    print("|---|---|---|---|---|---|")
+    for label, k, kb, dS4, a0, a1 in d4:
+        print(f"| {label} | {k[1]:g} | {'quick' if k[3] else 'full'} {k[4][0]}, fan {k[5]} | {dS4:+.2f} | {a0:.2f} | "
+              f"{a1:.2f} |")
+    rest = [f for f in d4 if f[1][1] != 2.4]
+    print(f"\nlambda4: median {lam[0]:.2f} over the {len(bs)} bonded - sliding pairs (range {min(f[4] for f in bs):.2f} .. "
+          f"{max(f[4] for f in bs):.2f}), {np.median([f[4] for f in rest]):.2f} over the {len(rest)} pairs at L != 2.4 "
+          f"(range {min(f[4] for f in rest):.2f} .. {max(f[4] for f in rest):.2f}); with the log: {lam[1]:.2f} "
+          f"({min(f[5] for f in bs):.2f} .. {max(f[5] for f in bs):.2f}) and {np.median([f[5] for f in rest]):.2f} "
+          f"({min(f[5] for f in rest):.2f} .. {max(f[5] for f in rest):.2f})\n")
+    drift = []
+    for w in ((0.003, 0.05), (0.003, 0.065), WIDE, (0.003, 0.1)):
+        f = [x for x in degree4_fits(runs, theory, k_clamped, fit["c1"], l4, w) if x[1][1] != 2.4]
+        drift.append(f"h <= {w[1]:g}: {np.median([x[4] for x in f]):.2f} / {np.median([x[5] for x in f]):.2f}")
+    print("Median lambda4 over the pairs at L != 2.4 by window (without / with the log): " + "; ".join(drift) + "\n")
+    print(f"Worst |eps_0 - law| / (h^2/|alpha|) for h <= 0.05 as above, with the h^4 term at kappa_3 = {k_clamped:+.3f} "
+          f"(inner, clamped) and the degree-4 term at the bonded - sliding pairs' lambda4 (the unsupported slab and "
+          f"L <= 1 out of sample)" + (f" and at the inner solver's, {lam_inner:.2f} with the log "
+                                     f"({os.path.relpath(args.degree4)}, S R^3 = 0.01, P held, h >= 0.015: no constant "
+                                     f"from the FE but the offset)" if lam_inner is not None else "") + "\n")
+    print("| case | mesh | + h^4 term | + h^4 + h^5, lambda4 = %.2f | + h^4 + h^5 with the log, lambda4 = %.2f |" % lam
+          + (f" + h^4 + h^5 with the log, lambda4 = {lam_inner:.2f} (inner) |" if lam_inner is not None else ""))
+    print("|---|---|---|---|---|" + ("---|" if lam_inner is not None else ""))
+    for r in rows:
+        k = r["key"]
+        mesh = f"{'quick' if k[3] else 'full'} {k[4][0]}, fan {r['fan']}"
+        print(f"| {k[0]} L = {k[1]:g}, {k[2]} face{'s' if k[2] == 'both' else ''} | {mesh} | {r['quartic'][0]:.3f} | "
+              + " | ".join(f"**{v:.3f}**" for v in r["quintic"]) + " |")
 
 
 if __name__ == "__main__":

@@ -47,7 +47,7 @@ from .layer import field, source_field
 from .pattern import Pattern
 
 __all__ = ["trilinear", "singular_pieces", "taylor_coefficients", "finite_part_energy",
-           "pattern_cubic_energy"]
+           "pattern_taylor_coefficients", "pattern_cubic_energy"]
 
 #: Degree of the Taylor series of the regular field inside ``rho0``.
 TAYLOR_DEGREE = 14
@@ -137,6 +137,31 @@ def finite_part_energy(total, c, eps: float, width: float, depth: float, rho0: f
     return 2.0 * (total_int + fp)
 
 
+def _cell_region(pattern: Pattern) -> tuple[float, float]:
+    """``(width, depth)`` of one sulcus' region: half its cell, and the thickness or, when the
+    bottom face carries the other sulci, half of it."""
+    return 0.5 * pattern.L, (0.5 if pattern.faces == "both" else 1.0)
+
+
+def _regular_u(pattern: Pattern, eps: float):
+    slab, sources, L = pattern.slab, pattern.sources(), pattern.L
+
+    def regular_u(X):
+        return sum(source_field(X, s, slab, eps, L, singular=(i != 0)).u for i, s in enumerate(sources))
+
+    return regular_u
+
+
+def pattern_taylor_coefficients(pattern: Pattern, eps: float, rho0_fraction: float = 0.25,
+                                degree: int = TAYLOR_DEGREE) -> np.ndarray:
+    """``c_0 .. c_degree`` of the regular field of ``pattern``'s unit dipoles at sulcus 0
+    (:func:`taylor_coefficients` on the circle ``rho0 = rho0_fraction * min(L/2, depth)``, as
+    :func:`pattern_cubic_energy` uses them). ``a c_3`` and ``a c_4`` are the degree-3 and
+    degree-4 amplitudes of :mod:`sulcasym.next_order` (``S_3``, ``S_4``)."""
+    width, depth = _cell_region(pattern)
+    return taylor_coefficients(_regular_u(pattern, eps), eps, rho0_fraction * min(width, depth), degree)
+
+
 def pattern_cubic_energy(pattern: Pattern, eps: float, n_theta: int = 24, n_r: int = 16,
                          rho0_fraction: float = 0.25) -> float:
     """``J``: the outer cubic energy per sulcus of ``pattern``'s unit dipoles (module notes).
@@ -145,18 +170,13 @@ def pattern_cubic_energy(pattern: Pattern, eps: float, n_theta: int = 24, n_r: i
     bottom face carries the other sulci (``faces = 'both'``: the glide ``X1 -> X1 + L/2``, ``X2
     -> -H - X2`` maps the two halves and the integrand onto each other). ``rho0 =
     rho0_fraction * min(L/2, depth)``."""
-    L = pattern.L
-    depth = 0.5 if pattern.faces == "both" else 1.0
-    width = 0.5 * L
+    width, depth = _cell_region(pattern)
     rho0 = rho0_fraction * min(width, depth)
-    slab, sources = pattern.slab, pattern.sources()
-
-    def regular_u(X):
-        return sum(source_field(X, s, slab, eps, L, singular=(i != 0)).u for i, s in enumerate(sources))
+    sources = pattern.sources()
 
     def total(X):
-        f = field(X, sources, slab, eps, L)
+        f = field(X, sources, pattern.slab, eps, pattern.L)
         return f.grad, f["q"]
 
-    c = taylor_coefficients(regular_u, eps, rho0)
+    c = pattern_taylor_coefficients(pattern, eps, rho0_fraction)
     return finite_part_energy(total, c, eps, width, depth, rho0, n_theta, n_r)

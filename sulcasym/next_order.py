@@ -134,6 +134,18 @@ with it transparent to the dipole, about 2.39 at zero amplitude,
 pairs are consistent with it once an ``h**5`` term is allowed (median 2.07 over 22 pairs; 1.62
 over ``h <= 0.05`` without it; ``benchmarks/degree3_residuals.py``). It is an argument here, not a cached constant.
 
+**The degree-4 field: an ``h**5`` term** (docs/next_order.md, "The degree-4 field"). The
+degree-4 part of the dipoles' regular field, ``S_4 h**2 F_4`` (:attr:`NextOrderResult.degree4_amplitude`,
+``S_4 = a c_4``), couples to the crease at ``h**5``; its dipole-dipole cubic term is bounded at
+the sulcus and already in ``J``, and its logarithm comes with the crease's quadrupole
+(:func:`inner.sulcus.far_field_response.degree4_log_coefficient`). So ``eps_0`` gains
+``(lambda4 - l4 ln(1/h)) S_4 h**5`` (:meth:`NextOrderResult.quintic_term`). ``lambda4`` is the
+crease's constant; the FE's branch pairs give 3.5 (2.9-4.7 over 23 pairs) without the
+logarithm and 7.1 (6.5-8.2) with it, the bonded-minus-sliding pairs 3.57 and 7.0. Narrow
+cells have ``S_4 ~ 0`` (the even degrees of a periodic row vanish as ``L -> 0``, as ``Mq``
+does), so their ``h**5`` is in terms not computed here (the depth term's cross terms with the
+``h**4`` ones, the quadrupoles' own cubic energy).
+
 **Against the FE** (docs/next_order.md, "Resolved fits"). The slab FE's energy-route branches
 bear out both terms once their own ``eps_c`` error and their ``h**4, h**5`` terms are fitted
 (:func:`sulcasym.finite_depth.resolved_fits`): one ``b`` for all wide cells is -0.55 (-0.70 ..
@@ -152,7 +164,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from outer.halfspace import degree3_coupling
-from outer.cubic import pattern_cubic_energy
+from outer.cubic import pattern_cubic_energy, pattern_taylor_coefficients
 from outer.layer import Source, interaction_matrices, interaction_matrix, moment_per_amplitude, source_field
 from outer.thresholds import check_flat_stable
 
@@ -193,6 +205,7 @@ class NextOrderResult:
     inverse_alpha_strain_derivative: float = float("nan")
     degree3_amplitude: float = float("nan")
     cubic_energy_coefficient: float = float("nan")
+    degree4_amplitude: float = float("nan")
     gauge: str = DEPTH_GAUGE
 
     def kappa_with(self, b: float) -> float:
@@ -246,6 +259,20 @@ class NextOrderResult:
         :meth:`energy_zero_strain` with ``resummed=True``. NaN unless ``J`` was computed."""
         h = np.asarray(h, dtype=float)
         return (0.5 * self.degree3_amplitude * (kappa3 + c1 * np.log(1.0 / h)) + self.cubic_energy_coefficient) * h**4
+
+    def quintic_term(self, h, lambda4: float, log_coefficient: float = 0.0) -> np.ndarray:
+        """The degree-4 ``h**5`` term of ``eps_0``: ``(lambda4 - l4 ln(1/h)) S_4 h**5`` with
+        ``S_4`` = :attr:`degree4_amplitude` (``a c_4``, the degree-4 part of the dipoles'
+        regular field at the sulcus; ``next_order(..., cubic=True)``), ``l4`` =
+        ``log_coefficient`` (derived: :func:`inner.sulcus.far_field_response.degree4_log_coefficient`,
+        +1.30; 0 for the term without its logarithm) and ``lambda4`` the crease's constant
+        (module notes, "The degree-4 field"), read from the FE's supported branch pairs in
+        ``benchmarks/degree3_residuals.py`` (3.5 without the logarithm, 7.1 with it): not
+        derived, and not yet measured with the inner solver. Add it to
+        :meth:`energy_zero_strain` (``resummed=True``) with :meth:`quartic_term`. NaN unless
+        ``S_4`` was computed."""
+        h = np.asarray(h, dtype=float)
+        return (lambda4 - log_coefficient * np.log(1.0 / h)) * self.degree4_amplitude * h**5
 
     def leading_order_depth_limit(self, tol: float = 0.05) -> float:
         """Depth below which ``h**2 = alpha delta`` holds to ``tol``: ``|kappa h**3| <= tol
@@ -316,7 +343,9 @@ def next_order(L: float, support: str = "sliding", faces: str = "one",
     if not cubic:
         return result
     J = pattern_cubic_energy(pattern, c.eps_c)
-    return replace(result, cubic_energy_coefficient=-(c.a**2 / moment_per_amplitude(c.eps_c)) * J)
+    c4 = pattern_taylor_coefficients(pattern, c.eps_c)[4]
+    return replace(result, cubic_energy_coefficient=-(c.a**2 / moment_per_amplitude(c.eps_c)) * J,
+                   degree4_amplitude=c.a * float(c4))
 
 
 def expand(pattern, slab, dipoles: list, pin: tuple[float, float] | None, c: InnerConstants,

@@ -128,3 +128,23 @@ def test_next_order_carries_the_cubic_coefficient():
     want = (0.5 * t.degree3_amplitude * (1.7 - 1.9 * np.log(1 / h)) + t.cubic_energy_coefficient) * h**4
     assert float(t.quartic_term(h, 1.7, -1.9)) == pytest.approx(want, rel=1e-12)
     assert np.isnan(next_order(2.0, "sliding", "one", C).cubic_energy_coefficient)
+
+
+@pytest.mark.parametrize("key", [("bonded", 4.0, "one"), ("free", 1.0, "both")])
+def test_degree4_amplitude_is_the_face_polynomials(key):
+    # reason: S_4 = a c_4 comes from the half-circle fit of the regular field (all components,
+    # 15 degrees). An independent reading: on the face X2 = 0 a degree-n solution has u2 ~ X1^n
+    # (homogeneous, even), so the X1^4 coefficient of the regular u2 along the face, fitted
+    # by an even polynomial of degree 12 on |X1| <= 0.12, is c_4 u2(F_4)(1, 0). The two must
+    # agree to 1e-4 relative (measured: 3e-9 and 1.5e-7), and next_order must carry a c_4.
+    p = Pattern(*key)
+    srcs = p.sources()
+    x = np.linspace(-0.12, 0.12, 121)
+    X = np.stack([x, np.zeros_like(x)])
+    u2 = sum(source_field(X, s, p.slab, EPS, p.L, singular=(i != 0)).u for i, s in enumerate(srcs))[1]
+    co = np.polynomial.polynomial.polyfit(x, u2, 12)
+    c4_face = co[4] / float(homogeneous_solution(4, np.array([1.0, 0.0]), EPS).u[1])
+    t = next_order(p.L, p.support, p.faces, C, cubic=True)
+    assert t.degree4_amplitude == pytest.approx(C.a * c4_face, rel=1e-4)
+    assert float(t.quintic_term(0.02, 3.0)) == pytest.approx(3.0 * t.degree4_amplitude * 0.02**5, rel=1e-12)
+    assert np.isnan(next_order(p.L, p.support, p.faces, C).degree4_amplitude)

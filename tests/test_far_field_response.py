@@ -216,3 +216,44 @@ def test_kappa3_does_not_depend_on_the_arc_once_depths_are_referred():
     raw = np.array([_committed_kappa3(n, t, refer=False)[0] for n, t in runs])
     assert abs(np.polyfit(th, k, 1)[0]) < 0.06
     assert np.polyfit(th, raw, 1)[0] > 0.06  # the bias the referral removes is there
+
+
+def test_degree4_log_is_the_annulus_integral_and_the_disc_terms_are_pinned():
+    # reason: the degree-4 response's logarithm is claimed to be the (dipole, quadrupole,
+    # degree-4) cubic term, homogeneous of degree -2: its integral over the half annulus
+    # 0.1 < r < 0.4 (polar Gauss rule, independent of the trapezoid in theta) must be J_q
+    # ln 4 to 1e-8, and l4 = b J_q / m (+1.303 at b = -0.382; a sign or the factor 6 moves it
+    # by 100%). The disc's dipole term Y4 = int 3 T(F, F, F_4) over the unit disc is the
+    # angular integral times R = 1 (integrand ~ r^-1; the mesh quadrature misses the tip
+    # region: 0.3% on 8 sectors); P and Q_d are pinned to 1% at the values the docs quote
+    # (-1.459, +1.270), 6 and 8 sectors agreeing to 3e-3.
+    from inner.sulcus.domain import SulcusDomain
+    from inner.sulcus.far_field_response import (degree4_disc_terms, degree4_log_coefficient,
+                                                 degree4_quadrupole_angular_integral)
+    from outer.cubic import trilinear
+    from outer.layer import moment_per_amplitude
+
+    eps, a, b = 0.35252, -1.058, -0.382
+    Jq = degree4_quadrupole_angular_integral(eps)
+    xr, wr = np.polynomial.legendre.leggauss(24)
+    xt, wt = np.polynomial.legendre.leggauss(64)
+    r = 0.25 + 0.15 * xr
+    th = -0.5 * np.pi + 0.5 * np.pi * xt
+    R, T = np.meshgrid(r, th, indexing="ij")
+    X = np.stack([(R * np.cos(T)).ravel(), (R * np.sin(T)).ravel()])
+    f = [homogeneous_solution(k, X, eps) for k in (-1, -2, 4)]
+    val = 6.0 * trilinear(*[(x.grad, x.q) for x in f]).reshape(R.shape)
+    annulus = float(np.einsum("i,j,ij->", 0.15 * wr * r, 0.5 * np.pi * wt, val))
+    assert annulus == pytest.approx(Jq * np.log(4.0), rel=1e-8)
+    assert degree4_log_coefficient(b, eps) == pytest.approx(b * Jq / moment_per_amplitude(eps), rel=1e-12)
+    assert degree4_log_coefficient(b, eps) == pytest.approx(1.303, abs=0.01)
+    th = np.linspace(-np.pi, 0.0, 2001)
+    Xc = np.stack([np.cos(th), np.sin(th)])
+    fc = [homogeneous_solution(k, Xc, eps) for k in (-1, -1, 4)]
+    ang = float(np.trapezoid(3.0 * trilinear(*[(x.grad, x.q) for x in fc]), th))
+    terms = [degree4_disc_terms(SulcusDomain(QuarterDiscSpec(R=1.0, r_min=1e-5, n_theta=n, aspect=1.5)), eps, a, b)
+             for n in (6, 8)]
+    assert terms[1]["Y4"] == pytest.approx(ang, rel=5e-3)
+    for k in ("P", "Q_d"):
+        assert terms[0][k] == pytest.approx(terms[1][k], rel=3e-3)
+    assert terms[1]["P"] == pytest.approx(-1.459, rel=1e-2) and terms[1]["Q_d"] == pytest.approx(1.270, rel=1e-2)

@@ -64,6 +64,22 @@ part to ``h_in``. Without that the fitted ``c0`` carries an ``O(h)`` bias that m
 per unit ``theta`` against the disc terms' 0.093, and with ``h_in`` it is flat (the
 implied ``kappa_3`` within +-0.06 over ``theta = 0 .. 4``).
 
+**The degree-4 field.** ``S F_4`` is ``S h**3 F_4(Y)`` in inner units. The cubic term with
+the dipole twice, ``3 T(F, F, F_4)``, has the integrand ``~ r**-1`` (``dA = r dr``): it is
+bounded at the crease and grows with the region, so in a slab it is part of the outer cubic
+energy ``J`` (:mod:`outer.cubic`), and in a disc of radius ``R`` it adds ``S a**2 h**4 R Y_4``
+(``Y_4`` its integral over the unit disc). The logarithm moves to the crease's quadrupole: ``6
+T(F_-1, F_-2, F_4)`` with ``b h**3 F_-2`` is homogeneous of degree ``-2``, so the crease's
+energy in the field is ``-m a S h**5 (lambda4 - l4 ln(1/h))`` with ``l4 = b J_q/m``
+(:func:`degree4_log_coefficient`, the logarithm referred to unit length) and ``lambda4`` the
+crease's own constant. In a slab whose dipoles' regular field has the degree-4 amplitude
+``S_4`` this adds ``(lambda4 - l4 ln(1/h)) S_4 h**5`` to ``eps_0``
+(:meth:`sulcasym.next_order.NextOrderResult.quintic_term`). ``lambda4`` is read from the FE's
+branch pairs (docs/next_order.md, "The degree-4 field"); in a disc its branch is
+``odd/(S h**2) = P R + (5/2) lambda4 h - (l4/2) h (5 ln(R/h) - 1) + Q_d h`` with ``P`` and
+``Q_d`` the disc's own terms (dipole and quadrupole images, docs/next_order.md), which is
+how the inner solver's check there is read.
+
 A degree-0 field (``n = 0``, a rigid
 translation) must leave the branch unchanged when ``h`` is measured from the translated surface:
 :func:`response_branches` with ``degree=0`` checks the depth renormalisation's premise.
@@ -85,7 +101,8 @@ from .domain import SulcusDomain
 from .domain_correction import dirichlet_image
 
 __all__ = ["DrivenSulcusDomain", "degree2_coupling", "degree3_coupling", "degree3_angular_integral",
-           "degree3_log_slope", "degree2_threshold_slope", "disc_image_integrals", "disc_c0", "kappa3_from_disc",
+           "degree3_log_slope", "degree4_quadrupole_angular_integral", "degree4_log_coefficient",
+           "degree2_threshold_slope", "disc_image_integrals", "degree4_disc_terms", "disc_c0", "kappa3_from_disc",
            "response_branches", "ResponseBranches"]
 
 
@@ -190,6 +207,26 @@ def degree3_log_slope(a: float, eps_c: float) -> float:
     return 2.0 * a * degree3_angular_integral(eps_c) / moment_per_amplitude(eps_c)
 
 
+def degree4_quadrupole_angular_integral(eps: float, n: int = 2001) -> float:
+    """``J_q = int_{-pi}^{0} r**2 6 T(F_-1, F_-2, F_4) dtheta`` at any ``r`` (the integrand is
+    homogeneous of degree ``-2``): the angular part of the cubic Lagrangian's (dipole,
+    quadrupole, degree-4) term, whose radial integral is the logarithm of the crease's
+    degree-4 response (module notes, "The degree-4 field"). Trapezoid rule, as
+    :func:`degree3_angular_integral`."""
+    th = np.linspace(-np.pi, 0.0, n)
+    X = np.stack([np.cos(th), np.sin(th)])
+    f = [homogeneous_solution(k, X, eps) for k in (-1, -2, 4)]
+    return float(np.trapezoid(6.0 * trilinear(*[(x.grad, x.q) for x in f]), th))
+
+
+def degree4_log_coefficient(b: float, eps_c: float) -> float:
+    """``l4 = b J_q / m``: the energy route's degree-4 term is ``(lambda4 - l4 ln(1/h)) S_4
+    h**5`` (:meth:`sulcasym.next_order.NextOrderResult.quintic_term`), ``J_q`` =
+    :func:`degree4_quadrupole_angular_integral`, ``m`` the dipole's moment per unit amplitude
+    (module notes, "The degree-4 field"). +1.30 at ``b = -0.382``."""
+    return b * degree4_quadrupole_angular_integral(eps_c) / moment_per_amplitude(eps_c)
+
+
 def disc_image_integrals(dom: SulcusDomain, eps: float) -> tuple[float, float]:
     """``X1 = int 3 T(F, G, F_3)`` and ``X2 = int 3 T(G, G, F_3)`` over the half disc of
     ``dom`` (both halves), ``F = F_-1``, ``G`` the regular field equal to ``F`` on the arc
@@ -206,6 +243,40 @@ def disc_image_integrals(dom: SulcusDomain, eps: float) -> tuple[float, float]:
     X1 = 2.0 * float(np.sum(3.0 * trilinear(F, G, T3) * s.dx))
     X2 = 2.0 * float(np.sum(3.0 * trilinear(G, G, T3) * s.dx))
     return X1, X2
+
+
+def degree4_disc_terms(dom: SulcusDomain, eps: float, a: float, b: float) -> dict:
+    """The disc's own terms in the degree-4 response of a crease whose arc is transparent to
+    its dipole (module notes, "The degree-4 field"), on ``dom``'s mesh (unit radius; ``P``
+    scales with ``R``): the branch is ``odd/(S h**2) = P R + (5/2) lambda4 h - (l4/2) h (5
+    ln(R/h) - 1) + Q_d h`` with
+
+    - ``P = (2a/m) (X1 - Y4)``: ``Y4 = int 3 T(F, F, F_4)`` (the dipole's cubic term, bounded at
+      the crease) and ``X1 = int 3 T(F, G, F_4)`` (the arc data moving with ``h``, as for degree
+      3), ``G`` the regular field equal to ``F = F_-1`` on the arc;
+    - ``Q_d = (b/2m) [5 Xq + 2 (Xqd - Xgg)]``: the quadrupole's image ``G_q`` (the arc is not
+      transparent to it), ``Xq = int 6 T(F, G_q, F_4)``, ``Xqd = int 6 T(F_-2, G, F_4)``, ``Xgg
+      = int 6 T(G, G_q, F_4)``.
+
+    All integrals over both halves, by quadrature on the mesh (the integrands are integrable at
+    the tip)."""
+    s = dom.space
+    m = moment_per_amplitude(eps)
+
+    def image(degree):
+        z = dirichlet_image(dom, eps, degree)
+        return -s.grad_u(z), -s.pressure(z)
+
+    G, Gq = image(-1), image(-2)
+    F, Fq, T4 = [(f.grad, f.q) for f in (homogeneous_solution(k, s.xq, eps) for k in (-1, -2, 4))]
+
+    def integral(c, x, y, z):
+        return 2.0 * c * float(np.sum(trilinear(x, y, z) * s.dx))
+
+    Y4, X1 = integral(3.0, F, F, T4), integral(3.0, F, G, T4)
+    Xq, Xqd, Xgg = integral(6.0, F, Gq, T4), integral(6.0, Fq, G, T4), integral(6.0, G, Gq, T4)
+    return {"Y4": Y4, "X1": X1, "Xq": Xq, "Xqd": Xqd, "Xgg": Xgg, "P": 2.0 * a / m * (X1 - Y4),
+            "Q_d": b / (2.0 * m) * (5.0 * Xq + 2.0 * (Xqd - Xgg))}
 
 
 def disc_c0(rows, c1: float, a: float, d0: float, theta: float = 0.0, h_min: float = 0.0) -> float:

@@ -1,0 +1,88 @@
+"""The isolated sulcus in a degree-4 far field: a check of the ``h**5`` term's constant.
+
+Runs :func:`inner.sulcus.far_field_response.response_branches` with ``degree=4`` (arc data
+``A(eps) X + S F_4(X; eps)``, the field following the strain) in the unit disc, the arc
+transparent to the crease's dipole (it also holds ``a h**2 F_-1``, so the dipole has no image),
+both signs of each ``S``, and fits the odd part of the shift per amplitude and lower depth
+``h_min``, with ``P`` held at its prediction (and, as a check of it, free):
+
+    odd/(S h**2) + (l4/2) h (5 ln(1/h) - 1) = P + (5/2) lambda4 h + Q_d h,
+
+with the derived log coefficient ``l4`` (:func:`inner.sulcus.far_field_response.degree4_log_coefficient`)
+and the disc's own terms ``P`` (predicted, a check of the bookkeeping) and ``Q_d`` (the
+quadrupole's image) from :func:`inner.sulcus.far_field_response.degree4_disc_terms`. The
+``lambda4`` here is the constant of :meth:`sulcasym.next_order.NextOrderResult.quintic_term`
+with its logarithm; the FE's bonded-minus-sliding pairs give 7.25 (``benchmarks/degree3_residuals.py``).
+The signal is small (``S h**3``: ``2e-7 .. 1e-5`` in ``eps``), so the fit depends on the
+amplitude, the window and the mesh: this is a check of sign and order, not a measurement.
+
+    python benchmarks/inner_degree4_response.py [--n-theta 12] [--sr3 0.005 0.01 0.02] [--out FILE.json]
+
+Single-threaded; about 50 s per amplitude sign with 12 sectors (one core, the other busy).
+"""
+
+import argparse
+import json
+import sys
+import time
+
+import numpy as np
+
+from inner.sulcus.domain import SulcusDomain
+from inner.sulcus.far_field_response import degree4_disc_terms, degree4_log_coefficient, response_branches
+from outer.fe.mesh import QuarterDiscSpec
+from sulcasym.constants import load_cached_constants
+
+DEPTHS = (0.05, 0.04, 0.035, 0.03, 0.025, 0.02, 0.015)
+H_MINS = (0.015, 0.02, 0.025)
+
+
+def fit(h, y, l4: float, P: float, Q_d: float, h_min: float) -> dict:
+    """``lambda4`` of ``y = odd/(S h**2)`` (unit disc) over ``h >= h_min``, with ``P`` held at
+    the disc term ``P`` (``lambda4``, least squares) and with ``P`` free (``P_fit``,
+    ``lambda4_P_free``)."""
+    h, y = np.asarray(h, float), np.asarray(y, float)
+    m = h >= h_min - 1e-12
+    rhs = (y + 0.5 * l4 * h * (5.0 * np.log(1.0 / h) - 1.0))[m]
+    c, *_ = np.linalg.lstsq(np.column_stack([np.ones(m.sum()), h[m]]), rhs, rcond=None)
+    q = float(np.sum((rhs - P) * h[m]) / np.sum(h[m] ** 2))
+    return {"h_min": h_min, "lambda4": (q - Q_d) / 2.5, "rms": float(np.sqrt(np.mean((rhs - P - q * h[m]) ** 2))),
+            "P_fit": float(c[0]), "lambda4_P_free": float((c[1] - Q_d) / 2.5)}
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--n-theta", type=int, default=12, help="sectors of the disc mesh")
+    p.add_argument("--sr3", type=float, nargs="+", default=[0.005, 0.01, 0.02], help="amplitudes S R^3")
+    p.add_argument("--out", default=None, help="write the branches and fits to this JSON file")
+    args = p.parse_args(argv)
+    t0 = time.perf_counter()
+    c = load_cached_constants()
+    spec = QuarterDiscSpec(R=1.0, r_min=1e-5, n_theta=args.n_theta, aspect=1.5)
+    seed = QuarterDiscSpec(R=1.0, r_min=1e-3, n_theta=4, aspect=1.5)
+    br = response_branches(spec, args.sr3, depths=DEPTHS, degree=4, seed_spec=seed, eps_ref=None,
+                           transparent_a=c.a, progress=lambda s: print(s, file=sys.stderr, flush=True))
+    terms = degree4_disc_terms(SulcusDomain(spec), c.eps_c, c.a, c.b)
+    l4 = degree4_log_coefficient(c.b, c.eps_c)
+    h = np.array(DEPTHS)
+    print(f"disc terms (unit disc, {args.n_theta} sectors): P = {terms['P']:+.3f} (predicted), Q_d = {terms['Q_d']:+.3f}; "
+          f"l4 = {l4:+.3f} (derived)")
+    fits = {}
+    for S in args.sr3:
+        y = br.odd_shift(S) / (S * h**2)
+        fits[f"S R^3 = {S:g}"] = rows = [fit(h, y, l4, terms["P"], terms["Q_d"], hm) for hm in H_MINS]
+        print(f"S R^3 = {S:g}: odd/(S h^2) = {' '.join(f'{v:+.3f}' for v in y)}")
+        for r in rows:
+            print(f"    h >= {r['h_min']:.3f}: lambda4 = {r['lambda4']:+.2f} (P held, rms {r['rms']:.3f}); "
+                  f"P free: P = {r['P_fit']:+.3f}, lambda4 = {r['lambda4_P_free']:+.2f}")
+    if args.out:
+        with open(args.out, "w") as f:
+            json.dump({"command": "python benchmarks/inner_degree4_response.py " + " ".join(sys.argv[1:] if argv is None else argv),
+                       "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), "seconds": time.perf_counter() - t0,
+                       "n_theta": args.n_theta, "depths": list(DEPTHS), "eps": {str(k): list(v) for k, v in br.eps.items()},
+                       "disc_terms": terms, "l4": l4, "fits": fits}, f, indent=1)
+    print(f"{time.perf_counter() - t0:.0f} s", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
