@@ -107,16 +107,22 @@ class Theory(dict):
 WIDE = (0.003, 0.08)
 
 
+def lever_pairs(runs, theory: Theory, amplitude: str):
+    """The pairs of :func:`face_difference.pairs` whose difference in the theory's attribute
+    ``amplitude`` is at least 1: ``(label, key_a, key_b, theory_a, theory_b, difference, h,
+    eps_0,a - eps_0,b)``."""
+    for label, ka, kb in fd.pairs(runs):
+        ta, tb = theory[ka[:3]], theory[kb[:3]]
+        dA = getattr(ta, amplitude) - getattr(tb, amplitude)
+        if abs(dA) >= 1.0:
+            yield (label, ka, kb, ta, tb, dA) + fd.pair_difference(runs, ka, kb)
+
+
 def pair_fits(runs, theory: Theory, c0: float, c1: float) -> list:
     """Per pair with ``|dS3| >= 1``: ``(label, key_a, key_b, A, l, gamma, kappa_3, kappa_3
     with an h**5 term over WIDE, its C5/(dS3/2))``."""
     out = []
-    for label, ka, kb in fd.pairs(runs):
-        ta, tb = theory[ka[:3]], theory[kb[:3]]
-        dS3 = ta.degree3_amplitude - tb.degree3_amplitude
-        if abs(dS3) < 1.0:
-            continue
-        h, d = fd.pair_difference(runs, ka, kb)
+    for label, ka, kb, ta, tb, dS3, h, d in lever_pairs(runs, theory, "degree3_amplitude"):
         A = pair_constant(h, d, ta, tb, c1)
         A5, C5 = pair_constant(h, d, ta, tb, c1, WIDE, fifth=True)
         ell = implied_cutoff(A, dS3, c0, c1)
@@ -132,12 +138,7 @@ def degree4_fits(runs, theory: Theory, kappa3: float, c1: float, l4: float, wind
     l ln(1/h)) dS4 h**5`` with ``l = 0`` and ``l = l4`` (the derived log), least squares
     relative to ``h**2`` over ``window``."""
     out = []
-    for label, ka, kb in fd.pairs(runs):
-        ta, tb = theory[ka[:3]], theory[kb[:3]]
-        dS4 = ta.degree4_amplitude - tb.degree4_amplitude
-        if abs(dS4) < 1.0:
-            continue
-        h, d = fd.pair_difference(runs, ka, kb)
+    for label, ka, kb, ta, tb, dS4, h, d in lever_pairs(runs, theory, "degree4_amplitude"):
         m = (h >= window[0]) & (h <= window[1])
         hm = h[m]
         law = (ta.energy_zero_strain(hm, 0.0, resummed=True) + ta.quartic_term(hm, kappa3, c1)
