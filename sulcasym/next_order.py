@@ -131,7 +131,7 @@ constant in that referral, measured with the inner solver in discs whose own ter
 (:func:`inner.sulcus.far_field_response.kappa3_from_disc`: +2.30 with the arc clamped, +2.34
 with it transparent to the dipole, about 2.39 at zero amplitude,
 ``benchmarks/inner_degree3_response.py``); the FE's branch
-pairs are consistent with it once an ``h**5`` term is allowed (median 2.07 over 22 pairs; 1.62
+pairs are consistent with it once an ``h**5`` term is allowed (median 2.09 over 23 pairs; 1.63
 over ``h <= 0.05`` without it; ``benchmarks/degree3_residuals.py``). It is an argument here, not a cached constant.
 
 **The degree-4 field: an ``h**5`` term** (docs/next_order.md, "The degree-4 field"). The
