@@ -29,25 +29,13 @@ import time
 import numpy as np
 
 from inner.sulcus.domain import SulcusDomain
-from inner.sulcus.far_field_response import degree4_disc_terms, degree4_log_coefficient, response_branches
+from inner.sulcus.far_field_response import (degree4_disc_terms, degree4_log_coefficient, degree4_response_fit,
+                                             response_branches)
 from outer.fe.mesh import QuarterDiscSpec
 from sulcasym.constants import load_cached_constants
 
 DEPTHS = (0.05, 0.04, 0.035, 0.03, 0.025, 0.02, 0.015)
 H_MINS = (0.015, 0.02, 0.025)
-
-
-def fit(h, y, l4: float, P: float, Q_d: float, h_min: float) -> dict:
-    """``lambda4`` of ``y = odd/(S h**2)`` (unit disc) over ``h >= h_min``, with ``P`` held at
-    the disc term ``P`` (``lambda4``, least squares) and with ``P`` free (``P_fit``,
-    ``lambda4_P_free``)."""
-    h, y = np.asarray(h, float), np.asarray(y, float)
-    m = h >= h_min - 1e-12
-    rhs = (y + 0.5 * l4 * h * (5.0 * np.log(1.0 / h) - 1.0))[m]
-    c, *_ = np.linalg.lstsq(np.column_stack([np.ones(m.sum()), h[m]]), rhs, rcond=None)
-    q = float(np.sum((rhs - P) * h[m]) / np.sum(h[m] ** 2))
-    return {"h_min": h_min, "lambda4": (q - Q_d) / 2.5, "rms": float(np.sqrt(np.mean((rhs - P - q * h[m]) ** 2))),
-            "P_fit": float(c[0]), "lambda4_P_free": float((c[1] - Q_d) / 2.5)}
 
 
 def main(argv=None):
@@ -70,7 +58,7 @@ def main(argv=None):
     fits = {}
     for S in args.sr3:
         y = br.odd_shift(S) / (S * h**2)
-        fits[f"S R^3 = {S:g}"] = rows = [fit(h, y, l4, terms["P"], terms["Q_d"], hm) for hm in H_MINS]
+        fits[f"S R^3 = {S:g}"] = rows = [degree4_response_fit(h, y, l4, terms["P"], terms["Q_d"], hm) for hm in H_MINS]
         print(f"S R^3 = {S:g}: odd/(S h^2) = {' '.join(f'{v:+.3f}' for v in y)}")
         for r in rows:
             print(f"    h >= {r['h_min']:.3f}: lambda4 = {r['lambda4']:+.2f} (P held, rms {r['rms']:.3f}); "

@@ -136,12 +136,16 @@ over ``h <= 0.05`` without it; ``benchmarks/degree3_residuals.py``). It is an ar
 
 **The degree-4 field: an ``h**5`` term** (docs/next_order.md, "The degree-4 field"). The
 degree-4 part of the dipoles' regular field, ``S_4 h**2 F_4`` (:attr:`NextOrderResult.degree4_amplitude`,
-``S_4 = a c_4``), couples to the crease at ``h**5``; its dipole-dipole cubic term is bounded at
-the sulcus and already in ``J``, and its logarithm comes with the crease's quadrupole
-(:func:`inner.sulcus.far_field_response.degree4_log_coefficient`). So ``eps_0`` gains
-``(lambda4 - l4 ln(1/h)) S_4 h**5`` (:meth:`NextOrderResult.quintic_term`). ``lambda4`` is the
-crease's constant; the FE's branch pairs give 3.5 (2.9-4.7 over 23 pairs) without the
-logarithm and 7.1 (6.5-8.2) with it, the bonded-minus-sliding pairs 3.57 and 7.0. Narrow
+``S_4 = a c_4``), couples to the crease at ``h**5``; its dipole-dipole cubic term is integrable
+at the sulcus (an ``h**4`` piece already in ``J``), and its logarithm proportional to ``S_4``
+comes with the crease's quadrupole (:func:`inner.sulcus.far_field_response.degree4_log_coefficient`).
+So ``eps_0`` gains ``(lambda4 - l4 ln(1/h)) S_4 h**5`` (:meth:`NextOrderResult.quintic_term`).
+``lambda4`` is the crease's constant: the FE's branch pairs give 3.47 (2.93-4.66 over 23
+pairs) without the logarithm and 7.07 with it (the 9 bonded-minus-sliding pairs 3.63 and
+7.25); the inner solver gives 8.5 with the logarithm (5.4-7.6 with its disc term free;
+``benchmarks/inner_degree4_response.py``). Other ``h**5 ln(1/h)`` terms (the depth term's
+referral of the ``h**4`` log, the quadrupoles' degree-3 field) and the slab's finite part of
+this one are not computed. Narrow
 cells have ``S_4 ~ 0`` (the even degrees of a periodic row vanish as ``L -> 0``, as ``Mq``
 does), so their ``h**5`` is in terms not computed here (the depth term's cross terms with the
 ``h**4`` ones, the quadrupoles' own cubic energy).
@@ -266,9 +270,9 @@ class NextOrderResult:
         regular field at the sulcus; ``next_order(..., cubic=True)``), ``l4`` =
         ``log_coefficient`` (derived: :func:`inner.sulcus.far_field_response.degree4_log_coefficient`,
         +1.30; 0 for the term without its logarithm) and ``lambda4`` the crease's constant
-        (module notes, "The degree-4 field"), read from the FE's supported branch pairs in
-        ``benchmarks/degree3_residuals.py`` (3.5 without the logarithm, 7.1 with it): not
-        derived, and not yet measured with the inner solver. Add it to
+        (module notes, "The degree-4 field"): not derived; the FE's supported branch pairs give
+        3.63 without the logarithm and 7.25 with it (``benchmarks/degree3_residuals.py``), the
+        inner solver 8.5 with it (``benchmarks/inner_degree4_response.py``). Add it to
         :meth:`energy_zero_strain` (``resummed=True``) with :meth:`quartic_term`. NaN unless
         ``S_4`` was computed."""
         h = np.asarray(h, dtype=float)

@@ -147,4 +147,7 @@ def test_degree4_amplitude_is_the_face_polynomials(key):
     t = next_order(p.L, p.support, p.faces, C, cubic=True)
     assert t.degree4_amplitude == pytest.approx(C.a * c4_face, rel=1e-4)
     assert float(t.quintic_term(0.02, 3.0)) == pytest.approx(3.0 * t.degree4_amplitude * 0.02**5, rel=1e-12)
+    # with the log (l4 > 0 lowers the constant as h falls): (lambda4 - l4 ln(1/h)) S_4 h^5
+    want = (3.0 - 1.3 * np.log(50.0)) * t.degree4_amplitude * 0.02**5
+    assert float(t.quintic_term(0.02, 3.0, 1.3)) == pytest.approx(want, rel=1e-12)
     assert np.isnan(next_order(p.L, p.support, p.faces, C).degree4_amplitude)

@@ -226,7 +226,7 @@ def test_degree4_log_is_the_annulus_integral_and_the_disc_terms_are_pinned():
     # by 100%). The disc's dipole term Y4 = int 3 T(F, F, F_4) over the unit disc is the
     # angular integral times R = 1 (integrand ~ r^-1; the mesh quadrature misses the tip
     # region: 0.3% on 8 sectors); P and Q_d are pinned to 1% at the values the docs quote
-    # (-1.459, +1.270), 6 and 8 sectors agreeing to 3e-3.
+    # (-1.462, +1.269 on 12 sectors; -1.459, +1.270 on 8), 6 and 8 sectors agreeing to 3e-3.
     from inner.sulcus.domain import SulcusDomain
     from inner.sulcus.far_field_response import (degree4_disc_terms, degree4_log_coefficient,
                                                  degree4_quadrupole_angular_integral)
@@ -257,3 +257,36 @@ def test_degree4_log_is_the_annulus_integral_and_the_disc_terms_are_pinned():
     for k in ("P", "Q_d"):
         assert terms[0][k] == pytest.approx(terms[1][k], rel=3e-3)
     assert terms[1]["P"] == pytest.approx(-1.459, rel=1e-2) and terms[1]["Q_d"] == pytest.approx(1.270, rel=1e-2)
+
+
+def test_degree4_fit_recovers_a_known_constant_and_the_committed_value():
+    # reason: lambda4 is read from the disc's branch through degree4_response_fit, whose model
+    # is odd/(S h^2) = P + (5/2) lambda4 h - (l4/2) h (5 ln(1/h) - 1) + Q_d h (written out here
+    # independently). A synthetic branch with lambda4 = 6 must give 6 back to 1e-9 both with P
+    # held and free (a factor 2 for 5/2 or a flipped log sign gives 7.5 or more). The committed
+    # run (docs/data/next_order/degree4_response.json) refitted must reproduce its own 8.53 at
+    # S R^3 = 0.01, h >= 0.015 (1e-6), and S R^3 = 0.005 must agree with 0.01 to 0.2 (the
+    # amplitude-converged reading the docs quote; measured 8.63 against 8.53).
+    import json
+    import pathlib
+
+    from inner.sulcus.far_field_response import degree4_response_fit
+
+    h = np.array([0.05, 0.04, 0.035, 0.03, 0.025, 0.02, 0.015])
+    P, Qd, l4, lam = -1.46, 1.27, 1.30, 6.0
+    y = P + 2.5 * lam * h - 0.5 * l4 * h * (5.0 * np.log(1.0 / h) - 1.0) + Qd * h
+    f = degree4_response_fit(h, y, l4, P, Qd, 0.015)
+    assert f["lambda4"] == pytest.approx(lam, abs=1e-9) and f["lambda4_P_free"] == pytest.approx(lam, abs=1e-9)
+    assert f["P_fit"] == pytest.approx(P, abs=1e-9) and f["rms"] < 1e-12
+    d = json.loads((pathlib.Path(__file__).parents[1] / "docs" / "data" / "next_order"
+                    / "degree4_response.json").read_text())
+    hd, t = np.array(d["depths"]), d["disc_terms"]
+    eps = {float(k): np.array(v) for k, v in d["eps"].items()}
+
+    def refit(S):
+        y = 0.5 * (eps[S] - eps[-S]) / (S * hd**2)
+        return degree4_response_fit(hd, y, d["l4"], t["P"], t["Q_d"], 0.015)["lambda4"]
+
+    stored = next(r["lambda4"] for r in d["fits"]["S R^3 = 0.01"] if r["h_min"] == 0.015)
+    assert refit(0.01) == pytest.approx(stored, abs=1e-6) and stored == pytest.approx(8.53, abs=0.01)
+    assert abs(refit(0.005) - refit(0.01)) < 0.2

@@ -66,7 +66,7 @@ implied ``kappa_3`` within +-0.06 over ``theta = 0 .. 4``).
 
 **The degree-4 field.** ``S F_4`` is ``S h**3 F_4(Y)`` in inner units. The cubic term with
 the dipole twice, ``3 T(F, F, F_4)``, has the integrand ``~ r**-1`` (``dA = r dr``): it is
-bounded at the crease and grows with the region, so in a slab it is part of the outer cubic
+integrable at the crease and grows with the region, so in a slab it is part of the outer cubic
 energy ``J`` (:mod:`outer.cubic`), and in a disc of radius ``R`` it adds ``S a**2 h**4 R Y_4``
 (``Y_4`` its integral over the unit disc). The logarithm moves to the crease's quadrupole: ``6
 T(F_-1, F_-2, F_4)`` with ``b h**3 F_-2`` is homogeneous of degree ``-2``, so the crease's
@@ -102,7 +102,7 @@ from .domain_correction import dirichlet_image
 
 __all__ = ["DrivenSulcusDomain", "degree2_coupling", "degree3_coupling", "degree3_angular_integral",
            "degree3_log_slope", "degree4_quadrupole_angular_integral", "degree4_log_coefficient",
-           "degree2_threshold_slope", "disc_image_integrals", "degree4_disc_terms", "disc_c0", "kappa3_from_disc",
+           "degree2_threshold_slope", "disc_image_integrals", "degree4_disc_terms", "degree4_response_fit", "disc_c0", "kappa3_from_disc",
            "response_branches", "ResponseBranches"]
 
 
@@ -251,7 +251,7 @@ def degree4_disc_terms(dom: SulcusDomain, eps: float, a: float, b: float) -> dic
     scales with ``R``): the branch is ``odd/(S h**2) = P R + (5/2) lambda4 h - (l4/2) h (5
     ln(R/h) - 1) + Q_d h`` with
 
-    - ``P = (2a/m) (X1 - Y4)``: ``Y4 = int 3 T(F, F, F_4)`` (the dipole's cubic term, bounded at
+    - ``P = (2a/m) (X1 - Y4)``: ``Y4 = int 3 T(F, F, F_4)`` (the dipole's cubic term, integrable at
       the crease) and ``X1 = int 3 T(F, G, F_4)`` (the arc data moving with ``h``, as for degree
       3), ``G`` the regular field equal to ``F = F_-1`` on the arc;
     - ``Q_d = (b/2m) [5 Xq + 2 (Xqd - Xgg)]``: the quadrupole's image ``G_q`` (the arc is not
@@ -277,6 +277,21 @@ def degree4_disc_terms(dom: SulcusDomain, eps: float, a: float, b: float) -> dic
     Xq, Xqd, Xgg = integral(6.0, F, Gq, T4), integral(6.0, Fq, G, T4), integral(6.0, G, Gq, T4)
     return {"Y4": Y4, "X1": X1, "Xq": Xq, "Xqd": Xqd, "Xgg": Xgg, "P": 2.0 * a / m * (X1 - Y4),
             "Q_d": b / (2.0 * m) * (5.0 * Xq + 2.0 * (Xqd - Xgg))}
+
+
+def degree4_response_fit(h, y, l4: float, P: float, Q_d: float, h_min: float) -> dict:
+    """``lambda4`` of a unit disc's degree-4 response ``y = odd/(S h**2)`` at the depths ``h``,
+    over ``h >= h_min``, from ``y = P + (5/2) lambda4 h - (l4/2) h (5 ln(1/h) - 1) + Q_d h``
+    (module notes, "The degree-4 field"; ``P, Q_d`` from :func:`degree4_disc_terms`): with ``P``
+    held (``lambda4``, least squares, and the ``rms``) and free (``P_fit``,
+    ``lambda4_P_free``)."""
+    h, y = np.asarray(h, float), np.asarray(y, float)
+    m = h >= h_min - 1e-12
+    rhs = (y + 0.5 * l4 * h * (5.0 * np.log(1.0 / h) - 1.0))[m]
+    c, *_ = np.linalg.lstsq(np.column_stack([np.ones(m.sum()), h[m]]), rhs, rcond=None)
+    q = float(np.sum((rhs - P) * h[m]) / np.sum(h[m] ** 2))
+    return {"h_min": h_min, "lambda4": (q - Q_d) / 2.5, "rms": float(np.sqrt(np.mean((rhs - P - q * h[m]) ** 2))),
+            "P_fit": float(c[0]), "lambda4_P_free": float((c[1] - Q_d) / 2.5)}
 
 
 def disc_c0(rows, c1: float, a: float, d0: float, theta: float = 0.0, h_min: float = 0.0) -> float:
