@@ -167,6 +167,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from outer.errors import ParameterError
 from outer.halfspace import degree3_coupling
 from outer.cubic import pattern_cubic_energy, pattern_taylor_coefficients
 from outer.layer import Source, interaction_matrices, interaction_matrix, moment_per_amplitude, source_field
@@ -192,7 +193,10 @@ class NextOrderResult:
     ``e_1`` of ``Delta E / (L delta**2) = Delta E~ (1 + e_1 h)``. ``surface_shift`` is ``R`` and
     ``quadrupole_strain`` is ``Mq`` (per unit amplitudes); ``far_surface_shift_coefficient`` is
     ``(u2 - u_r2)(L/2, 0) / h**2`` predicted for the FE. ``b`` enters only ``kappa_quadrupole``,
-    ``kappa_energy_route`` and ``e_1``, all linearly.
+    ``kappa_energy_route`` and ``e_1``, all linearly. ``degree3_amplitude`` is ``S_3`` (always
+    computed); ``cubic_energy_coefficient`` (``C_J``) and ``degree4_amplitude`` (``S_4``, the
+    degree-4 part of the dipoles' regular field per ``a h**2``) are NaN unless
+    ``next_order(..., cubic=True)``.
     """
 
     pattern: Pattern
@@ -254,6 +258,21 @@ class NextOrderResult:
         h = np.asarray(h, dtype=float)
         return 0.5 * self.degree3_amplitude * (c0 + 0.25 * c1 + c1 * np.log(cutoff / h)) * h**4
 
+    @staticmethod
+    def _depths_and_constants(h, **constants) -> np.ndarray:
+        """``h`` as a float array, refusing depths that are not positive finite numbers and
+        constants that are not finite numbers (one sentence naming the parameter)."""
+        for name, v in constants.items():
+            if isinstance(v, bool) or not isinstance(v, (int, float, np.floating, np.integer)) or not math.isfinite(v):
+                raise ParameterError(f"{name} must be a finite number, got {v!r}")
+        try:
+            h = np.asarray(h, dtype=float)
+        except (TypeError, ValueError):
+            raise ParameterError(f"h must be positive depths (numbers), got {h!r}") from None
+        if not np.all(np.isfinite(h) & (h > 0)):
+            raise ParameterError("h must be positive finite depths (slab thicknesses)")
+        return h
+
     def quartic_term(self, h, kappa3: float, c1: float) -> np.ndarray:
         """The ``h**4`` term of ``eps_0``: ``[(S_3/2) (kappa3 + c1 ln(1/h)) + C_J] h**4`` with
         ``C_J`` = :attr:`cubic_energy_coefficient` (``-(a**2/m) J``, the outer cubic energy;
@@ -261,7 +280,7 @@ class NextOrderResult:
         (:func:`inner.sulcus.far_field_response.degree3_log_slope`) and ``kappa3`` the crease's
         constant (module notes, "The outer cubic energy"). Add it to
         :meth:`energy_zero_strain` with ``resummed=True``. NaN unless ``J`` was computed."""
-        h = np.asarray(h, dtype=float)
+        h = self._depths_and_constants(h, kappa3=kappa3, c1=c1)
         return (0.5 * self.degree3_amplitude * (kappa3 + c1 * np.log(1.0 / h)) + self.cubic_energy_coefficient) * h**4
 
     def quintic_term(self, h, lambda4: float, log_coefficient: float = 0.0) -> np.ndarray:
@@ -275,7 +294,7 @@ class NextOrderResult:
         inner solver 8.5 with it (``benchmarks/inner_degree4_response.py``). Add it to
         :meth:`energy_zero_strain` (``resummed=True``) with :meth:`quartic_term`. NaN unless
         ``S_4`` was computed."""
-        h = np.asarray(h, dtype=float)
+        h = self._depths_and_constants(h, lambda4=lambda4, log_coefficient=log_coefficient)
         return (lambda4 - log_coefficient * np.log(1.0 / h)) * self.degree4_amplitude * h**5
 
     def leading_order_depth_limit(self, tol: float = 0.05) -> float:

@@ -151,3 +151,18 @@ def test_degree4_amplitude_is_the_face_polynomials(key):
     want = (3.0 - 1.3 * np.log(50.0)) * t.degree4_amplitude * 0.02**5
     assert float(t.quintic_term(0.02, 3.0, 1.3)) == pytest.approx(want, rel=1e-12)
     assert np.isnan(next_order(p.L, p.support, p.faces, C).degree4_amplitude)
+
+
+@pytest.mark.parametrize("call", [
+    lambda t: t.quintic_term(0.0, 8.5, 1.3), lambda t: t.quintic_term([0.01, -0.02], 8.5),
+    lambda t: t.quintic_term(0.02, "8.5"), lambda t: t.quintic_term(0.02, 8.5, float("nan")),
+    lambda t: t.quartic_term("x", 2.3, -1.9), lambda t: t.quartic_term(0.02, True, -1.9)])
+def test_higher_order_terms_refuse_bad_input(call):
+    # reason: the h^4 and h^5 terms take logarithms of h; a zero, negative or non-numeric depth
+    # or a non-finite constant must be refused in one sentence naming the parameter (the
+    # package's rule), never a NaN with a RuntimeWarning or a numpy TypeError
+    from outer.errors import ParameterError
+
+    t = next_order(1.0, "free", "both", C, cubic=True)
+    with pytest.raises(ParameterError, match=r"^(h|lambda4|log_coefficient|kappa3) must be"):
+        call(t)
