@@ -16,7 +16,11 @@ with its logarithm; the FE's bonded-minus-sliding pairs give 7.25 (``benchmarks/
 The signal is small (``S h**3``: ``2e-7 .. 1e-5`` in ``eps``), so the fit depends on the
 amplitude, the window and the mesh: this is a check of sign and order, not a measurement.
 
-    python benchmarks/inner_degree4_response.py [--n-theta 12] [--sr3 0.005 0.01 0.02] [--out FILE.json]
+``--theta T`` puts ``T a h**2 F_-1`` on the arc instead (0: clamped); the disc terms and the
+depth referral then follow ``T`` (:func:`~inner.sulcus.far_field_response.degree4_disc_terms`),
+so ``lambda4`` must not: a check of the bookkeeping of ``P``.
+
+    python benchmarks/inner_degree4_response.py [--n-theta 12] [--sr3 0.005 0.01 0.02] [--theta T] [--out FILE.json]
 
 Single-threaded; about 50 s per amplitude sign with 12 sectors (one core, the other busy).
 """
@@ -43,22 +47,26 @@ def main(argv=None):
     p.add_argument("--n-theta", type=int, default=12, help="sectors of the disc mesh")
     p.add_argument("--sr3", type=float, nargs="+", default=[0.005, 0.01, 0.02], help="amplitudes S R^3")
     p.add_argument("--out", default=None, help="write the branches and fits to this JSON file")
+    p.add_argument("--theta", type=float, default=1.0,
+                   help="the arc carries theta a h^2 F_-1 (1: transparent to the dipole, the default; 0: clamped)")
     args = p.parse_args(argv)
     t0 = time.perf_counter()
     c = load_cached_constants()
     spec = QuarterDiscSpec(R=1.0, r_min=1e-5, n_theta=args.n_theta, aspect=1.5)
     seed = QuarterDiscSpec(R=1.0, r_min=1e-3, n_theta=4, aspect=1.5)
     br = response_branches(spec, args.sr3, depths=DEPTHS, degree=4, seed_spec=seed, eps_ref=None,
-                           transparent_a=c.a, progress=lambda s: print(s, file=sys.stderr, flush=True))
-    terms = degree4_disc_terms(SulcusDomain(spec), c.eps_c, c.a, c.b)
+                           transparent_a=args.theta * c.a if args.theta else None,
+                           progress=lambda s: print(s, file=sys.stderr, flush=True))
+    terms = degree4_disc_terms(SulcusDomain(spec), c.eps_c, c.a, c.b, args.theta)
     l4 = degree4_log_coefficient(c.b, c.eps_c)
     h = np.array(DEPTHS)
-    print(f"disc terms (unit disc, {args.n_theta} sectors): P = {terms['P']:+.3f} (predicted), Q_d = {terms['Q_d']:+.3f}; "
-          f"l4 = {l4:+.3f} (derived)")
+    h_in = h * (1.0 + (1.0 - args.theta) * c.a * terms["d0"] * h)  # the crease's depth below its surface
+    print(f"disc terms (unit disc, {args.n_theta} sectors, theta = {args.theta:g}): P = {terms['P']:+.3f} (predicted), "
+          f"Q_d = {terms['Q_d']:+.3f}, d0 = {terms['d0']:+.3f}; l4 = {l4:+.3f} (derived)")
     fits = {}
     for S in args.sr3:
-        y = br.odd_shift(S) / (S * h**2)
-        fits[f"S R^3 = {S:g}"] = rows = [degree4_response_fit(h, y, l4, terms["P"], terms["Q_d"], hm) for hm in H_MINS]
+        y = br.odd_shift(S) / (S * h_in**2)
+        fits[f"S R^3 = {S:g}"] = rows = [degree4_response_fit(h_in, y, l4, terms["P"], terms["Q_d"], hm) for hm in H_MINS]
         print(f"S R^3 = {S:g}: odd/(S h^2) = {' '.join(f'{v:+.3f}' for v in y)}")
         for r in rows:
             print(f"    h >= {r['h_min']:.3f}: lambda4 = {r['lambda4']:+.2f} (P held, rms {r['rms']:.3f}); "
@@ -67,7 +75,7 @@ def main(argv=None):
         with open(args.out, "w") as f:
             json.dump({"command": "python benchmarks/inner_degree4_response.py " + " ".join(sys.argv[1:] if argv is None else argv),
                        "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), "seconds": time.perf_counter() - t0,
-                       "n_theta": args.n_theta, "depths": list(DEPTHS), "eps": {str(k): list(v) for k, v in br.eps.items()},
+                       "n_theta": args.n_theta, "theta": args.theta, "depths": list(DEPTHS), "eps": {str(k): list(v) for k, v in br.eps.items()},
                        "disc_terms": terms, "l4": l4, "fits": fits}, f, indent=1)
     print(f"{time.perf_counter() - t0:.0f} s", file=sys.stderr)
 

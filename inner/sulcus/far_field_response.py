@@ -245,18 +245,22 @@ def disc_image_integrals(dom: SulcusDomain, eps: float) -> tuple[float, float]:
     return X1, X2
 
 
-def degree4_disc_terms(dom: SulcusDomain, eps: float, a: float, b: float) -> dict:
-    """The disc's own terms in the degree-4 response of a crease whose arc is transparent to
-    its dipole (module notes, "The degree-4 field"), on ``dom``'s mesh (unit radius; ``P``
-    scales with ``R``): the branch is ``odd/(S h**2) = P R + (5/2) lambda4 h - (l4/2) h (5
-    ln(R/h) - 1) + Q_d h`` with
+def degree4_disc_terms(dom: SulcusDomain, eps: float, a: float, b: float, theta: float = 1.0) -> dict:
+    """The disc's own terms in the degree-4 response of a crease whose arc carries ``theta a
+    h**2 F_-1`` (1: transparent to its dipole, 0: clamped; module notes, "The degree-4 field"),
+    on ``dom``'s mesh (unit radius; ``P`` scales with ``R``). In the crease's depth ``h_in = h (1
+    + (1 - theta) a d0 h/R)`` (the dipole's image translates it, as for degree 3) the branch is
+    ``odd/(S h_in**2) = P R + (5/2) lambda4 h_in - (l4/2) h_in (5 ln(R/h_in) - 1) + Q_d h_in``
+    with
 
-    - ``P = (2a/m) (X1 - Y4)``: ``Y4 = int 3 T(F, F, F_4)`` (the dipole's cubic term, integrable at
-      the crease) and ``X1 = int 3 T(F, G, F_4)`` (the arc data moving with ``h``, as for degree
-      3), ``G`` the regular field equal to ``F = F_-1`` on the arc;
-    - ``Q_d = (b/2m) [5 Xq + 2 (Xqd - Xgg)]``: the quadrupole's image ``G_q`` (the arc is not
-      transparent to it), ``Xq = int 6 T(F, G_q, F_4)``, ``Xqd = int 6 T(F_-2, G, F_4)``, ``Xgg
-      = int 6 T(G, G_q, F_4)``.
+    - ``P = (2a/m) [(2 - theta) X1 - (1 - theta) X2 - Y4]``: ``Y4 = int 3 T(F, F, F_4)`` (the
+      dipole's cubic term, integrable at the crease), ``X1 = int 3 T(F, G, F_4)`` and ``X2 = int
+      3 T(G, G, F_4)`` (the image and the arc data held while ``h`` moves, as for degree 3),
+      ``G`` the regular field equal to ``F = F_-1`` on the arc;
+    - ``Q_d = (b/2m) [5 Xq + (5 - 3 theta) (Xqd - Xgg)]``: the quadrupole's image ``G_q`` (the
+      arc is clamped for it), ``Xq = int 6 T(F, G_q, F_4)``, ``Xqd = int 6 T(F_-2, G, F_4)``,
+      ``Xgg = int 6 T(G, G_q, F_4)``;
+    - ``d0`` the image's translation (:func:`inner.sulcus.domain_correction.dirichlet_image_coefficients`).
 
     All integrals over both halves, by quadrature on the mesh (the integrands are integrable at
     the tip)."""
@@ -273,10 +277,14 @@ def degree4_disc_terms(dom: SulcusDomain, eps: float, a: float, b: float) -> dic
     def integral(c, x, y, z):
         return 2.0 * c * float(np.sum(trilinear(x, y, z) * s.dx))
 
-    Y4, X1 = integral(3.0, F, F, T4), integral(3.0, F, G, T4)
+    Y4, X1, X2 = integral(3.0, F, F, T4), integral(3.0, F, G, T4), integral(3.0, G, G, T4)
     Xq, Xqd, Xgg = integral(6.0, F, Gq, T4), integral(6.0, Fq, G, T4), integral(6.0, G, Gq, T4)
-    return {"Y4": Y4, "X1": X1, "Xq": Xq, "Xqd": Xqd, "Xgg": Xgg, "P": 2.0 * a / m * (X1 - Y4),
-            "Q_d": b / (2.0 * m) * (5.0 * Xq + 2.0 * (Xqd - Xgg))}
+    from .domain_correction import dirichlet_image_coefficients
+
+    return {"Y4": Y4, "X1": X1, "X2": X2, "Xq": Xq, "Xqd": Xqd, "Xgg": Xgg, "theta": float(theta),
+            "P": 2.0 * a / m * ((2.0 - theta) * X1 - (1.0 - theta) * X2 - Y4),
+            "Q_d": b / (2.0 * m) * (5.0 * Xq + (5.0 - 3.0 * theta) * (Xqd - Xgg)),
+            "d0": dirichlet_image_coefficients(dom, eps).d0}
 
 
 def degree4_response_fit(h, y, l4: float, P: float, Q_d: float, h_min: float) -> dict:
