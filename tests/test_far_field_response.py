@@ -290,3 +290,21 @@ def test_degree4_fit_recovers_a_known_constant_and_the_committed_value():
     stored = next(r["lambda4"] for r in d["fits"]["S R^3 = 0.01"] if r["h_min"] == 0.015)
     assert refit(0.01) == pytest.approx(stored, abs=1e-6) and stored == pytest.approx(8.53, abs=0.01)
     assert abs(refit(0.005) - refit(0.01)) < 0.2
+
+
+def test_degree4_lambda4_does_not_depend_on_the_arc():
+    # reason: the clamped arc (theta = 0) has the dipole's image, its own disc terms P, Q_d and
+    # the image's translation of the crease (the depths referred to h_in); the transparent one
+    # has none of these. With them accounted for, lambda4 (P held) must be the same: measured
+    # 8.62 against 8.53 at S R^3 = 0.01, h >= 0.015 (2026-12-21). Leaving out the referral
+    # would move the clamped value by about -1.3, a wrong theta-dependence of P by about 2.5;
+    # tolerance 0.5
+    import json
+    import pathlib
+
+    base = pathlib.Path(__file__).parents[1] / "docs" / "data" / "next_order"
+    lam = []
+    for name in ("degree4_response.json", "degree4_response_theta0.json"):
+        d = json.loads((base / name).read_text())
+        lam.append(next(r["lambda4"] for r in d["fits"]["S R^3 = 0.01"] if r["h_min"] == 0.015))
+    assert lam[0] == pytest.approx(lam[1], abs=0.5)
