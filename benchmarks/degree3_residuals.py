@@ -172,14 +172,15 @@ def inner_kappa3(path: str) -> float | None:
         return json.load(f).get("fits", {}).get("S R^2 = 0.01", {}).get("kappa3")
 
 
-def residuals(runs, theory: Theory, c0: float, c1: float, gammas, kappas, quintic=()) -> list:
-    """Per stored branch of :data:`CASES`: the worst residuals for ``h <= 0.05`` (own offset),
+def residuals(runs, theory: Theory, c0: float, c1: float, gammas, kappas, quintic=(), cases=CASES) -> list:
+    """Per stored branch of ``cases``: the worst residuals for ``h <= 0.05`` (own offset),
     with the degree-3 term at each ``gamma``, with the outer cubic energy at each ``kappa_3``
-    and, for each ``(kappa3, lambda4, l4)`` of ``quintic``, with the degree-4 term too."""
+    and, for each ``(kappa3, lambda4, l4)`` of ``quintic``, with the degree-4 term too; also
+    ``h2_over_alpha``, ``h**2/|alpha|`` at the deepest point (the unit)."""
     constants = theory.constants
     rows = []
     for k in sorted(runs):
-        if (k[0], k[1], k[2]) not in CASES:
+        if (k[0], k[1], k[2]) not in cases:
             continue
         th = theory[k[:3]]
         h, _, eps0, _ = nof.arrays(runs[k])
@@ -195,7 +196,7 @@ def residuals(runs, theory: Theory, c0: float, c1: float, gammas, kappas, quinti
                  for q, lam, l4 in quintic]
         rows.append({"key": k, "fan": nof.record_fan(runs[k]), "leading": r0["worst_leading"],
                      "two_term": r0["worst_two_term"], "resummed": r0["worst_resummed"], "degree3": deg3,
-                     "quartic": quartic, "quintic": quint})
+                     "quartic": quartic, "quintic": quint, "h2_over_alpha": float(u.max())})
     return rows
 
 
