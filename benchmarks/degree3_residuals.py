@@ -176,7 +176,8 @@ def residuals(runs, theory: Theory, c0: float, c1: float, gammas, kappas, quinti
     """Per stored branch of ``cases``: the worst residuals for ``h <= 0.05`` (own offset),
     with the degree-3 term at each ``gamma``, with the outer cubic energy at each ``kappa_3``
     and, for each ``(kappa3, lambda4, l4)`` of ``quintic``, with the degree-4 term too; also
-    ``h2_over_alpha``, ``h**2/|alpha|`` at the deepest point (the unit)."""
+    ``h2_over_alpha``, ``h**2/|alpha|`` at the deepest point (the unit), and ``absolute``, the
+    worst ``|eps_0 - law|`` for the resummed two terms, each ``h**4`` and each ``h**5`` law."""
     constants = theory.constants
     rows = []
     for k in sorted(runs):
@@ -191,12 +192,13 @@ def residuals(runs, theory: Theory, c0: float, c1: float, gammas, kappas, quinti
         u = hm**2 / abs(th.alpha)
         base = th.energy_zero_strain(hm, constants.eps_c, resummed=True)
         deg3 = [float(np.max(np.abs((y - base - th.degree3_term(hm, c0, c1, g * scale(k[1]))) / u))) for g in gammas]
-        quartic = [float(np.max(np.abs((y - base - th.quartic_term(hm, q, c1)) / u))) for q in kappas]
-        quint = [float(np.max(np.abs((y - base - th.quartic_term(hm, q, c1) - th.quintic_term(hm, lam, l4)) / u)))
-                 for q, lam, l4 in quintic]
+        d4 = [y - base - th.quartic_term(hm, q, c1) for q in kappas]
+        d5 = [y - base - th.quartic_term(hm, q, c1) - th.quintic_term(hm, lam, l4) for q, lam, l4 in quintic]
         rows.append({"key": k, "fan": nof.record_fan(runs[k]), "leading": r0["worst_leading"],
                      "two_term": r0["worst_two_term"], "resummed": r0["worst_resummed"], "degree3": deg3,
-                     "quartic": quartic, "quintic": quint, "h2_over_alpha": float(u.max())})
+                     "quartic": [float(np.max(np.abs(d / u))) for d in d4],
+                     "quintic": [float(np.max(np.abs(d / u))) for d in d5], "h2_over_alpha": float(u.max()),
+                     "absolute": [float(np.max(np.abs(d))) for d in [y - base] + d4 + d5]})
     return rows
 
 

@@ -70,15 +70,17 @@ def main(argv=None):
     print(f"kappa_3 = {k3:+.3f} (inner, {os.path.relpath(args.degree3)}), lambda4 = {lam:.2f} with l4 = {l4:+.3f} "
           f"(inner, {os.path.relpath(args.degree4)}), c1 = {c1:+.3f}; lambda4 = {args.lambda4_fe:.2f} without the log "
           f"(FE pairs of other cells)\n")
+    print("Worst |eps_0 - law| / (h^2/|alpha|) for h <= 0.05, each branch's own offset; in brackets the worst "
+          "|eps_0 - law| itself, in units of 1e-5\n")
     print("| case | mesh | h^2/abs(alpha) at h = 0.05 | leading | two terms resummed | + h^4 | + h^4 + h^5 (inner) | "
           "+ h^4 + h^5 (FE pairs' lambda4) |")
     print("|---|---|---|---|---|---|---|---|")
     for r in rows:
-        k = r["key"]
+        k, a = r["key"], [1e5 * x for x in r["absolute"]]
         print(f"| {k[0]} L = {k[1]:g}, {k[2]} face{'s' if k[2] == 'both' else ''} | "
               f"{'quick' if k[3] else 'full'} {k[4][0]}, fan {r['fan']} | {r['h2_over_alpha']:.2e} | "
-              f"{r['leading']:.3f} | {r['resummed']:.3f} | {r['quartic'][0]:.3f} | **{r['quintic'][0]:.3f}** | "
-              f"{r['quintic'][1]:.3f} |")
+              f"{r['leading']:.3f} | {r['resummed']:.3f} ({a[0]:.1f}) | {r['quartic'][0]:.3f} ({a[1]:.1f}) | "
+              f"**{r['quintic'][0]:.3f}** ({a[2]:.1f}) | {r['quintic'][1]:.3f} ({a[3]:.1f}) |")
 
 
 if __name__ == "__main__":
