@@ -218,6 +218,9 @@ def handler(command: str, run):
 
     def dispatch(args) -> int:
         if args.support == "substrate":
+            if getattr(args, "higher_order", False):
+                raise ParameterError("--higher-order is computed for the slabs (sliding, bonded, free), "
+                                     "not for --support substrate", "higher_order")
             return RUNS[command](args)
         if args.substrate_modulus is not None or args.substrate_depth is not None:
             raise ParameterError("--substrate-modulus and --substrate-depth need --support "

@@ -13,6 +13,7 @@ from outer.validate import check_output_file
 
 from .cli_common import (PERIOD_RANGE, add_constants, add_faces, add_support, constants_from,
                          count, emit_json, next_order_json, period)
+from .next_order import next_order
 from .theory import L_RANGE, alpha_curve, longest_stable_period, select_wavelength
 
 __all__ = ["Alpha", "Wavelength", "Plot"]
@@ -44,9 +45,15 @@ class Alpha:
         out = parser.add_mutually_exclusive_group()
         out.add_argument("--json", action="store_true", help="print JSON")
         out.add_argument("--csv", action="store_true", help="print CSV (L, alpha, energy, nature)")
+        parser.add_argument("--higher-order", action="store_true",
+                            help="with --json: also the h^4 and h^5 terms' computed parts per L "
+                                 "(cubic_energy_coefficient, degree4_amplitude; about 0.4 s per L) and "
+                                 "their derived log coefficients (docs/next_order.md)")
 
     @staticmethod
     def run(args) -> int:
+        if args.higher_order and not args.json:
+            raise ParameterError("--higher-order adds JSON keys: give it with --json", "higher_order")
         c = constants_from(args)
         results = alpha_curve(args.L, args.support, args.faces, c)
         rows = [{"L": r.pattern.L, "alpha": r.alpha, "reduced_energy": r.reduced_energy,
@@ -54,8 +61,18 @@ class Alpha:
         if args.json:  # next order (sulcasym.next_order): kappa, kappa_E, e_1
             for row, r in zip(rows, results):
                 row.update(next_order_json(r.next_order))
+                if args.higher_order:
+                    n = next_order(r.pattern.L, args.support, args.faces, c, alpha=r.alpha, cubic=True)
+                    row.update({"cubic_energy_coefficient": n.cubic_energy_coefficient,
+                                "degree4_amplitude": n.degree4_amplitude})
         if args.json:
-            emit_json({**_constants_json(c), "support": args.support, "faces": args.faces,
+            extra = {}
+            if args.higher_order:
+                from inner.sulcus.far_field_response import degree3_log_slope, degree4_log_coefficient
+
+                extra = {"degree3_log_slope": degree3_log_slope(c.a, c.eps_c),
+                         "degree4_log_coefficient": degree4_log_coefficient(c.b, c.eps_c)}
+            emit_json({**_constants_json(c), **extra, "support": args.support, "faces": args.faces,
                        "results": rows}, args)
         elif args.csv:
             w = csv.DictWriter(sys.stdout, fieldnames=["L", "alpha", "reduced_energy", "nature"])

@@ -119,3 +119,24 @@ def test_python_m_entry_point():
                         "--L", "1", "--json"], capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
     assert json.loads(r.stdout)["buckling_strain"] is None
+
+
+def test_alpha_higher_order_keys_are_the_librarys(cache, capsys):
+    # reason: --higher-order must report what next_order(..., cubic=True) computes (C_J, S_4,
+    # to round-off) and the derived log coefficients; without --json, or for a film, it must be
+    # refused with exit 2 and one sentence naming the option (never silently dropped)
+    from inner.sulcus.far_field_response import degree3_log_slope, degree4_log_coefficient
+    from sulcasym.next_order import next_order
+
+    d = _json(capsys, ["alpha", "--support", "free", "--faces", "both", "--L", "1", "--json", "--higher-order"])
+    n = next_order(1.0, "free", "both", cache, cubic=True)
+    r = d["results"][0]
+    assert r["cubic_energy_coefficient"] == pytest.approx(n.cubic_energy_coefficient, rel=1e-12)
+    assert r["degree4_amplitude"] == pytest.approx(n.degree4_amplitude, rel=1e-12)
+    assert d["degree3_log_slope"] == pytest.approx(degree3_log_slope(cache.a, cache.eps_c), rel=1e-12)
+    assert d["degree4_log_coefficient"] == pytest.approx(degree4_log_coefficient(1.0, cache.eps_c), rel=1e-12)
+    for argv in (["alpha", "--support", "free", "--L", "1", "--higher-order"],
+                 ["alpha", "--support", "substrate", "--substrate-modulus", "0.5", "--L", "2", "--json",
+                  "--higher-order"]):
+        assert main(argv) == 2
+        assert "--higher-order" in capsys.readouterr().err
