@@ -294,17 +294,30 @@ def test_degree4_fit_recovers_a_known_constant_and_the_committed_value():
 
 def test_degree4_lambda4_does_not_depend_on_the_arc():
     # reason: the clamped arc (theta = 0) has the dipole's image, its own disc terms P, Q_d and
-    # the image's translation of the crease (the depths referred to h_in); the transparent one
-    # has none of these. With them accounted for, lambda4 (P held) must be the same: measured
-    # 8.62 against 8.53 at S R^3 = 0.01, h >= 0.015 (2026-12-21). Leaving out the referral
-    # would move the clamped value by about -1.3, a wrong theta-dependence of P by about 2.5;
-    # tolerance 0.5
+    # the image's translation of the crease (depths referred to h_in); the transparent one has
+    # none of these. Refitted from the committed branches (S R^3 = 0.01, h >= 0.015, P held),
+    # lambda4 must be the same with them accounted for: measured 8.62 against 8.53. Tolerance
+    # 0.25: without the referral the clamped value is 8.15 (0.38 off), with the transparent P
+    # held instead of P(theta = 0) about 10.5; both must fail it (2026-12-21)
     import json
     import pathlib
 
+    from inner.sulcus.far_field_response import degree4_response_fit
+    from sulcasym.constants import load_cached_constants
+
     base = pathlib.Path(__file__).parents[1] / "docs" / "data" / "next_order"
-    lam = []
-    for name in ("degree4_response.json", "degree4_response_theta0.json"):
+    a = load_cached_constants().a  # the run's a (benchmarks/inner_degree4_response.py reads the cache)
+
+    def lam(name, theta, refer=True, P=None):
         d = json.loads((base / name).read_text())
-        lam.append(next(r["lambda4"] for r in d["fits"]["S R^3 = 0.01"] if r["h_min"] == 0.015))
-    assert lam[0] == pytest.approx(lam[1], abs=0.5)
+        h, t, S = np.array(d["depths"]), d["disc_terms"], 0.01
+        eps = {float(k): np.array(v) for k, v in d["eps"].items()}
+        h_in = h * (1.0 + (1.0 - theta) * a * t.get("d0", 0.0) * h) if refer else h
+        y = 0.5 * (eps[S] - eps[-S]) / (S * h_in**2)
+        return degree4_response_fit(h_in, y, d["l4"], t["P"] if P is None else P, t["Q_d"], 0.015)["lambda4"]
+
+    transparent = lam("degree4_response.json", 1.0)
+    clamped = lam("degree4_response_theta0.json", 0.0)
+    assert clamped == pytest.approx(transparent, abs=0.25)
+    assert abs(lam("degree4_response_theta0.json", 0.0, refer=False) - transparent) > 0.25
+    assert abs(lam("degree4_response_theta0.json", 0.0, P=-1.4619) - transparent) > 0.25
