@@ -163,13 +163,14 @@ def pattern_taylor_coefficients(pattern: Pattern, eps: float, rho0_fraction: flo
 
 
 def pattern_cubic_energy(pattern: Pattern, eps: float, n_theta: int = 24, n_r: int = 16,
-                         rho0_fraction: float = 0.25) -> float:
+                         rho0_fraction: float = 0.25, coefficients=None) -> float:
     """``J``: the outer cubic energy per sulcus of ``pattern``'s unit dipoles (module notes).
 
     The region of one sulcus is its cell ``[-L/2, L/2] x [-H, 0]``, or its top half when the
     bottom face carries the other sulci (``faces = 'both'``: the glide ``X1 -> X1 + L/2``, ``X2
     -> -H - X2`` maps the two halves and the integrand onto each other). ``rho0 =
-    rho0_fraction * min(L/2, depth)``."""
+    rho0_fraction * min(L/2, depth)``. ``coefficients``: the Taylor coefficients of
+    :func:`pattern_taylor_coefficients` at the same ``rho0_fraction``, if the caller has them."""
     width, depth = _cell_region(pattern)
     rho0 = rho0_fraction * min(width, depth)
     sources = pattern.sources()
@@ -178,5 +179,5 @@ def pattern_cubic_energy(pattern: Pattern, eps: float, n_theta: int = 24, n_r: i
         f = field(X, sources, pattern.slab, eps, pattern.L)
         return f.grad, f["q"]
 
-    c = pattern_taylor_coefficients(pattern, eps, rho0_fraction)
+    c = pattern_taylor_coefficients(pattern, eps, rho0_fraction) if coefficients is None else coefficients
     return finite_part_energy(total, c, eps, width, depth, rho0, n_theta, n_r)

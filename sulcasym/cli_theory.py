@@ -13,7 +13,7 @@ from outer.validate import check_output_file
 
 from .cli_common import (PERIOD_RANGE, add_constants, add_faces, add_support, constants_from,
                          count, emit_json, next_order_json, period)
-from .next_order import next_order
+from .next_order import with_cubic
 from .theory import L_RANGE, alpha_curve, longest_stable_period, select_wavelength
 
 __all__ = ["Alpha", "Wavelength", "Plot"]
@@ -62,7 +62,7 @@ class Alpha:
             for row, r in zip(rows, results):
                 row.update(next_order_json(r.next_order))
                 if args.higher_order:
-                    n = next_order(r.pattern.L, args.support, args.faces, c, alpha=r.alpha, cubic=True)
+                    n = with_cubic(r.next_order, c)
                     row.update({"cubic_energy_coefficient": n.cubic_energy_coefficient,
                                 "degree4_amplitude": n.degree4_amplitude})
         if args.json:

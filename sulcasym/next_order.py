@@ -176,7 +176,7 @@ from outer.thresholds import check_flat_stable
 from .constants import InnerConstants, load_cached_constants
 from outer.pattern import Pattern
 
-__all__ = ["NextOrderResult", "next_order", "DEPTH_GAUGE", "pin_point"]
+__all__ = ["NextOrderResult", "next_order", "with_cubic", "DEPTH_GAUGE", "pin_point"]
 
 #: The depth gauge, as a sentence (the CLI and the docs quote it).
 DEPTH_GAUGE = ("h is the depth of the top crease tip below the homogeneous state x_r = (lam X1, "
@@ -363,12 +363,18 @@ def next_order(L: float, support: str = "sliding", faces: str = "one",
     pattern = Pattern(support=support, L=L, faces=faces)
     check_flat_stable(pattern.slab, c.eps_c, pattern.L)
     result = expand(pattern, pattern.slab, pattern.sources(), pin_point(pattern), c, alpha)
-    if not cubic:
-        return result
-    J = pattern_cubic_energy(pattern, c.eps_c)
-    c4 = pattern_taylor_coefficients(pattern, c.eps_c)[4]
+    return with_cubic(result, c) if cubic else result
+
+
+def with_cubic(result: NextOrderResult, constants: InnerConstants) -> NextOrderResult:
+    """``result`` with the outer cubic energy's coefficient ``C_J`` and the degree-4 amplitude
+    ``S_4`` filled in (what ``next_order(..., cubic=True)`` adds; the regular field's Taylor
+    coefficients are fitted once for both)."""
+    c = constants
+    coef = pattern_taylor_coefficients(result.pattern, c.eps_c)
+    J = pattern_cubic_energy(result.pattern, c.eps_c, coefficients=coef)
     return replace(result, cubic_energy_coefficient=-(c.a**2 / moment_per_amplitude(c.eps_c)) * J,
-                   degree4_amplitude=c.a * float(c4))
+                   degree4_amplitude=c.a * float(coef[4]))
 
 
 def expand(pattern, slab, dipoles: list, pin: tuple[float, float] | None, c: InnerConstants,

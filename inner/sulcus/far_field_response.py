@@ -98,7 +98,7 @@ from outer.layer import moment_per_amplitude
 from ..core.newton import Constraints
 from .branch import follow_branch, nucleate, relax, transfer
 from .domain import SulcusDomain
-from .domain_correction import dirichlet_image
+from .domain_correction import dirichlet_image, dirichlet_image_coefficients
 
 __all__ = ["DrivenSulcusDomain", "degree2_coupling", "degree3_coupling", "degree3_angular_integral",
            "degree3_log_slope", "degree4_quadrupole_angular_integral", "degree4_log_coefficient",
@@ -227,6 +227,25 @@ def degree4_log_coefficient(b: float, eps_c: float) -> float:
     return b * degree4_quadrupole_angular_integral(eps_c) / moment_per_amplitude(eps_c)
 
 
+def _regular_image(dom: SulcusDomain, eps: float, degree: int) -> tuple:
+    """``(grad, q)`` at ``dom``'s quadrature points of the regular field equal to ``F_degree`` on
+    the arc (:func:`inner.sulcus.domain_correction.dirichlet_image`, negated)."""
+    s = dom.space
+    z = dirichlet_image(dom, eps, degree)
+    return -s.grad_u(z), -s.pressure(z)
+
+
+def _disc_integral(dom: SulcusDomain, coef: float, x, y, z) -> float:
+    """``int coef T(x, y, z)`` over the half disc of ``dom``, both halves (``2 *``), by its mesh's
+    quadrature."""
+    return 2.0 * float(np.sum(coef * trilinear(x, y, z) * dom.space.dx))
+
+
+def _fields_at_quadrature(dom: SulcusDomain, eps: float, degrees) -> list:
+    """``(grad, q)`` of ``F_n`` for each ``n`` of ``degrees`` at ``dom``'s quadrature points."""
+    return [(f.grad, f.q) for f in (homogeneous_solution(n, dom.space.xq, eps) for n in degrees)]
+
+
 def disc_image_integrals(dom: SulcusDomain, eps: float) -> tuple[float, float]:
     """``X1 = int 3 T(F, G, F_3)`` and ``X2 = int 3 T(G, G, F_3)`` over the half disc of
     ``dom`` (both halves), ``F = F_-1``, ``G`` the regular field equal to ``F`` on the arc
@@ -234,15 +253,9 @@ def disc_image_integrals(dom: SulcusDomain, eps: float) -> tuple[float, float]:
     trilinear form (:func:`outer.cubic.trilinear`): the disc's own terms in the degree-3
     response (:func:`kappa3_from_disc`). Quadrature on ``dom``'s mesh, whose grading resolves
     ``F`` at the tip (the integrands are bounded there)."""
-    s = dom.space
-    img = dirichlet_image(dom, eps, -1)
-    G = (-s.grad_u(img), -s.pressure(img))
-    F = homogeneous_solution(-1, s.xq, eps)
-    T3 = homogeneous_solution(3, s.xq, eps)
-    F, T3 = (F.grad, F.q), (T3.grad, T3.q)
-    X1 = 2.0 * float(np.sum(3.0 * trilinear(F, G, T3) * s.dx))
-    X2 = 2.0 * float(np.sum(3.0 * trilinear(G, G, T3) * s.dx))
-    return X1, X2
+    G = _regular_image(dom, eps, -1)
+    F, T3 = _fields_at_quadrature(dom, eps, (-1, 3))
+    return _disc_integral(dom, 3.0, F, G, T3), _disc_integral(dom, 3.0, G, G, T3)
 
 
 def degree4_disc_terms(dom: SulcusDomain, eps: float, a: float, b: float, theta: float = 1.0) -> dict:
@@ -264,23 +277,15 @@ def degree4_disc_terms(dom: SulcusDomain, eps: float, a: float, b: float, theta:
 
     All integrals over both halves, by quadrature on the mesh (the integrands are integrable at
     the tip)."""
-    s = dom.space
     m = moment_per_amplitude(eps)
-
-    def image(degree):
-        z = dirichlet_image(dom, eps, degree)
-        return -s.grad_u(z), -s.pressure(z)
-
-    G, Gq = image(-1), image(-2)
-    F, Fq, T4 = [(f.grad, f.q) for f in (homogeneous_solution(k, s.xq, eps) for k in (-1, -2, 4))]
+    G, Gq = _regular_image(dom, eps, -1), _regular_image(dom, eps, -2)
+    F, Fq, T4 = _fields_at_quadrature(dom, eps, (-1, -2, 4))
 
     def integral(c, x, y, z):
-        return 2.0 * c * float(np.sum(trilinear(x, y, z) * s.dx))
+        return _disc_integral(dom, c, x, y, z)
 
     Y4, X1, X2 = integral(3.0, F, F, T4), integral(3.0, F, G, T4), integral(3.0, G, G, T4)
     Xq, Xqd, Xgg = integral(6.0, F, Gq, T4), integral(6.0, Fq, G, T4), integral(6.0, G, Gq, T4)
-    from .domain_correction import dirichlet_image_coefficients
-
     return {"Y4": Y4, "X1": X1, "X2": X2, "Xq": Xq, "Xqd": Xqd, "Xgg": Xgg, "theta": float(theta),
             "P": 2.0 * a / m * ((2.0 - theta) * X1 - (1.0 - theta) * X2 - Y4),
             "Q_d": b / (2.0 * m) * (5.0 * Xq + (5.0 - 3.0 * theta) * (Xqd - Xgg)),
