@@ -57,8 +57,3 @@ class HomogeneousState:
     def cofA(self) -> np.ndarray:
         """Cofactor ``det(A) A^-T = diag(1/lam, lam)``."""
         return np.diag([1.0 / self.lam, self.lam])
-
-    def dx_deps(self, X: np.ndarray) -> np.ndarray:
-        """``d x_r / d eps`` at reference points ``X`` (shape (2, ...)): ``(-X1, X2/lam**2)``."""
-        X = np.asarray(X, dtype=float)
-        return np.stack([-X[0], X[1] / self.lam**2])

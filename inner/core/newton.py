@@ -50,13 +50,22 @@ raises; ``floor_iters = 0`` switches the acceptance off. (On the finer ``n_seg =
 cell the floor is rougher: full steps of 3e-7 .. 1e-5 and a residual oscillating in 2.2-4.9e-8,
 ``eps`` still constant to 1e-14; the earlier rule, ``100 tol_inc`` and a fall against the last
 step, never fired there and the branch failed twice, docs/data/next_order/
-free_L1.5_both_n16.failed.json.) (A run with ``tol_res = 3e-8`` and no floor acceptance converges to the same
-states by the ordinary test; docs/next_order.md compares the branches.)
+free_L1.5_both_n16.failed.json.) (A run with ``tol_res = 3e-8`` and no floor acceptance
+converges to the same states by the ordinary test; docs/next_order.md compares the branches.)
 
 Redundant work avoided (docs/performance.md): the accepted line-search trial's residual is the
 next iteration's (not recomputed); an iteration taken only for the increment test (residual
 already below ``tol_res``, active set unchanged since the last factorisation) is a chord step
 with the previous tangent and factors.
+
+An iteration of :func:`newton` is these steps, in this order (private helpers of this module):
+update the active set (``_update_active``), measure the residual and record the iteration
+(``_record``), the convergence test (``_converged``), the floor acceptance
+(``_accept_at_floor``), the bound on iterations, the linearised step (``_newton_step``, solved
+by ``_Equations.step``) and the line search (``_line_search``, by :func:`backtracking`). The
+equations themselves (imposed values, residual, fixed dofs, scaled measures, bordered
+direction) are an ``_Equations``, built once per call; what passes from one iteration to the
+next is an ``_Iterate``.
 """
 
 from __future__ import annotations
@@ -125,6 +134,8 @@ class FloorWatch:
         self.stalled, self.best = 0, np.inf
 
     def update(self, res: float, alpha_last: float, full_last: float | None) -> bool:
+        """Count this iteration (residual ``res``; the last step's line-search factor and full
+        scaled increment) and say whether the state is accepted at the floor."""
         o = self.options
         stuck = alpha_last < 1.0 and full_last is not None and full_last < o.floor_increment
         self.stalled = self.stalled + 1 if (stuck and res > 0.9 * self.best) else 0
@@ -203,10 +214,10 @@ def backtracking(trial: Callable[[float], tuple], merit: float, options: NewtonO
     state with ``det F > min_det`` whose merit (scaled residual norm) is below ``merit``; the
     smallest step (``2**-max_backtracks``) is accepted whatever its merit.
 
-    ``trial(alpha)`` returns ``(state, eps, min_det, merit_or_None)``, computing the merit only
-    when asked through ``merit_or_None`` being a callable. Returns the accepted
-    ``(alpha, state, eps)``; raises :class:`ConvergenceError` (by the caller) when every trial
-    inverts.
+    ``trial(alpha)`` returns ``(state, eps, min_det, merit_of)``, with ``merit_of()`` computing
+    the trial's merit only when called. Returns the last trial's ``(alpha, state, eps,
+    min_det)``; the caller raises :class:`ConvergenceError` when every trial inverts (its
+    ``min_det`` is then at most ``options.min_det``).
     """
     alpha = 1.0
     for _ in range(options.max_backtracks + 1):
@@ -216,6 +227,236 @@ def backtracking(trial: Callable[[float], tuple], merit: float, options: NewtonO
                 return alpha, zt, et, det
         alpha *= 0.5
     return alpha, zt, et, det
+
+
+class _Equations:
+    """The equations :func:`newton` solves (module notes), as functions of a state ``(z, eps,
+    active)``: the imposed values, the (damped) residual, the fixed dofs, the scaled measures,
+    the contact gaps and the linearised step. Holds no iteration state; built once per call,
+    it checks that the mode's inputs are there."""
+
+    def __init__(self, model: NeoHookeMixed, cons: Constraints, depth_dof: int | None, depth_value: float,
+                 arc: tuple | None, eta: float, z_prev: np.ndarray | None, laplacian):
+        self.model, self.cons, self.contact = model, cons, cons.contact
+        self.scale = model.residual_scale()
+        self.X1 = model.space.node_x[0]
+        self.nodes = np.asarray(self.contact.nodes, int)
+        self.cdofs = 2 * self.nodes  # the x1 dof of each contact node
+        self.load = cons.load if cons.load is not None else 0.0
+        self.depth_dof, self.depth_value, self.arc = depth_dof, depth_value, arc
+        self.bordered = depth_dof is not None
+        self.pinned = self.bordered and arc is None
+        if arc is not None and not self.bordered:
+            raise ParameterError("pseudo-arclength needs the monitored depth dof")
+        self.eta, self.z_prev, self.laplacian = eta, z_prev, laplacian
+        self.damped = eta > 0.0
+        if self.damped and (laplacian is None or z_prev is None):
+            raise ParameterError("damping needs laplacian and z_prev")
+
+    def enforce(self, z: np.ndarray, eps: float, active: np.ndarray) -> np.ndarray:
+        """Impose on ``z`` (in place; returned) the Dirichlet values ``g(eps)``, the active
+        contact nodes on their planes and, when pinned, the depth."""
+        z[self.cons.dirichlet] = self.cons.values(eps)
+        z[self.cdofs[active]] = self.contact.offset(eps)[active] - self.X1[self.nodes[active]]
+        if self.pinned:
+            z[self.depth_dof] = self.depth_value
+        return z
+
+    def residual(self, z: np.ndarray) -> np.ndarray:
+        """``R(z) - f``, plus ``eta L (u - u_prev)`` when damped."""
+        r = self.model.residual(z) - self.load
+        if self.damped:
+            r = r + self.eta * (self.laplacian @ (z - self.z_prev))
+        return r
+
+    def arc_gap(self, z: np.ndarray, eps: float) -> float:
+        """The pseudo-arclength equation ``t_h h + t_eps eps - s`` with ``h = -z[depth_dof]``."""
+        return self.arc[0] * -z[self.depth_dof] + self.arc[1] * eps - self.arc[2]
+
+    def gap(self, z: np.ndarray, eps: float) -> np.ndarray:
+        """The contact gaps ``g_n`` of the state."""
+        return self.contact.gap(self.X1[self.nodes] + z[self.cdofs], eps)
+
+    def active_set(self, r: np.ndarray, z: np.ndarray, eps: float, active: np.ndarray) -> np.ndarray:
+        """The primal-dual update: an active node stays if its multiplier is positive (not
+        tensile), an inactive one becomes active if it penetrates."""
+        return np.where(active, self.contact.sign * r[self.cdofs] > 0.0, self.gap(z, eps) < 0.0)
+
+    def fixed(self, active: np.ndarray) -> np.ndarray:
+        """The fixed dofs: Dirichlet, active contact and, when pinned, the depth dof."""
+        fx = [self.cons.dirichlet, self.cdofs[active]]
+        if self.pinned:
+            fx.append([self.depth_dof])
+        return np.concatenate(fx).astype(int)
+
+    def measure(self, r: np.ndarray, fixed: np.ndarray, z: np.ndarray, eps: float) -> tuple:
+        """``(rf, res, merit)``: the free residual, its scaled max (with the bordered equation)
+        and the merit of the line search (scaled norm plus the bordered equation)."""
+        rf = r.copy()
+        rf[fixed] = 0.0
+        extra = abs(r[self.depth_dof]) / self.scale[self.depth_dof] if self.pinned else 0.0
+        if self.arc is not None:
+            extra = abs(self.arc_gap(z, eps)) / self.scale[self.depth_dof]
+        return rf, max(float(np.max(np.abs(rf) / self.scale)), extra), float(np.linalg.norm(rf / self.scale)) + extra
+
+    def scaled_increment(self, dz: np.ndarray) -> float:
+        """``max |du| / h_node`` over the nodes (displacement dofs only)."""
+        sp = self.model.space
+        return float((np.abs(dz[: sp.n_u]).reshape(-1, 2).max(axis=1) / sp.node_h).max())
+
+    def direction(self, eps: float, active: np.ndarray) -> np.ndarray:
+        """``d``, the state's change per unit ``eps``: homogeneous on free dofs, ``g'(eps)`` on
+        Dirichlet dofs, ``o1`` on active contact dofs (and 0 on a pinned depth dof)."""
+        d = self.cons.direction(eps)
+        d[self.cons.dirichlet] = self.cons.dvalues(eps)
+        d[self.cdofs[active]] = self.contact.o1[active]
+        if self.arc is None:
+            d[self.depth_dof] = 0.0
+        return d
+
+    def tangent(self, z: np.ndarray):
+        """The tangent of :meth:`residual` (the damping added to the same sparsity pattern)."""
+        K = self.model.tangent(z)
+        if self.damped:  # same fixed pattern: add data (a sparse sum would drop explicit zeros)
+            K.data += self.eta * self.laplacian.data
+        return K
+
+    def step(self, K, solver: LinearSolver, r: np.ndarray, rf: np.ndarray, fixed: np.ndarray, z: np.ndarray,
+             eps: float, active: np.ndarray) -> tuple:
+        """The Newton step ``(dz, deps)`` with ``solver`` holding the factorised constrained
+        ``K``; bordered, by block elimination ``dz = a + (b + d) deps`` (module notes)."""
+        if not self.bordered:
+            dz = solver.solve(-rf)
+            dz[fixed] = 0.0
+            return dz, 0.0
+        j = self.depth_dof
+        d = self.direction(eps, active)
+        Kd = K @ d
+        Kdf = Kd.copy()
+        Kdf[fixed] = 0.0
+        ab = solver.solve(np.column_stack([-rf, -Kdf]))
+        a, b = ab[:, 0], ab[:, 1]
+        a[fixed] = 0.0
+        b[fixed] = 0.0
+        if self.arc is None:  # the depth equation R[j] = 0
+            kt = K[[j]].toarray().ravel()
+            deps = -float(r[j] + kt @ a) / float(kt @ b + Kd[j])
+        else:  # the arclength line
+            t_h, t_e = self.arc[0], self.arc[1]
+            deps = -(self.arc_gap(z, eps) - t_h * a[j]) / (t_e - t_h * (b[j] + d[j]))
+        return a + (b + d) * deps, deps
+
+
+@dataclass
+class _Iterate:
+    """What :func:`newton` carries from one iteration to the next."""
+
+    z: np.ndarray
+    eps: float
+    active: np.ndarray
+    r: np.ndarray | None = None  #: the accepted line-search trial's residual (reused: bit-identical, -7% CPU)
+    inc: float = np.inf  #: scaled increment of the last step (inf after an active-set change)
+    alpha: float = 0.0  #: the line search's factor of the last step
+    full_inc: float | None = None  #: scaled increment of the last full Newton step
+    K: object = None  #: the tangent last factorised
+    changes: int = 0  #: active-set changes so far
+
+
+def _update_active(eq: _Equations, s: _Iterate, r: np.ndarray, watch: FloorWatch, options: NewtonOptions,
+                   history: list) -> np.ndarray:
+    """Update the active set of ``s`` (:meth:`_Equations.active_set`); on a change re-impose
+    the contact, forget the last increment and restart the floor watch. Returns the residual
+    of the state; raises when the set has changed more than ``max_active_changes`` times."""
+    new_active = eq.active_set(r, s.z, s.eps, s.active)
+    if np.any(new_active != s.active):
+        s.changes += 1
+        if s.changes > options.max_active_changes:
+            raise ConvergenceError("contact active set does not settle", history)
+        s.active = new_active
+        s.z = eq.enforce(s.z, s.eps, s.active)
+        r = eq.residual(s.z)
+        s.inc = np.inf
+        watch.reset()
+    return r
+
+
+def _record(history: list, it: int, res: float, s: _Iterate, label: str) -> None:
+    """Append iteration ``it`` to ``history`` (what :class:`ConvergenceError` carries)."""
+    history.append(
+        {"iter": it, "res": res, "inc": s.inc, "eps": s.eps, "n_active": int(s.active.sum()), "alpha": s.alpha,
+         "full_inc": s.full_inc}
+    )
+    log.debug("%s %d: res %.3e inc %.3e eps %.6f active %d", label, it, res, s.inc, s.eps, s.active.sum())
+
+
+def _converged(res: float, inc: float, options: NewtonOptions, history: list) -> bool:
+    """The ordinary test: residual below ``tol_res`` and increment below ``tol_inc`` (or the
+    residual a thousand times below ``tol_res``). Raises on a non-finite residual."""
+    if not np.isfinite(res):
+        raise ConvergenceError("non-finite residual", history)
+    return res < options.tol_res and (inc < options.tol_inc or res < 1e-3 * options.tol_res)
+
+
+def _accept_at_floor(watch: FloorWatch, res: float, s: _Iterate, options: NewtonOptions, history: list,
+                     label: str) -> bool:
+    """Whether the state is accepted at the residual's floor (:class:`FloorWatch`); if so,
+    flag the last history entry and warn."""
+    if not watch.update(res, s.alpha, s.full_inc):
+        return False
+    history[-1]["floor"] = True
+    log.warning("%s: accepted at the residual floor: res %.2e (tol %.1e) after %d full steps below "
+                "%.1e that the line search had to shorten", label, res, options.tol_res, watch.stalled,
+                options.floor_increment)
+    return True
+
+
+def _newton_step(eq: _Equations, s: _Iterate, solver: LinearSolver, r: np.ndarray, rf: np.ndarray,
+                 fixed: np.ndarray, chord: bool) -> tuple:
+    """Factorise the constrained tangent at ``s`` and solve for the step ``(dz, deps)``. With
+    ``chord`` (only the increment test is left: the residual passed) and the active set
+    unchanged since the last factorisation, the previous tangent and factors are reused; the
+    error, ``|dz| |z_k - z_(k-1)|``, is far below the tolerances (docs/performance.md, R2)."""
+    if not (chord and np.isfinite(s.inc) and s.K is not None):
+        s.K = eq.tangent(s.z)
+        solver.factorize(eq.model.pattern.constrain(s.K, fixed))
+    return eq.step(s.K, solver, r, rf, fixed, s.z, s.eps, s.active)
+
+
+def _line_search(eq: _Equations, s: _Iterate, dz: np.ndarray, deps: float, fixed: np.ndarray, merit: float,
+                 options: NewtonOptions, history: list) -> None:
+    """Move ``s`` along ``(dz, deps)`` by :func:`backtracking` (each trial with the constraints
+    re-imposed exactly at its ``eps``), keeping the accepted trial's residual for the next
+    iteration. Raises when every trial inverts."""
+    z, eps, active = s.z, s.eps, s.active
+    last_trial = {}  # the accepted trial is always the last whose merit was computed
+
+    def trial(alpha):
+        et = eps + alpha * deps
+        zt = eq.enforce(z + alpha * dz, et, active)
+
+        def merit_of():
+            last_trial["r"] = eq.residual(zt)
+            return eq.measure(last_trial["r"], fixed, zt, et)[2]
+        return zt, et, eq.model.min_det(zt), merit_of
+
+    full_inc = eq.scaled_increment(dz)
+    alpha, zt, et, det = backtracking(trial, merit, options)
+    if det <= options.min_det:
+        raise ConvergenceError("state inverts (det F too small) for every step of the line search", history)
+    s.r, s.inc = last_trial.get("r"), eq.scaled_increment(zt - z)
+    s.z, s.eps, s.alpha, s.full_inc = zt, et, alpha, full_inc
+
+
+def _result(eq: _Equations, s: _Iterate, iterations: int, history: list, r: np.ndarray, floor: bool) -> NewtonResult:
+    """The :class:`NewtonResult` of the accepted state ``s`` with residual ``r``: the energy
+    with the load's potential, the contact forces from the undamped equations."""
+    gap = eq.gap(s.z, s.eps)
+    energy = eq.model.energy(s.z) - (float(np.dot(eq.load, s.z)) if eq.cons.load is not None else 0.0)
+    if eq.damped:  # the reactions of the undamped equations
+        r = eq.model.residual(s.z) - eq.load
+    return NewtonResult(z=s.z, eps=float(s.eps), active=s.active, iterations=iterations, history=history,
+                        energy=energy, max_penetration=float(max(0.0, -gap.min())) if gap.size else 0.0,
+                        contact_force=np.where(s.active, eq.contact.sign * r[eq.cdofs], 0.0), floor=floor)
 
 
 def newton(model: NeoHookeMixed, cons: Constraints, z0: np.ndarray, eps: float,
@@ -241,6 +482,8 @@ def newton(model: NeoHookeMixed, cons: Constraints, z0: np.ndarray, eps: float,
         Pseudo-time damping ``eta L (u - u_prev)``.
     solver
         The linear solver (reused across calls to keep its analysis).
+    label
+        The name of the solve in log messages.
 
     Returns
     -------
@@ -248,166 +491,23 @@ def newton(model: NeoHookeMixed, cons: Constraints, z0: np.ndarray, eps: float,
         Raises :class:`ConvergenceError` (with the iteration history) when the bounds of
         ``options`` are exhausted or the state inverts.
     """
-    sp_ = model.space
+    eq = _Equations(model, cons, depth_dof, depth_value, arc, eta, z_prev, laplacian)
     solver = solver or LinearSolver()
-    scale = model.residual_scale()
-    X1 = sp_.node_x[0]
-    cs = cons.contact
-    cn = np.asarray(cs.nodes, int)
-    cdofs = 2 * cn
-    dirichlet = cons.dirichlet
-    active = np.zeros(cn.size, dtype=bool) if active0 is None else np.asarray(active0, bool).copy()
-    z = np.array(z0, dtype=float)
-    f = cons.load if cons.load is not None else 0.0
-    bordered = depth_dof is not None
-    pinned = bordered and arc is None
-    if arc is not None and not bordered:
-        raise ParameterError("pseudo-arclength needs the monitored depth dof")
-    damp = eta > 0.0
-    if damp and (laplacian is None or z_prev is None):
-        raise ParameterError("damping needs laplacian and z_prev")
-
-    def enforce(z, eps, active):
-        z[dirichlet] = cons.values(eps)
-        z[cdofs[active]] = cs.offset(eps)[active] - X1[cn[active]]
-        if pinned:
-            z[depth_dof] = depth_value
-        return z
-
-    def arc_gap(z, eps):
-        return arc[0] * -z[depth_dof] + arc[1] * eps - arc[2]
-
-    def full_residual(z):
-        r = model.residual(z) - f
-        if damp:
-            r = r + eta * (laplacian @ (z - z_prev))
-        return r
-
-    def fixed_set(active):
-        fx = [dirichlet, cdofs[active]]
-        if pinned:
-            fx.append([depth_dof])
-        return np.concatenate(fx).astype(int)
-
-    def measure(r, fixed, z, eps):
-        """Free residual, its scaled max (with the bordered equation) and the merit."""
-        rf = r.copy()
-        rf[fixed] = 0.0
-        extra = abs(r[depth_dof]) / scale[depth_dof] if pinned else 0.0
-        if arc is not None:
-            extra = abs(arc_gap(z, eps)) / scale[depth_dof]
-        return rf, max(float(np.max(np.abs(rf) / scale)), extra), float(np.linalg.norm(rf / scale)) + extra
-
-    def direction(eps, active):
-        d = cons.direction(eps)
-        d[dirichlet] = cons.dvalues(eps)
-        d[cdofs[active]] = cs.o1[active]
-        if arc is None:
-            d[depth_dof] = 0.0
-        return d
-
-    def scaled_increment(dz):
-        """``max |du| / h_node`` over the nodes (displacement dofs only)."""
-        return float((np.abs(dz[: sp_.n_u]).reshape(-1, 2).max(axis=1) / sp_.node_h).max())
-
-    def gap_of(z, eps):
-        return cs.gap(X1[cn] + z[cdofs], eps)
-
-    history = []
-    changes = 0
-    z = enforce(z, eps, active)
-    last_inc = np.inf
-    alpha_last = 0.0
-    full_last = None  # the scaled increment of the last full Newton step (before the line search)
-    watch = FloorWatch(options)
-    floor = False
-    r_next = None  # the accepted line-search trial's residual (reused: bit-identical, -7% CPU)
-    K = None
+    active = np.zeros(eq.nodes.size, dtype=bool) if active0 is None else np.asarray(active0, bool).copy()
+    s = _Iterate(z=eq.enforce(np.array(z0, dtype=float), eps, active), eps=eps, active=active)
+    history, watch, floor = [], FloorWatch(options), False
     for it in range(options.max_iter + 1):
-        r = r_next if r_next is not None else full_residual(z)
-        r_next = None
-        # active-set update (primal-dual): release tensile, activate penetrating
-        new_active = np.where(active, cs.sign * r[cdofs] > 0.0, gap_of(z, eps) < 0.0)
-        if np.any(new_active != active):
-            changes += 1
-            if changes > options.max_active_changes:
-                raise ConvergenceError("contact active set does not settle", history)
-            active = new_active
-            z = enforce(z, eps, active)
-            r = full_residual(z)
-            last_inc = np.inf
-            watch.reset()
-        fixed = fixed_set(active)
-        rf, res, merit = measure(r, fixed, z, eps)
-        history.append(
-            {"iter": it, "res": res, "inc": last_inc, "eps": eps, "n_active": int(active.sum()), "alpha": alpha_last,
-             "full_inc": full_last}
-        )
-        log.debug("%s %d: res %.3e inc %.3e eps %.6f active %d", label, it, res, last_inc, eps, active.sum())
-        if not np.isfinite(res):
-            raise ConvergenceError("non-finite residual", history)
-        if res < options.tol_res and (last_inc < options.tol_inc or res < 1e-3 * options.tol_res):
+        r = _update_active(eq, s, s.r if s.r is not None else eq.residual(s.z), watch, options, history)
+        fixed = eq.fixed(s.active)
+        rf, res, merit = eq.measure(r, fixed, s.z, s.eps)
+        _record(history, it, res, s, label)
+        if _converged(res, s.inc, options, history):
             break
-        if watch.update(res, alpha_last, full_last):
-            history[-1]["floor"] = floor = True
-            log.warning("%s: accepted at the residual floor: res %.2e (tol %.1e) after %d full steps below "
-                        "%.1e that the line search had to shorten", label, res, options.tol_res, watch.stalled,
-                        options.floor_increment)
+        if _accept_at_floor(watch, res, s, options, history, label):
+            floor = True
             break
         if it == options.max_iter:
             raise ConvergenceError(f"Newton did not converge in {options.max_iter} iterations (res {res:.2e})", history)
-        # Only the increment test is left (residual passed, active set unchanged since the last
-        # factorisation: last_inc is finite): a chord step with the previous tangent and factors.
-        # Its error, |dz| |z_k - z_(k-1)|, is far below the tolerances (docs/performance.md, R2).
-        if not (res < options.tol_res and np.isfinite(last_inc) and K is not None):
-            K = model.tangent(z)
-            if damp:  # same fixed pattern: add data (a sparse sum would drop explicit zeros)
-                K.data += eta * laplacian.data
-            solver.factorize(model.pattern.constrain(K, fixed))
-        if bordered:  # block elimination: dz = a + (b + d) deps, one factorisation
-            dvec = direction(eps, active)
-            Kd = K @ dvec
-            Kdf = Kd.copy()
-            Kdf[fixed] = 0.0
-            ab = solver.solve(np.column_stack([-rf, -Kdf]))
-            a, b = ab[:, 0], ab[:, 1]
-            a[fixed] = 0.0
-            b[fixed] = 0.0
-            if arc is None:
-                kt = K[[depth_dof]].toarray().ravel()
-                den = float(kt @ b + Kd[depth_dof])
-                deps = -float(r[depth_dof] + kt @ a) / den
-            else:
-                t_h, t_e = arc[0], arc[1]
-                deps = -(arc_gap(z, eps) - t_h * a[depth_dof]) / (t_e - t_h * (b[depth_dof] + dvec[depth_dof]))
-            dz = a + (b + dvec) * deps
-        else:
-            dz, deps = solver.solve(-rf), 0.0
-            dz[fixed] = 0.0
-
-        last_trial = {}  # the accepted trial is always the last whose merit was computed
-
-        def trial(alpha, z=z, eps=eps, dz=dz, deps=deps, fixed=fixed, active=active):
-            et = eps + alpha * deps
-            zt = enforce(z + alpha * dz, et, active)
-
-            def merit_of():
-                last_trial["r"] = full_residual(zt)
-                return measure(last_trial["r"], fixed, zt, et)[2]
-            return zt, et, model.min_det(zt), merit_of
-
-        full_inc = scaled_increment(dz)
-        alpha, zt, et, det = backtracking(trial, merit, options)
-        if det <= options.min_det:
-            raise ConvergenceError("state inverts (det F too small) for every step of the line search", history)
-        r_next = last_trial.get("r")
-        last_inc = scaled_increment(zt - z)
-        z, eps = zt, et
-        alpha_last, full_last = alpha, full_inc
-    gap = gap_of(z, eps)
-    energy = model.energy(z) - (float(np.dot(f, z)) if cons.load is not None else 0.0)
-    if damp:  # the reactions of the undamped equations
-        r = model.residual(z) - f
-    return NewtonResult(z=z, eps=float(eps), active=active, iterations=it, history=history, energy=energy,
-                        max_penetration=float(max(0.0, -gap.min())) if gap.size else 0.0,
-                        contact_force=np.where(active, cs.sign * r[cdofs], 0.0), floor=floor)
+        dz, deps = _newton_step(eq, s, solver, r, rf, fixed, chord=res < options.tol_res)
+        _line_search(eq, s, dz, deps, fixed, merit, options, history)
+    return _result(eq, s, it, history, r, floor)

@@ -133,11 +133,6 @@ class SimulationResult:
     n_dofs: int = 0
     tip_size: float = 0.0
 
-    def energy_ratio(self, eps_c: float) -> np.ndarray:
-        """``Delta E_period / (L delta**2)`` with ``delta = eps - eps_c`` at each point."""
-        L = self.spec.L
-        return np.array([2 * p.energy_excess / (L * (p.eps - eps_c) ** 2) for p in self.points])
-
 
 def _settle(cell: SlabCell, st: CellState, rounds: int = 4, steps: int = 10, eta: float = 5.0,
             depth: float | None = None) -> CellState:

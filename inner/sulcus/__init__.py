@@ -14,13 +14,13 @@ depth ``h`` (see each module).
   (its cached result: :mod:`inner.cache`).
 """
 
-from .branch import (BranchPoint, energy_strain_derivative, energy_zero_estimate, energy_zero_strain, fit_eps_c,
-                     follow_branch, nucleate, pinned_solve, relax, surface_penetration, transfer)
+from .branch import (BranchPoint, energy_strain_derivative, energy_zero_estimate, fit_eps_c,
+                     follow_branch, nucleate, relax, surface_penetration, transfer)
 from .domain import SulcusDomain, SulcusState
 from .inner_constants import FULL, QUICK, ComputeSettings, compute_inner_constants
 
 __all__ = [
     "BranchPoint", "ComputeSettings", "FULL", "QUICK", "SulcusDomain", "SulcusState", "compute_inner_constants",
-    "energy_strain_derivative", "energy_zero_estimate", "energy_zero_strain", "fit_eps_c", "follow_branch",
-    "nucleate", "pinned_solve", "relax", "surface_penetration", "transfer",
+    "energy_strain_derivative", "energy_zero_estimate", "fit_eps_c", "follow_branch",
+    "nucleate", "relax", "surface_penetration", "transfer",
 ]

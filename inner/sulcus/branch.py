@@ -22,22 +22,18 @@ the scale-free sulcus at ``eps_c`` costs nothing); its zero ``eps_E(h)`` tends t
 
 from __future__ import annotations
 
-import dataclasses
 import logging
 
 import numpy as np
 
-from outer.errors import ConvergenceError
-
-from ..core.newton import NewtonOptions, newton
+from ..core.newton import NewtonOptions
 from ..core.continuation import BranchPoint, energy_strain_derivative, nucleate
 from ..core.continuation import transfer as transfer_state
 from .domain import SulcusDomain, SulcusState
 
 __all__ = [
-    "BranchPoint", "nucleate", "transfer", "relax", "follow_branch", "pinned_solve",
-    "energy_zero_strain", "energy_strain_derivative", "energy_zero_estimate", "fit_eps_c",
-    "surface_penetration",
+    "BranchPoint", "nucleate", "transfer", "relax", "follow_branch", "energy_strain_derivative",
+    "energy_zero_estimate", "fit_eps_c", "surface_penetration",
 ]
 
 log = logging.getLogger(__name__)
@@ -80,46 +76,6 @@ def surface_penetration(dom: SulcusDomain, st: SulcusState, n_sample: int = 7) -
     u1 = st.z[0 : dom.space.n_u : 2]
     x1 = np.asarray(fb.interpolate(u1)) + np.asarray(fb.global_coordinates())[0]
     return float(max(0.0, -x1.min()))
-
-
-def pinned_solve(dom: SulcusDomain, st: SulcusState, eps: float, h: float, options=NewtonOptions()) -> SulcusState:
-    """Equilibrium at fixed ``eps`` with the tip held at depth ``h`` (a tip force is allowed)."""
-    cons = dom.constraints()
-    values, dvalues = cons.values, cons.dvalues
-    cons = dataclasses.replace(cons, dirichlet=np.append(cons.dirichlet, dom.depth_dof),
-                               values=lambda e: np.append(values(e), -h), dvalues=lambda e: np.append(dvalues(e), 0.0))
-    d = dom.direction(st.eps)  # homogeneous predictor, off the tip and the active contact dofs
-    d[dom.depth_dof] = 0.0
-    d[2 * dom.contact_nodes[st.active]] = 0.0
-    r = newton(dom.model, cons, st.z + (eps - st.eps) * d, eps, st.active, options, solver=dom.solver)
-    return SulcusState(r.z, eps, r.active, r)
-
-
-def energy_zero_strain(dom: SulcusDomain, st: SulcusState, h: float, deps: float = 3e-4, max_iter: int = 8) -> float:
-    """Strain ``eps_E(h)`` at which a crease of depth ``h`` (tip held) has zero excess energy.
-
-    Secant iteration on ``dE(eps)`` starting from the branch state ``st`` (bounded; raises
-    :class:`ConvergenceError` with the history if it does not converge to 1e-8 in eps).
-
-    Warning: holding the tip by pinning one node is a weak (logarithmic) constraint in 2D, so
-    at fixed ``eps`` the tangent is nearly singular along the sulcus' scale mode and Newton
-    often fails on fine meshes. :func:`energy_zero_estimate` (no extra solve) is the robust
-    route and is what :mod:`inner.sulcus.inner_constants` uses.
-    """
-    e0, e1 = st.eps, st.eps - deps
-    s0 = pinned_solve(dom, st, e0, h)
-    f0 = dom.energy_excess(s0)
-    hist = [(e0, f0)]
-    cur = s0
-    for _ in range(max_iter):
-        s1 = pinned_solve(dom, cur, e1, h)
-        f1 = dom.energy_excess(s1)
-        hist.append((e1, f1))
-        if abs(e1 - e0) < 1e-8:
-            return float(e1)
-        e2 = e1 - f1 * (e1 - e0) / (f1 - f0)
-        e0, f0, e1, cur = e1, f1, e2, s1
-    raise ConvergenceError("energy-zero strain did not converge", hist)
 
 
 def energy_zero_estimate(dom: SulcusDomain, st: SulcusState) -> float:

@@ -40,7 +40,7 @@ h**2 (eps - eps_c) + W_3``, and its branch ``dE/dh = 0`` is
     eps - eps_c = S h**2 (c0 + c1 ln(R/h)),   c1 = 2 a I / m
 
 (:func:`degree3_log_slope`: -1.89 at ``eps_c``). ``c0`` needs the inner solution and is
-measured (``benchmarks/inner_degree3_response.py``, which also measures ``c1``: -1.80, and
+measured (``validation/inner_degree3_response.py``, which also measures ``c1``: -1.80, and
 -1.70 .. -2.0 over its variants). A degree-2 field gives ``dr/r**2`` instead, which the inner
 region dominates (the clean ``b`` term above); degree 3 is the first with a logarithm.
 
@@ -60,7 +60,7 @@ translates the crease's neighbourhood (degree 0, as in :mod:`inner.sulcus.domain
 so the crease sits at the depth ``h_in = h (1 + (1 - theta) a d0 h/R)`` below its local surface
 and responds as the scale-free crease of that depth: :func:`disc_c0` refers the measured odd
 part to ``h_in``. Without that the fitted ``c0`` carries an ``O(h)`` bias that moves with
-``theta``: a scan in ``theta`` (``benchmarks/inner_degree3_response.py --theta``) rose by 0.19
+``theta``: a scan in ``theta`` (``validation/inner_degree3_response.py --theta``) rose by 0.19
 per unit ``theta`` against the disc terms' 0.093, and with ``h_in`` it is flat (the
 implied ``kappa_3`` within +-0.06 over ``theta = 0 .. 4``).
 
@@ -74,7 +74,7 @@ energy in the field is ``-m a S h**5 (lambda4 - l4 ln(1/h))`` with ``l4 = b J_q/
 (:func:`degree4_log_coefficient`, the logarithm referred to unit length) and ``lambda4`` the
 crease's own constant. In a slab whose dipoles' regular field has the degree-4 amplitude
 ``S_4`` this adds ``(lambda4 - l4 ln(1/h)) S_4 h**5`` to ``eps_0``
-(:meth:`sulcasym.next_order.NextOrderResult.quintic_term`). ``lambda4`` is read from the FE's
+(:meth:`sulcasym.theory.next_order.NextOrderResult.quintic_term`). ``lambda4`` is read from the FE's
 branch pairs (docs/next_order.md, "The degree-4 field"); in a disc its branch is
 ``odd/(S h**2) = P R + (5/2) lambda4 h - (l4/2) h (5 ln(R/h) - 1) + Q_d h`` with ``P`` and
 ``Q_d`` the disc's own terms (dipole and quadrupole images, docs/next_order.md), which is
@@ -221,7 +221,7 @@ def degree4_quadrupole_angular_integral(eps: float, n: int = 2001) -> float:
 
 def degree4_log_coefficient(b: float, eps_c: float) -> float:
     """``l4 = b J_q / m``: the energy route's degree-4 term is ``(lambda4 - l4 ln(1/h)) S_4
-    h**5`` (:meth:`sulcasym.next_order.NextOrderResult.quintic_term`), ``J_q`` =
+    h**5`` (:meth:`sulcasym.theory.next_order.NextOrderResult.quintic_term`), ``J_q`` =
     :func:`degree4_quadrupole_angular_integral`, ``m`` the dipole's moment per unit amplitude
     (module notes, "The degree-4 field"). +1.30 at ``b = -0.382``."""
     return b * degree4_quadrupole_angular_integral(eps_c) / moment_per_amplitude(eps_c)
@@ -327,7 +327,7 @@ def disc_c0(rows, c1: float, a: float, d0: float, theta: float = 0.0, h_min: flo
 
 def kappa3_from_disc(c0: float, c1: float, a: float, eps_c: float, X1: float, X2: float,
                      theta: float = 0.0) -> float:
-    """The crease's constant ``kappa_3`` of :meth:`sulcasym.next_order.NextOrderResult.quartic_term`
+    """The crease's constant ``kappa_3`` of :meth:`sulcasym.theory.next_order.NextOrderResult.quartic_term`
     from a disc's fit ``odd / (S h**2) = c0 + c1 ln(R/h)`` (unit radius) with the arc carrying
     ``theta a h**2 F_-1`` (``theta = 0``: clamped, 1: transparent to the dipole): ``kappa_3 = c0
     + c1/4 - (2a/m) [(2 - theta) X1 - (1 - theta) X2]`` (module notes, "The disc's own terms";
