@@ -281,7 +281,7 @@ def main(argv=None) -> int:
         s2 = Path(tmp) / "s2"
         partial = ""
         if (s2 / "result.json").exists():
-            from sulcasym.sim_plots import load_run
+            from sulcasym.fe.run_files import load_run
 
             run = load_run(s2)
             partial = (f"row \"Ctrl-C on simulate\": result.json status = {run['status']!r}, "

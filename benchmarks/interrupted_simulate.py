@@ -2,7 +2,7 @@
 
 Starts ``sulcasym simulate --support sliding --L 2 --quick --out DIR`` in a fresh process,
 waits until ``DIR/branch.csv`` holds ``--points`` branch points, sends SIGINT (Ctrl-C), and
-reports the exit status, the stderr line, and what :func:`sulcasym.sim_plots.load_run` reads
+reports the exit status, the stderr line, and what :func:`sulcasym.fe.run_files.load_run` reads
 back (status, number of points, each point's ``h`` and ``eps``). A stale ``result.json`` from
 an earlier run is planted in ``DIR`` first, to show that it is replaced at the start.
 
@@ -54,7 +54,7 @@ def main(argv=None) -> int:
     p.send_signal(signal.SIGINT)
     _, err = p.communicate(timeout=600)
     lines = [ln for ln in err.splitlines() if not ln.startswith("[simulate")]
-    from sulcasym.sim_plots import load_run
+    from sulcasym.fe.run_files import load_run
 
     run = load_run(out)
     print(f"SIGINT after {t_int:.1f} s; exit status {p.returncode}; stderr: {lines}")

@@ -6,14 +6,16 @@ Usage::
     python benchmarks/same_numbers.py compare OLD NEW            # report the differences
 
 ``run`` calls the command line (``python -m sulcasym``) exactly as a user would:
-``wavelength`` (sliding, bonded), ``alpha`` (sliding at L = 0.5, 1, 2, 3, 4.29, 8; free with
-both faces at L = 1, 2.4), ``inner`` (the cached constants) and ``simulate --support sliding
+``wavelength`` (sliding, bonded, a film on a substrate of ``R = 2``), ``alpha`` (sliding at L =
+0.5, 1, 2, 3, 4.29, 8; free with both faces at L = 1, 2.4; the film on a layer ``D = 3`` at L =
+1, 2, 4), ``phase-diagram`` (R = 0.5, 2, 10), ``inner`` (the cached constants) and ``simulate --support sliding
 --L 2 --quick --json`` (about 1-2 minutes on 2 cores; its plots and VTU go to ``DIR/sim_quick``).
 
 ``compare`` walks the two JSON trees: the theory outputs (``wavelength_*``, ``alpha_*``,
 ``inner``) must be identical to the last digit, the simulated branch (``sim_quick``) within an
 absolute/relative ``1e-10``. Keys that say where or when a run happened (``constants_source``,
-``seconds``, paths) are skipped. Prints the largest difference of each file and exits 1 if a
+``seconds``, paths) are skipped; keys present on one side only are listed apart (a change of
+the JSON schema, not of a number). Prints the largest difference of each file and exits 1 if a
 tolerance is exceeded.
 """
 
@@ -32,6 +34,10 @@ THEORY = {
     "alpha_sliding": ["alpha", "--support", "sliding", "--L", "0.5", "1", "2", "3", "4.29", "8", "--json"],
     "alpha_free": ["alpha", "--support", "free", "--faces", "both", "--L", "1", "2.4", "--json"],
     "inner": ["inner", "--json"],
+    "wavelength_substrate": ["wavelength", "--support", "substrate", "--substrate-modulus", "2", "--json"],
+    "alpha_substrate": ["alpha", "--support", "substrate", "--substrate-modulus", "2", "--substrate-depth", "3",
+                        "--L", "1", "2", "4", "--json"],
+    "phase_diagram": ["phase-diagram", "--ratios", "0.5", "2", "10", "--json"],
 }
 SIMULATE = ["simulate", "--support", "sliding", "--L", "2", "--quick", "--json"]
 # where and when a run happened, not what it computed
@@ -55,21 +61,21 @@ def run(directory: Path, simulate: bool = True) -> None:
         print(f"wrote {directory / 'sim_quick'}.json")
 
 
-def _diff(a, b, path: str, out: list) -> None:
+def _diff(a, b, path: str, out: list, keys: list) -> None:
     """Append ``(abs diff, rel diff, path)`` for every number; structural changes are inf."""
     if isinstance(a, dict) and isinstance(b, dict):
         for k in sorted(set(a) | set(b)):
             if k in SKIP:
                 continue
-            if k not in a or k not in b:
-                out.append((math.inf, math.inf, f"{path}.{k} (only in {'new' if k in b else 'old'})"))
+            if k not in a or k not in b:  # a change of the schema, not of a number: listed apart
+                keys.append(f"{'+' if k in b else '-'}{path}.{k}")
                 continue
-            _diff(a[k], b[k], f"{path}.{k}", out)
+            _diff(a[k], b[k], f"{path}.{k}", out, keys)
     elif isinstance(a, list) and isinstance(b, list):
         if len(a) != len(b):
             out.append((math.inf, math.inf, f"{path} (length {len(a)} vs {len(b)})"))
         for i, (x, y) in enumerate(zip(a, b)):
-            _diff(x, y, f"{path}[{i}]", out)
+            _diff(x, y, f"{path}[{i}]", out, keys)
     elif isinstance(a, (int, float)) and isinstance(b, (int, float)) and not isinstance(a, bool):
         if a == b or (isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b)):
             out.append((0.0, 0.0, path))
@@ -89,7 +95,8 @@ def compare(old: Path, new: Path) -> int:
             failed += name != "sim_quick"
             continue
         rows: list = []
-        _diff(json.loads(fa.read_text()), json.loads(fb.read_text()), name, rows)
+        keys: list = []
+        _diff(json.loads(fa.read_text()), json.loads(fb.read_text()), name, rows, keys)
         worst_abs = max(rows, key=lambda r: r[0])
         worst_rel = max(rows, key=lambda r: r[1])
         if name == "sim_quick":  # a branch within 1e-10, absolute or relative
@@ -99,6 +106,8 @@ def compare(old: Path, new: Path) -> int:
         verdict = "ok" if not bad else f"DIFFERS ({len(bad)} numbers, e.g. {bad[0][2]})"
         print(f"{name:20s} {len(rows):5d} numbers  max abs {worst_abs[0]:.3e} ({worst_abs[2]})  "
               f"max rel {worst_rel[1]:.3e}  {verdict}")
+        if keys:
+            print(f"{'':20s} keys added (+) or removed (-), not compared: {', '.join(sorted(set(keys)))}")
         failed += bool(bad)
     return 1 if failed else 0
 

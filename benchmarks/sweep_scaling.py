@@ -3,7 +3,7 @@
 All in one run (so the ratios share the machine's load):
 
 1. ``--n-tasks`` coarse FE tasks (periods ``L0, L0 + 0.25, ...``; the cheap spec of
-   ``tests/test_sweep.py`` unless ``--quick``) on a ``LocalCluster`` of 1 worker, then of 2
+   ``tests/sweep/test_sweep.py`` unless ``--quick``) on a ``LocalCluster`` of 1 worker, then of 2
    workers, each into a fresh store: the speed-up is the ratio of the two sweeps' wall times.
 2. The same sweep again on the 2-worker store: the resume's wall time and its ``ran`` count.
 3. The engine's overhead: one of those tasks as a plain in-process ``simulate`` call against
@@ -25,7 +25,7 @@ import time
 
 from sulcasym import sweep
 from sulcasym.constants import load_cached_constants
-from sulcasym.sweep import SimulationSpec
+from inner.slab.simulation import SimulationSpec
 
 
 def noop_task(spec, constants):
@@ -73,7 +73,7 @@ def main(argv=None) -> int:
     args = p.parse_args(argv)
     logging.basicConfig(level=logging.WARNING)
     constants = load_cached_constants()
-    cheap = {} if args.quick else dict(r_min=1e-3, h_max=0.07)  # tests/test_sweep.py::test_one_real_coarse_task
+    cheap = {} if args.quick else dict(r_min=1e-3, h_max=0.07)  # tests/sweep/test_sweep.py::test_one_real_coarse_task
     specs = [SimulationSpec("sliding", args.L0 + 0.25 * k, quick=True, **cheap) for k in range(args.n_tasks)]
     root = tempfile.mkdtemp(prefix="sweep_bench_")
     out = {"load_before": os.getloadavg(), "n_tasks": args.n_tasks, "spec": repr(specs[0])}

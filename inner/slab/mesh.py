@@ -62,7 +62,7 @@ class SlabMeshSpec:
         ``"auto"`` (the rule above) or ``"unit"``: isosceles fans with legs 1 whenever
         ``L/2 >= 1``, so that every such cell has the same mesh about its top crease (for
         ``1 < L/2 <= 1.5`` the parallelogram between the fans is then narrow; used by
-        ``benchmarks/unit_fan_cells.py``).
+        ``validation/unit_fan_cells.py``).
     """
 
     L: float = 2.0

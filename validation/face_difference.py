@@ -3,7 +3,7 @@
 Two energy-route branches on the same tip mesh, traced through the same depths, differ at each
 depth by what their patterns do differently; the FE's ``eps_c`` error at the top tip cancels
 to the extent that it is the same in both cells
-(:func:`sulcasym.finite_depth.shared_depth_difference`), so the difference's ``h**2`` and
+(:func:`sulcasym.fe.fits.shared_depth_difference`), so the difference's ``h**2`` and
 ``h**3`` coefficients are measured with no offset fitted (a fit with a free constant checks
 that it cancels). The theory's are ``D = 1/(2 alpha_a) - 1/(2 alpha_b)`` and ``K = kappa_E,a -
 kappa_E,b``, split into a depth part and a quadrupole part ``b dMq``. Pairs: both faces minus
@@ -15,17 +15,18 @@ the table also gives the ``b`` that would make the theory's ``K`` the FE's.
 Each directory is searched for stored ``simulate --json`` records (``*.json`` with a
 ``branch``); branches pair up when they have the same period, mesh resolution and top-tip mesh
 (the bottom corner's refinement differs between a one-face and a both-faces cell by design).
-For each pair the resolved difference fits (:func:`sulcasym.finite_depth.resolved_fits`, extra
+For each pair the resolved difference fits (:func:`sulcasym.fe.fits.resolved_fits`, extra
 powers by AICc, windows ``h_hi = 0.04 .. 0.1``) give the median and range of ``D`` and ``K``; a
 second table lists the differences themselves at stored depths (no fit). A third tests the
 degree-3 term beyond ``kappa`` (docs/next_order.md, "Beyond kappa"): the coefficient of ``h**4
 ln(1/h)`` predicted from the spectral ``dS_3`` and the derived log slope ``c1 = 2 a I / m``
 (:func:`inner.sulcus.far_field_response.degree3_log_slope`; ``--degree3``, the output of
-``benchmarks/inner_degree3_response.py``, default the committed
+``validation/inner_degree3_response.py``, default the committed
 ``docs/data/next_order/degree3_response.json``, gives the measured one for comparison) against
 the FE's, and the FE's cubic with that coefficient held.
 
-    python benchmarks/face_difference.py [DIR ...] [--store runs/face-difference] [--run] [--degree3 FILE]
+    python validation/face_difference.py [DIR ...] [--store runs/face-difference] [--run] [--degree3 FILE]
+                                         [--markdown docs/data/next_order/face_difference.md]
 
 Takes seconds from stored branches. ``--run`` first computes, into ``--store``, the branches the
 table uses that the store lacks (serially, one thread each): the unsupported slab at ``L = 1,
@@ -33,50 +34,25 @@ table uses that the store lacks (serially, one thread each): the unsupported sla
 default full mesh, the ``L = 1`` and 1.5 pairs on ``n_seg = 12`` and the ``L = 1.5`` ones on
 ``n_seg = 16``, 3-50 minutes each on one core (about three hours in all). The bonded-minus-sliding pairs and the quick-mesh pairs
 come from other stores given as ``DIR``: the Fig. 1c sweep's with the next-order sweep
-(``docs/data/next_order_sweep.toml``), the unit-fan cells' (``benchmarks/unit_fan_cells.py``)
-and the ``n_seg = 12`` cells' (``benchmarks/tip_mesh_refinement.py``). See docs/next_order.md,
-"Both faces against one face"; the output is docs/data/next_order/face_difference.md.
+(``docs/data/next_order_sweep.toml``), the unit-fan cells' (``validation/unit_fan_cells.py``)
+and the ``n_seg = 12`` cells' (``validation/tip_mesh_refinement.py``). See docs/next_order.md,
+"Both faces against one face"; the output is docs/data/next_order/face_difference.md
+(``--markdown``). The pairing is :mod:`branch_pairs`, the degree-3 constants
+:mod:`higher_order_terms`, beside this script.
 """
 
 from __future__ import annotations
 
 import argparse
-import os
-import sys
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-
-import next_order_fe as nof  # noqa: E402
-from sulcasym.finite_depth import difference_fit, resolved_fits, shared_depth_difference  # noqa: E402
-from sulcasym.next_order import next_order  # noqa: E402
-
-
-def load(dirs) -> dict:
-    """``{(support, L, faces, quick, mesh signature, fan): record}`` of every stored branch
-    (the newest file wins)."""
-    return {(rec["support"], round(float(rec["L"]), 4), rec["faces"], bool(rec["quick"]),
-             nof.mesh_signature(nof.record_mesh(rec)), nof.record_fan(rec)): rec for rec in nof.stored_records(dirs)}
-
-
-def pairs(runs: dict) -> list:
-    """``(label, key_a, key_b)``: both faces against one face (unsupported slab), free against
-    sliding with one face (at ``L <= 1`` the control) and bonded against sliding, on the same
-    mesh."""
-    out = []
-    for k in sorted(runs):
-        s, L, faces, *rest = k
-        if s == "free" and faces == "both" and ("free", L, "one", *rest) in runs:
-            out.append(("both - one", k, ("free", L, "one", *rest)))
-        if s == "free" and faces == "one" and ("sliding", L, "one", *rest) in runs:
-            # at L <= 1 a control (the support hardly matters); wider, a test of the same-face
-            # quadrupole term with the free slab's large Mq
-            out.append(("free - sliding (control)" if L <= 1.0 else "free - sliding, one face", k,
-                        ("sliding", L, "one", *rest)))
-        if s == "bonded" and faces == "one" and ("sliding", L, "one", *rest) in runs:
-            out.append(("bonded - sliding", k, ("sliding", L, "one", *rest)))
-    return out
+from branch_pairs import load_by_mesh, pair_difference, pairs
+from fe_branches import run_specs
+from higher_order_terms import DEGREE3_DATA, degree3_fit
+from provenance import markdown_output, repo_path
+from sulcasym.fe.fits import difference_fit, resolved_fits
+from sulcasym.theory.next_order import next_order
 
 
 def theory_parts(ka, kb) -> dict:
@@ -97,13 +73,13 @@ LOG_WINDOWS = (0.04, 0.05, 0.08)
 def log_term_fits(h, d, t: dict, c1: float, h_lo: float = 0.003) -> dict:
     """The difference against the theory's ``D h**2 + K h**3`` plus the degree-3 term
     ``h**4 (A + B ln(1/h))`` (docs/next_order.md, "Beyond kappa"), whose log coefficient the
-    theory predicts, ``B = c1 dS3 / 2`` (``c1`` of ``benchmarks/inner_degree3_response.py``),
+    theory predicts, ``B = c1 dS3 / 2`` (``c1`` of ``validation/inner_degree3_response.py``),
     and whose constant ``A`` it does not. Per window ``[h_lo, h_hi]``: ``B_fe`` with ``D`` and
     ``K`` held at the theory's (``A``, ``B`` free), and ``K_fe`` with ``D`` and ``B`` held
     (``K``, ``A`` free), and ``K``, ``B`` with all three free (``K`` and ``B`` trade against
     each other then), with the rms of the ``K``-held fit over that of the all-free one.
     Returns ``B_pred`` and ``(median, min, max)`` of each over the windows (the cutoff that
-    ``A`` implies: ``benchmarks/degree3_residuals.py``)."""
+    ``A`` implies: ``validation/degree3_residuals.py``)."""
     b_pred = 0.5 * c1 * t["dS3"]
     bs, ks, kf, bf, rr = [], [], [], [], []
     for hi in LOG_WINDOWS:
@@ -128,13 +104,6 @@ def log_term_fits(h, d, t: dict, c1: float, h_lo: float = 0.003) -> dict:
             "rms_ratio": stat(rr)}
 
 
-def pair_difference(runs: dict, ka, kb) -> tuple[np.ndarray, np.ndarray]:
-    """``(h, eps_0,a - eps_0,b)`` at the depths both branches of the pair visited."""
-    ha, _, ya, _ = nof.arrays(runs[ka])
-    hb, _, yb, _ = nof.arrays(runs[kb])
-    return shared_depth_difference(ha, ya, hb, yb)
-
-
 def analyse(runs: dict, ka, kb) -> dict:
     """One pair's energy-route difference at the shared depths (``h``, ``d``), the theory's
     coefficients and the resolved difference fits, without and with a free constant. (The
@@ -150,9 +119,6 @@ def analyse(runs: dict, ka, kb) -> dict:
     return out
 
 
-DEGREE3_DATA = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "docs", "data", "next_order",
-                            "degree3_response.json")
-
 RUN_CASES = ([("free", L, f, 8) for L in (1.0, 1.5, 2.0, 2.4) for f in ("one", "both")]
              + [("sliding", L, "one", 8) for L in (1.0, 1.5, 2.0)]
              + [(s, 1.0, f, 12) for s, f in (("free", "one"), ("free", "both"), ("sliding", "one"))]
@@ -164,8 +130,8 @@ def run_missing(store: str) -> None:
     ``n_seg = 12``)."""
     from inner.slab.simulation import SimulationSpec
 
-    nof.run_specs(store, [(SimulationSpec(support=s, L=L, faces=f, quick=False, n_seg=n),
-                           f"{s}_L{L:g}_{f}_n{n}.json") for s, L, f, n in RUN_CASES])
+    run_specs(store, [(SimulationSpec(support=s, L=L, faces=f, quick=False, n_seg=n),
+                       f"{s}_L{L:g}_{f}_n{n}.json") for s, L, f, n in RUN_CASES])
 
 
 def main(argv=None):
@@ -174,56 +140,28 @@ def main(argv=None):
     p.add_argument("--store", default="runs/face-difference", help="where --run keeps the branches it computes")
     p.add_argument("--run", action="store_true", help="compute the missing branches first")
     p.add_argument("--degree3", default=DEGREE3_DATA,
-                   help="JSON of benchmarks/inner_degree3_response.py: its c1 (log slope) for the third table")
+                   help="JSON of validation/inner_degree3_response.py: its c1 (log slope) for the third table")
+    p.add_argument("--markdown", default=None, metavar="FILE",
+                   help="also write the tables to FILE, headed by the command that made them")
     args = p.parse_args(argv)
     if args.run:
         run_missing(args.store)
     dirs = list(args.dirs) + [args.store]
-    runs = load(dirs)
+    runs = load_by_mesh(dirs)
     found = pairs(runs)
     if not found:
         raise SystemExit(f"no pair of branches on the same mesh in {', '.join(dirs)} (use --run)")
 
     results = [(label, ka, analyse(runs, ka, kb)) for label, ka, kb in found]
-    print_fits(results)
-    print_raw(results)
-    fit = degree3_fit(args.degree3)
-    if fit is None:
-        print(f"\n(no {args.degree3}: for the degree-3 table run benchmarks/inner_degree3_response.py --out FILE "
-              f"and pass --degree3 FILE)")
-    else:
-        print_log_term(results, fit, args.degree3)
-
-
-def degree3_fit(path: str) -> dict | None:
-    """The degree-3 constants: ``c1`` derived (:func:`inner.sulcus.far_field_response.
-    degree3_log_slope`, ``2 a I / m``) and ``c0`` from the inner solver's discs at that ``c1``
-    (``c0 = mean(odd/(S h**2) - c1 ln(R/h))`` over the runs at ``S R**2 = 0.01`` of a file of
-    ``benchmarks/inner_degree3_response.py``), with the file's own joint fit as
-    ``c0_measured``, ``c1_measured``. ``None`` if the file is missing; ``SystemExit`` with one
-    sentence if it is not such a file or its field did not follow the strain."""
-    import json
-
-    from inner.sulcus.far_field_response import degree3_log_slope
-    from sulcasym.constants import load_cached_constants
-
-    if not os.path.exists(path):
-        return None
-    with open(path) as f:
-        try:
-            data = json.load(f)
-            fit = data["fits"]["S R^2 = 0.01"]
-            depths = np.array(data["depths"], dtype=float)
-            rows = [(float(R), np.array(run["odd_over_S_h2 at S R^2 = 0.01"], dtype=float))
-                    for R, run in data["runs"].items()]
-        except (KeyError, TypeError, ValueError) as e:
-            raise SystemExit(f"--degree3 {path}: not an output of benchmarks/inner_degree3_response.py ({e!r})")
-    if data.get("field") != "following eps":
-        raise SystemExit(f"--degree3 {path}: the field must follow the strain (a run without --fixed)")
-    c = load_cached_constants()
-    c1 = degree3_log_slope(c.a, c.eps_c)
-    c0 = float(np.mean(np.concatenate([y - c1 * np.log(R / depths) for R, y in rows])))
-    return {"c0": c0, "c1": c1, "c0_measured": float(fit["c0"]), "c1_measured": float(fit["c1"])}
+    with markdown_output(args.markdown, __file__, argv, __doc__.splitlines()[0]):
+        print_fits(results)
+        print_raw(results)
+        fit = degree3_fit(args.degree3)
+        if fit is None:
+            print(f"\n(no {repo_path(args.degree3)}: for the degree-3 table run validation/inner_degree3_response.py "
+                  f"--out FILE and pass --degree3 FILE)")
+        else:
+            print_log_term(results, fit, args.degree3)
 
 
 def print_log_term(results, fit: dict, path: str):
@@ -233,7 +171,7 @@ def print_log_term(results, fit: dict, path: str):
     (the ratio only where ``|B| >= 2``: below, e.g. the control pair, it is noise)."""
     c1 = fit["c1"]
     print(f"\nThe degree-3 term h^4 (A + B ln(1/h)): B predicted = c1 dS3 / 2 with the derived c1 = 2 a I / m = "
-          f"{c1:+.3f} (the inner solver measures {fit['c1_measured']:+.3f}, {os.path.relpath(path)}); "
+          f"{c1:+.3f} (the inner solver measures {fit['c1_measured']:+.3f}, {repo_path(path)}); "
           f"B fitted with D, K held at the theory's; K fitted with D, B held (windows h_hi = "
           f"{', '.join(map(str, LOG_WINDOWS))}; median (min .. max))\n")
     print("| pair | L | mesh | dS3 | B predicted | B FE, K held | FE / predicted | K FE, B held | K theory "

@@ -11,8 +11,8 @@ both signs of each ``S``, and fits the odd part of the shift per amplitude and l
 with the derived log coefficient ``l4`` (:func:`inner.sulcus.far_field_response.degree4_log_coefficient`)
 and the disc's own terms ``P`` (predicted, a check of the bookkeeping) and ``Q_d`` (the
 quadrupole's image) from :func:`inner.sulcus.far_field_response.degree4_disc_terms`. The
-``lambda4`` here is the constant of :meth:`sulcasym.next_order.NextOrderResult.quintic_term`
-with its logarithm; the FE's bonded-minus-sliding pairs give 7.25 (``benchmarks/degree3_residuals.py``).
+``lambda4`` here is the constant of :meth:`sulcasym.theory.next_order.NextOrderResult.quintic_term`
+with its logarithm; the FE's bonded-minus-sliding pairs give 7.25 (``validation/degree3_residuals.py``).
 The signal is small (``S h**3``: ``2e-7 .. 1e-5`` in ``eps``), so the fit depends on the
 amplitude, the window and the mesh: this is a check of sign and order, not a measurement.
 
@@ -20,7 +20,7 @@ amplitude, the window and the mesh: this is a check of sign and order, not a mea
 depth referral then follow ``T`` (:func:`~inner.sulcus.far_field_response.degree4_disc_terms`),
 so ``lambda4`` must not: a check of the bookkeeping of ``P``.
 
-    python benchmarks/inner_degree4_response.py [--n-theta 12] [--sr3 0.005 0.01 0.02] [--theta T] [--out FILE.json]
+    python validation/inner_degree4_response.py [--n-theta 12] [--sr3 0.005 0.01 0.02] [--theta T] [--out FILE.json]
 
 Single-threaded; about 50 s per amplitude sign with 12 sectors (one core, the other busy).
 """
@@ -36,6 +36,7 @@ from inner.sulcus.domain import SulcusDomain
 from inner.sulcus.far_field_response import (degree4_disc_terms, degree4_log_coefficient, degree4_response_fit,
                                              response_branches)
 from outer.fe.mesh import QuarterDiscSpec
+from provenance import command
 from sulcasym.constants import load_cached_constants
 
 DEPTHS = (0.05, 0.04, 0.035, 0.03, 0.025, 0.02, 0.015)
@@ -73,8 +74,7 @@ def main(argv=None):
                   f"P free: P = {r['P_fit']:+.3f}, lambda4 = {r['lambda4_P_free']:+.2f}")
     if args.out:
         with open(args.out, "w") as f:
-            json.dump({"command": "python benchmarks/inner_degree4_response.py " + " ".join(sys.argv[1:] if argv is None else argv),
-                       "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), "seconds": time.perf_counter() - t0,
+            json.dump({"command": command(__file__, argv), "seconds": time.perf_counter() - t0,
                        "n_theta": args.n_theta, "theta": args.theta, "depths": list(DEPTHS), "eps": {str(k): list(v) for k, v in br.eps.items()},
                        "disc_terms": terms, "l4": l4, "fits": fits}, f, indent=1)
     print(f"{time.perf_counter() - t0:.0f} s", file=sys.stderr)

@@ -6,16 +6,16 @@ the inner ``eps_c`` (no fitted parameter), and the largest depth up to which it 
 5% from ``H_LO`` on (below about 0.01 the mesh's own ``eps_c`` error, ~1e-6, dominates the
 measure). Seconds.
 
-    python benchmarks/leading_order_range.py runs/sweep-fig1c/results 0.01
+    python validation/leading_order_range.py runs/sweep-fig1c/results 0.01
 """
 
 import sys
 
 import numpy as np
 
-from next_order_fe import arrays, load_runs  # benchmarks/ is the script's directory
+from fe_branches import arrays, load_runs
 from sulcasym.constants import load_cached_constants
-from sulcasym.finite_depth import relative_residuals
+from sulcasym.fe.fits import relative_residuals
 
 
 def main(store: str, h_lo: float) -> int:

@@ -2,34 +2,35 @@
 
 The degree-3 part of the other creases' field adds ``(S_3/2) (c0 + c1/4 + c1 ln(l/h)) h**4``
 to ``eps_0`` (docs/next_order.md, "Beyond kappa";
-:meth:`sulcasym.next_order.NextOrderResult.degree3_term`). ``S_3`` is the spectral solver's,
+:meth:`sulcasym.theory.next_order.NextOrderResult.degree3_term`). ``S_3`` is the spectral solver's,
 ``c1 = 2 a I / m`` is derived (:func:`inner.sulcus.far_field_response.degree3_log_slope`) and
-``c0`` is the isolated sulcus' response in a disc at that ``c1`` (``benchmarks/
+``c0`` is the isolated sulcus' response in a disc at that ``c1`` (``validation/
 inner_degree3_response.py``, read from ``--degree3``). The cutoff ``l`` is not derived, so it
 is measured here. It is read from the ``h**4`` constant of every branch difference on one tip
-mesh (:mod:`face_difference`: the tip offset cancels), on top of the theory's two terms with
+mesh (:mod:`branch_pairs`: the tip offset cancels), on top of the theory's two terms with
 the depth relation resummed, with the log coefficient held at the prediction. The ratio
 ``gamma = l / min(L/2, H)`` (``H = 1``, the thickness) is then used for every single branch,
 so that check is not independent of the branches that fixed ``gamma``. The residuals are
 those of item 1 of issue 11 (the energy route within 10% of ``h**2/|alpha|`` for ``h <=
 0.05``), recomputed from the stored branches: worst ``|eps_0 - law| / (h**2/|alpha|)`` for
-``h <= 0.05``, with the branch's own offset (as in :func:`next_order_fe.resolved_table`). The
+``h <= 0.05``, with the branch's own offset (as in :func:`pooled_fits.resolved_table`). The
 laws are the leading order, the two terms, the two terms resummed, and the resummed two terms
 plus the degree-3 term at the median ``gamma`` and at the ends of its range.
 
-**The h**4 term with the outer cubic energy** (sixth round). The cutoff rule is replaced by the
+**The h**4 term with the outer cubic energy.** The cutoff rule is replaced by the
 outer cubic energy ``J`` (:func:`outer.cubic.pattern_cubic_energy`, no parameter) and the
-crease's constant ``kappa_3`` (:meth:`sulcasym.next_order.NextOrderResult.quartic_term`). Each
+crease's constant ``kappa_3`` (:meth:`sulcasym.theory.next_order.NextOrderResult.quartic_term`). Each
 pair's ``A`` gives an implied ``kappa_3``, over the narrow window and, with a free ``h**5``
 term, over ``h <= 0.08`` (:data:`WIDE`). The inner solver's ``kappa_3`` comes from the discs
-(``--degree3`` clamped, ``--transparent``: ``benchmarks/inner_degree3_response.py``). The
+(``--degree3`` clamped, ``--transparent``: ``validation/inner_degree3_response.py``). The
 single branches are compared with the law at the inner solver's ``kappa_3`` (nothing read from
 the FE) and at the median of the bonded - sliding pairs (so the unsupported slab is out of
 sample).
 
-    python benchmarks/degree3_residuals.py DIR [DIR ...] [--degree3 FILE] [--transparent FILE]
+    python validation/degree3_residuals.py DIR [DIR ...] [--degree3 FILE] [--transparent FILE]
+                                          [--markdown docs/data/next_order/degree3_residuals.md]
 
-``DIR``: the stores of ``benchmarks/face_difference.py`` (docs/data/next_order/
+``DIR``: the stores of ``validation/face_difference.py`` (docs/data/next_order/
 degree3_residuals.md names them). Takes about 10 s (``J`` for 16 patterns).
 """
 
@@ -37,28 +38,20 @@ from __future__ import annotations
 
 import argparse
 import os
-import sys
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-
-import face_difference as fd  # noqa: E402
-import next_order_fe as nof  # noqa: E402
-from sulcasym.constants import load_cached_constants  # noqa: E402
-from inner.sulcus.far_field_response import degree4_log_coefficient  # noqa: E402
-from sulcasym.next_order import next_order  # noqa: E402
+from branch_pairs import load_by_mesh, pair_difference, pairs
+from higher_order_terms import DEGREE3_DATA, Theory, degree3_fit, inner_kappa3, inner_lambda4, residuals, scale
+from inner.sulcus.far_field_response import degree4_log_coefficient
+from provenance import markdown_output, repo_path
+from sulcasym.constants import load_cached_constants
 
 #: The cases of item 3 of issue 11 (sliding L = 0.5 .. 8, bonded 2 and 4, unsupported 1 and 2.4,
 #: one and both faces), and the unsupported slab at L = 1.5 and 2 besides.
 CASES = ([("sliding", L, "one") for L in (0.5, 1.0, 2.0, 3.0, 4.29, 8.0)] + [("bonded", L, "one") for L in (2.0, 4.0)]
          + [("free", L, f) for L in (1.0, 1.5, 2.0, 2.4) for f in ("one", "both")])
 WINDOW = (0.003, 0.05)
-
-
-def scale(L: float) -> float:
-    """``min(L/2, H)`` with ``H = 1``."""
-    return min(0.5 * L, 1.0)
 
 
 def pair_constant(h, d, ta, tb, c1: float, window=WINDOW, fifth: bool = False):
@@ -79,28 +72,16 @@ def pair_constant(h, d, ta, tb, c1: float, window=WINDOW, fifth: bool = False):
 
 def implied_cutoff(A: float, dS3: float, c0: float, c1: float) -> float:
     """The ``l`` of ``A = (dS3/2) (c0 + c1/4 + c1 ln l)`` (the energy-route form of
-    :meth:`~sulcasym.next_order.NextOrderResult.degree3_term`)."""
+    :meth:`~sulcasym.theory.next_order.NextOrderResult.degree3_term`)."""
     return float(np.exp((A / (0.5 * dS3) - c0 - 0.25 * c1) / c1))
 
 
 def implied_kappa3(A: float, ta, tb) -> float:
     """The ``kappa_3`` of ``A = (dS3/2) kappa_3 + dC_J`` (the energy-route form of
-    :meth:`~sulcasym.next_order.NextOrderResult.quartic_term`, the outer cubic energy's
+    :meth:`~sulcasym.theory.next_order.NextOrderResult.quartic_term`, the outer cubic energy's
     coefficient ``C_J`` computed)."""
     dS3 = ta.degree3_amplitude - tb.degree3_amplitude
     return (A - (ta.cubic_energy_coefficient - tb.cubic_energy_coefficient)) / (0.5 * dS3)
-
-
-class Theory(dict):
-    """``next_order(L, support, faces, cubic=True)`` per case, computed once."""
-
-    def __init__(self, constants):
-        super().__init__()
-        self.constants = constants
-
-    def __missing__(self, key):
-        self[key] = next_order(key[1], key[0], key[2], self.constants, cubic=True)
-        return self[key]
 
 
 #: The wider window of the fits with an ``h**5`` term (which the narrow one cannot resolve).
@@ -108,14 +89,14 @@ WIDE = (0.003, 0.08)
 
 
 def lever_pairs(runs, theory: Theory, amplitude: str):
-    """The pairs of :func:`face_difference.pairs` whose difference in the theory's attribute
+    """The pairs of :func:`branch_pairs.pairs` whose difference in the theory's attribute
     ``amplitude`` is at least 1: ``(label, key_a, key_b, theory_a, theory_b, difference, h,
     eps_0,a - eps_0,b)``."""
-    for label, ka, kb in fd.pairs(runs):
+    for label, ka, kb in pairs(runs):
         ta, tb = theory[ka[:3]], theory[kb[:3]]
         dA = getattr(ta, amplitude) - getattr(tb, amplitude)
         if abs(dA) >= 1.0:
-            yield (label, ka, kb, ta, tb, dA) + fd.pair_difference(runs, ka, kb)
+            yield (label, ka, kb, ta, tb, dA) + pair_difference(runs, ka, kb)
 
 
 def pair_fits(runs, theory: Theory, c0: float, c1: float) -> list:
@@ -149,88 +130,43 @@ def degree4_fits(runs, theory: Theory, kappa3: float, c1: float, l4: float, wind
     return out
 
 
-def inner_lambda4(path: str) -> float | None:
-    """``lambda4`` (with the log, ``P`` held) at ``S R**3 = 0.01`` and ``h >= 0.015`` of a file of
-    ``benchmarks/inner_degree4_response.py`` (``None`` if missing)."""
-    import json
-
-    if not os.path.exists(path):
-        return None
-    with open(path) as f:
-        rows = json.load(f).get("fits", {}).get("S R^3 = 0.01", [])
-    return next((r["lambda4"] for r in rows if abs(r["h_min"] - 0.015) < 1e-9), None)
-
-
-def inner_kappa3(path: str) -> float | None:
-    """``kappa_3`` at ``S R**2 = 0.01`` of a file of ``benchmarks/inner_degree3_response.py``
-    (``None`` if missing or written before it carried ``kappa3``)."""
-    import json
-
-    if not os.path.exists(path):
-        return None
-    with open(path) as f:
-        return json.load(f).get("fits", {}).get("S R^2 = 0.01", {}).get("kappa3")
-
-
-def residuals(runs, theory: Theory, c0: float, c1: float, gammas, kappas, quintic=(), cases=CASES) -> list:
-    """Per stored branch of ``cases``: the worst residuals for ``h <= 0.05`` (own offset),
-    with the degree-3 term at each ``gamma``, with the outer cubic energy at each ``kappa_3``
-    and, for each ``(kappa3, lambda4, l4)`` of ``quintic``, with the degree-4 term too; also
-    ``h2_over_alpha``, ``h**2/|alpha|`` at the deepest point (the unit), and ``absolute``, the
-    worst ``|eps_0 - law|`` for the resummed two terms, each ``h**4`` and each ``h**5`` law."""
-    constants = theory.constants
-    rows = []
-    for k in sorted(runs):
-        if (k[0], k[1], k[2]) not in cases:
-            continue
-        th = theory[k[:3]]
-        h, _, eps0, _ = nof.arrays(runs[k])
-        t = nof.resolved_table([k], [th], [(h, eps0, th.alpha, th.kappa_energy_route)], constants.eps_c)
-        r0 = t["rows"][0]
-        m = h <= 0.05
-        hm, y = h[m], eps0[m] - t["offset"]
-        u = hm**2 / abs(th.alpha)
-        base = th.energy_zero_strain(hm, constants.eps_c, resummed=True)
-        deg3 = [float(np.max(np.abs((y - base - th.degree3_term(hm, c0, c1, g * scale(k[1]))) / u))) for g in gammas]
-        d4 = [y - base - th.quartic_term(hm, q, c1) for q in kappas]
-        d5 = [y - base - th.quartic_term(hm, q, c1) - th.quintic_term(hm, lam, l4) for q, lam, l4 in quintic]
-        rows.append({"key": k, "fan": nof.record_fan(runs[k]), "leading": r0["worst_leading"],
-                     "two_term": r0["worst_two_term"], "resummed": r0["worst_resummed"], "degree3": deg3,
-                     "quartic": [float(np.max(np.abs(d / u))) for d in d4],
-                     "quintic": [float(np.max(np.abs(d / u))) for d in d5], "h2_over_alpha": float(u.max()),
-                     "absolute": [float(np.max(np.abs(d))) for d in [y - base] + d4 + d5]})
-    return rows
-
-
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("dirs", nargs="+", help="directories with stored simulate --json records")
-    p.add_argument("--degree3", default=fd.DEGREE3_DATA, help="JSON of benchmarks/inner_degree3_response.py")
-    p.add_argument("--transparent", default=os.path.join(os.path.dirname(fd.DEGREE3_DATA),
+    p.add_argument("--degree3", default=DEGREE3_DATA, help="JSON of validation/inner_degree3_response.py")
+    p.add_argument("--transparent", default=os.path.join(os.path.dirname(DEGREE3_DATA),
                                                          "degree3_response_transparent.json"),
-                   help="JSON of benchmarks/inner_degree3_response.py --transparent (optional)")
-    p.add_argument("--degree4", default=os.path.join(os.path.dirname(fd.DEGREE3_DATA), "degree4_response.json"),
-                   help="JSON of benchmarks/inner_degree4_response.py (optional)")
+                   help="JSON of validation/inner_degree3_response.py --transparent (optional)")
+    p.add_argument("--degree4", default=os.path.join(os.path.dirname(DEGREE3_DATA), "degree4_response.json"),
+                   help="JSON of validation/inner_degree4_response.py (optional)")
+    p.add_argument("--markdown", default=None, metavar="FILE",
+                   help="also write the tables to FILE, headed by the command that made them")
     args = p.parse_args(argv)
-    fit = fd.degree3_fit(args.degree3)
+    with markdown_output(args.markdown, __file__, argv, __doc__.splitlines()[0]):
+        report(args)
+
+
+def report(args):
+    """Print the tables for the parsed command line ``args`` of :func:`main`."""
+    fit = degree3_fit(args.degree3)
     if fit is None:
-        raise SystemExit(f"--degree3 {args.degree3}: no such file (run benchmarks/inner_degree3_response.py --out FILE)")
+        raise SystemExit(f"--degree3 {args.degree3}: no such file (run validation/inner_degree3_response.py --out FILE)")
     c = load_cached_constants()
-    runs = fd.load(args.dirs)
+    runs = load_by_mesh(args.dirs)
     theory = Theory(c)
     fits = pair_fits(runs, theory, fit["c0"], fit["c1"])
     used = [f[5] for f in fits]
     k_clamped = inner_kappa3(args.degree3)
     k_transparent = inner_kappa3(args.transparent)
     if k_clamped is None:
-        raise SystemExit(f"--degree3 {args.degree3}: no kappa3 (rerun benchmarks/inner_degree3_response.py --out FILE)")
+        raise SystemExit(f"--degree3 {args.degree3}: no kappa3 (rerun validation/inner_degree3_response.py --out FILE)")
     if not used:
-        raise SystemExit("no branch pair on one tip mesh in the stores: see benchmarks/face_difference.py")
+        raise SystemExit("no branch pair on one tip mesh in the stores: see validation/face_difference.py")
     gammas = (float(np.median(used)), min(used), max(used))
     supported = [f[6] for f in fits if f[0].startswith("bonded")]
     kappas = (k_clamped, k_transparent if k_transparent is not None else float("nan"), float(np.median(supported)))
     print(f"c1 = {fit['c1']:+.3f} (derived, 2 a I / m), c0 = {fit['c0']:+.3f} (the discs of "
-          f"{os.path.relpath(args.degree3)} at that c1; their own fit: c0 = {fit['c0_measured']:+.3f}, "
+          f"{repo_path(args.degree3)} at that c1; their own fit: c0 = {fit['c0_measured']:+.3f}, "
           f"c1 = {fit['c1_measured']:+.3f})\n")
     print(f"Each pair's h^4 constant A (on top of the resummed two terms, log coefficient c1 dS3/2 held, window h = "
           f"{WINDOW[0]} .. {WINDOW[1]}) read two ways: as the cutoff l of the degree-3 term, A = (dS3/2) (c0 + c1/4 + "
@@ -252,9 +188,9 @@ def main(argv=None):
           f"{max(supported):+.3f}; over all {len(allk)} pairs median {np.median(allk):+.3f}, range {min(allk):+.3f} .. "
           f"{max(allk):+.3f}; with an h^5 term over h <= {WIDE[1]}: median {np.median(wide):+.3f}, range "
           f"{min(wide):+.3f} .. {max(wide):+.3f} over the {len(wide)} pairs at L != 2.4")
-    print(f"kappa_3 from the inner solver (benchmarks/inner_degree3_response.py, S R^2 = 0.01): {k_clamped:+.3f} "
-          f"(clamped arc, {os.path.relpath(args.degree3)})" + (
-              f", {k_transparent:+.3f} (arc transparent to the dipole, {os.path.relpath(args.transparent)})"
+    print(f"kappa_3 from the inner solver (validation/inner_degree3_response.py, S R^2 = 0.01): {k_clamped:+.3f} "
+          f"(clamped arc, {repo_path(args.degree3)})" + (
+              f", {k_transparent:+.3f} (arc transparent to the dipole, {repo_path(args.transparent)})"
               if k_transparent is not None else "") + "\n")
     print("Worst |eps_0 - law| / (h^2/|alpha|) for h <= 0.05, each branch's own offset. Degree-3: the resummed two "
           "terms plus the degree-3 term with l = gamma min(L/2, 1), gamma = median (min .. max) over all pairs. h^4 "
@@ -272,7 +208,7 @@ def main(argv=None):
     lam_inner = inner_lambda4(args.degree4)
     quintic = ((k_clamped, lam[0], 0.0), (k_clamped, lam[1], l4)) + (
         ((k_clamped, lam_inner, l4),) if lam_inner is not None else ())
-    rows = residuals(runs, theory, fit["c0"], fit["c1"], gammas, kappas, quintic)
+    rows = residuals(runs, theory, fit["c0"], fit["c1"], gammas, kappas, quintic, cases=CASES)
     for r in rows:
         k = r["key"]
         mesh = f"{'quick' if k[3] else 'full'} {k[4][0]}, fan {r['fan']}"
@@ -280,7 +216,7 @@ def main(argv=None):
         print(f"| {k[0]} L = {k[1]:g}, {k[2]} face{'s' if k[2] == 'both' else ''} | {mesh} | {r['leading']:.3f} | "
               f"{r['two_term']:.3f} | {r['resummed']:.3f} | {d[0]:.3f} ({min(d):.3f} .. {max(d):.3f}) | "
               f"**{qv[0]:.3f}** | **{qv[1]:.3f}** | {qv[2]:.3f} |")
-    print(f"\nThe degree-4 term (seventh round): each pair's h^5 constant on top of the resummed two terms and the h^4 "
+    print(f"\nThe degree-4 term: each pair's h^5 constant on top of the resummed two terms and the h^4 "
           f"term at kappa_3 = {k_clamped:+.3f} (inner, clamped), d - law = (lambda4 - l ln(1/h)) dS4 h^5 over h = "
           f"{WIDE[0]} .. {WIDE[1]}, without the log (l = 0) and with the derived one (l = l4 = b J_q / m = {l4:+.3f}); "
           f"S_4 = a c_4 (NextOrderResult.degree4_amplitude)\n")
@@ -303,7 +239,7 @@ def main(argv=None):
     print(f"Worst |eps_0 - law| / (h^2/|alpha|) for h <= 0.05 as above, with the h^4 term at kappa_3 = {k_clamped:+.3f} "
           f"(inner, clamped) and the degree-4 term at the bonded - sliding pairs' lambda4 (the unsupported slab and "
           f"L <= 1 out of sample)" + (f" and at the inner solver's, {lam_inner:.2f} with the log "
-                                     f"({os.path.relpath(args.degree4)}, S R^3 = 0.01, P held, h >= 0.015: no constant "
+                                     f"({repo_path(args.degree4)}, S R^3 = 0.01, P held, h >= 0.015: no constant "
                                      f"from the FE but the offset)" if lam_inner is not None else "") + "\n")
     print("| case | mesh | + h^4 term | + h^4 + h^5, lambda4 = %.2f | + h^4 + h^5 with the log, lambda4 = %.2f |" % lam
           + (f" + h^4 + h^5 with the log, lambda4 = {lam_inner:.2f} (inner) |" if lam_inner is not None else ""))

@@ -17,8 +17,8 @@ of the strain energy, with the crease's dipole strain squared, ``~ (a h**2 / r**
 the degree-3 field's strain ``~ S r**2``, has the integrand ``dr / r`` for ``h << r << R``
 (area element ``r dr``).
 In a slab the same term is ``(S_3/2) h**4 (c0 + c1/4 + c1 ln(l / h))`` in ``eps_0`` (``S_3`` =
-:attr:`sulcasym.next_order.NextOrderResult.degree3_amplitude`;
-:meth:`~sulcasym.next_order.NextOrderResult.degree3_term`), with the same ``c0, c1`` and a
+:attr:`sulcasym.theory.next_order.NextOrderResult.degree3_amplitude`;
+:meth:`~sulcasym.theory.next_order.NextOrderResult.degree3_term`), with the same ``c0, c1`` and a
 cutoff ``l`` of the slab's own (see docs/next_order.md, "Beyond kappa"). With ``F_3`` frozen
 at its ``eps_c`` value instead of scaled with the applied strain (``--fixed``), the odd shift
 is larger and noisier: the branch sits at ``eps - eps_c ~ 0.005-0.02`` in a finite disc, and
@@ -28,7 +28,7 @@ With ``--transparent`` the arc also carries the crease's own dipole field ``a h*
 each depth, so the disc holds no image of it: the branch stays at ``eps_c`` and the odd part is
 the crease's own response with the outer share referred to the disc radius, ``c0 + c1 ln(R/h)``
 with no image terms, up to the disc's own term (the arc data move with ``h``). Both set-ups give the crease's constant
-``kappa_3`` of :meth:`sulcasym.next_order.NextOrderResult.quartic_term` through
+``kappa_3`` of :meth:`sulcasym.theory.next_order.NextOrderResult.quartic_term` through
 :func:`inner.sulcus.far_field_response.kappa3_from_disc`, with the disc integrals ``X1, X2``
 (:func:`~inner.sulcus.far_field_response.disc_image_integrals`, on the unit disc's mesh); the
 output gives ``c0`` at the derived ``c1`` and ``kappa_3`` per amplitude, with the depths referred to
@@ -38,7 +38,7 @@ the crease's local surface (:func:`~inner.sulcus.far_field_response.disc_c0`; al
 ``--theta T`` puts ``T a h**2 F_-1`` on the arc (0 clamped, 1 transparent): ``c0`` should then
 move by ``(2a/m)(X2 - X1) = +0.093`` per unit ``T`` (the disc terms' prediction).
 
-    python benchmarks/inner_degree3_response.py [--out FILE.json] [--n-theta 8] [--R 0.5 1 2] [--sr2 0.01 0.02] [--fixed] [--transparent | --theta T]
+    python validation/inner_degree3_response.py [--out FILE.json] [--n-theta 8] [--R 0.5 1 2] [--sr2 0.01 0.02] [--fixed] [--transparent | --theta T]
 
 Single-threaded; about 2 minutes on one core with 8 sectors and the innermost ring at 1e-5
 (130 s with the other core busy).
@@ -46,7 +46,6 @@ Single-threaded; about 2 minutes on one core with 8 sectors and the innermost ri
 
 import argparse
 import json
-import sys
 import time
 
 import numpy as np
@@ -56,6 +55,7 @@ from inner.sulcus.domain_correction import dirichlet_image_coefficients
 from inner.sulcus.far_field_response import (degree3_log_slope, disc_c0, disc_image_integrals, kappa3_from_disc,
                                              response_branches)
 from outer.fe.mesh import QuarterDiscSpec
+from provenance import command
 from sulcasym.constants import load_cached_constants
 
 DEPTHS = (0.05, 0.04, 0.035, 0.03, 0.025, 0.02, 0.015)
@@ -83,7 +83,7 @@ def main(argv=None):
     p.add_argument("--transparent", action="store_true",
                    help="the arc also carries the crease's own dipole a h^2 F_-1 (no image of it in the disc)")
     p.add_argument("--sr2", type=float, nargs="+", default=[0.01, 0.02],
-                   help="field amplitudes as S R^2 (both signs each; the slab's benchmarks read 0.01)")
+                   help="field amplitudes as S R^2 (both signs each; the slab's validation scripts read 0.01)")
     p.add_argument("--theta", type=float, default=None,
                    help="the arc carries theta a h^2 F_-1 (0: clamped, 1: --transparent)")
     args = p.parse_args(argv)
@@ -122,8 +122,7 @@ def main(argv=None):
         print(f"{k}: odd / (S h^2) = {f['c0']:+.3f} {f['c1']:+.3f} ln(R/h), rms {f['rms']:.3f} over {f['n']} points; "
               f"at the derived c1: c0 = {c0d:+.3f} (kappa_3 = {f['kappa3_depth_h']:+.3f}), referred to h_in: "
               f"c0 = {c0i:+.3f}, kappa_3 = {f['kappa3']:+.3f}")
-    out = {"command": "python benchmarks/inner_degree3_response.py " + " ".join(sys.argv[1:] if argv is None else argv),
-           "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
+    out = {"command": command(__file__, argv),
            "seconds": time.perf_counter() - t0, "depths": list(DEPTHS), "n_theta": args.n_theta,
            "field": "fixed at eps_c" if args.fixed else "following eps", "eps_c": c.eps_c, "a": c.a,
            "arc": "clamped" if not theta else f"carries theta a h^2 F_-1, theta = {theta:g}" + (

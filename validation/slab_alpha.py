@@ -9,9 +9,9 @@ dipole ``a_fe_energy``; see :mod:`inner.slab.branch`). Targets: sliding slab
 
 Usage (one heavy job at a time; ~5-15 min per branch at full resolution on 2 cores)::
 
-    python benchmarks/slab_alpha.py --support sliding --L 2
-    python benchmarks/slab_alpha.py --support free --L 2.4 --faces both --eps-c 0.3525 --a -1.19
-    python benchmarks/slab_alpha.py --support sliding --L 2 --quick --l-r 0 1e-4 1e-3   # regularisation
+    python validation/slab_alpha.py --support sliding --L 2
+    python validation/slab_alpha.py --support free --L 2.4 --faces both --eps-c 0.3525 --a -1.19
+    python validation/slab_alpha.py --support sliding --L 2 --quick --l-r 0 1e-4 1e-3   # regularisation
 
 Without ``--eps-c/--a`` the package cache of inner constants is used. ``--out DIR`` writes one
 JSON per branch.
@@ -26,7 +26,7 @@ import time
 
 from inner.slab.simulation import SimulationSpec
 from sulcasym.constants import InnerConstants, load_cached_constants
-from sulcasym.simulation import run_comparison
+from sulcasym.fe.comparison import run_comparison
 
 
 def main(argv=None) -> int:

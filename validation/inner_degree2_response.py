@@ -7,11 +7,10 @@ With ``--translation`` also a degree-0 field (rigid translation): the branch, wi
 the translated surface, must not move. Single-threaded, a few minutes per mesh on an idle core
 (4 sectors, ring 1e-5: ~2.5 CPU-minutes for four branches; 6 sectors about twice that).
 
-    python benchmarks/inner_degree2_response.py [--out FILE.json] [--n-theta 4] [--R 1] [--amplitudes S ...]
+    python validation/inner_degree2_response.py [--out FILE.json] [--n-theta 4] [--R 1] [--amplitudes S ...]
 """
 
 import argparse
-import sys
 import json
 import time
 
@@ -19,6 +18,7 @@ import numpy as np
 
 from inner.sulcus.far_field_response import degree2_threshold_slope, response_branches
 from outer.fe.mesh import QuarterDiscSpec
+from provenance import command
 from sulcasym.constants import load_cached_constants
 
 
@@ -61,8 +61,7 @@ def main(argv=None):
     out = {"a": c.a, "b": c.b, "eps_c": c.eps_c, "predicted_slope": pred, "depths": list(br.depths),
            "eps": {f"{k:+g}": list(v) for k, v in br.eps.items()}, "fits": rows,
            "degree0_max_odd_shift": t_shift, "mesh": {"n_theta": args.n_theta, "r_min": 1e-5, "aspect": 1.5, "R": args.R},
-           "follow_eps": args.follow_eps, "command": "python benchmarks/inner_degree2_response.py " + " ".join(argv or sys.argv[1:]),
-           "seconds": time.perf_counter() - t0, "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}
+           "follow_eps": args.follow_eps, "command": command(__file__, argv), "seconds": time.perf_counter() - t0}
     if args.out:
         with open(args.out, "w") as f:
             json.dump(out, f, indent=1)

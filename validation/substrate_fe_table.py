@@ -1,13 +1,13 @@
 """The film-on-substrate FE branches against the theory, leading order and next order (issue 12).
 
-Reads the JSON files written by ``benchmarks/substrate_slab_fe.py R D L [--full] --json FILE``
+Reads the JSON files written by ``validation/substrate_slab_fe.py R D L [--full] --json FILE``
 (default: ``docs/data/substrate_fe/*.json``) and prints, per run: the energy-route ``alpha_fe``
-(the package's standard fit) against ``crease_alpha``; the FE's free cubic coefficient
-``kappa_E`` against :func:`sulcasym.substrate.crease_next_order`; ``alpha_fe`` with the cubic
+(the package's standard fit) against :func:`sulcasym.theory.alpha`; the FE's free cubic coefficient
+``kappa_E`` against :func:`sulcasym.theory.next_order.next_order`; ``alpha_fe`` with the cubic
 held at the theory's (its spread over the fit windows); the worst energy-route residual for
 ``h <= 0.05`` in units of ``h**2/|alpha|``, two-term and leading order. Seconds.
 
-    python benchmarks/substrate_fe_table.py [FILE ...]
+    python validation/substrate_fe_table.py [FILE ...]
 """
 
 import glob
@@ -18,8 +18,8 @@ import numpy as np
 
 from outer.substrate import Substrate
 from sulcasym.constants import load_cached_constants
-from sulcasym.finite_depth import finite_depth_record
-from sulcasym.substrate import crease_next_order
+from sulcasym.fe.fits import finite_depth_record
+from sulcasym.theory.next_order import next_order
 
 
 def main(files) -> int:
@@ -29,7 +29,7 @@ def main(files) -> int:
     print("|---|---|---|---|---|---|---|---|---|---|")
     for f in sorted(files):
         d = json.load(open(f))
-        th = crease_next_order(d["L"], Substrate(d["R"], d["D"]), c)
+        th = next_order(d["L"], Substrate(d["R"], d["D"]), "one", c)
         h, eps, e0 = (np.array([p[k] for p in d["branch"]]) for k in ("h", "eps", "eps_energy_zero"))
         rec = finite_depth_record(h, eps, e0, th, c.eps_c, d["fit_range"][0])
         ks, acs = rec["kappa_fe_energy_spread"], rec["alpha_fe_constrained_energy_spread"]

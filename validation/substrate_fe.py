@@ -2,7 +2,7 @@
 spectral wrinkling strain, and the FE regular surface strain against the spectral one.
 
 Scaling: film thickness 1 and modulus 1; substrate of depth D = 3 on a rigid base.
-Run: ``python benchmarks/substrate_fe.py`` (about a minute on an idle core).
+Run: ``python validation/substrate_fe.py`` (about a minute on an idle core).
 """
 
 import time

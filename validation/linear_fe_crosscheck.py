@@ -9,7 +9,7 @@ of log error vs log h) and the wall time. It then prints the unstable-mode count
 discrete tangent of the flat state (Q2/P1disc on the cell mesh; square elements and Taylor-Hood
 P2/P1 for contrast).
 
-Expected runtime: about 20 s on one core. Run: ``python benchmarks/linear_fe_crosscheck.py``.
+Expected runtime: about 20 s on one core. Run: ``python validation/linear_fe_crosscheck.py``.
 """
 
 from __future__ import annotations

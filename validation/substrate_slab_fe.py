@@ -3,23 +3,21 @@
 Scaling: film thickness 1 and modulus 1; substrate of modulus ratio R and depth D on a rigid
 base; L the reference period. Runs :func:`inner.slab.simulation.simulate` with ``substrate=(R, D)``
 and compares the energy-route ``alpha_fe`` (and the direct fit) with
-:func:`sulcasym.substrate.crease_alpha` at the package's inner constants.
+:func:`sulcasym.theory.alpha` at the package's inner constants.
 
-Run: ``python benchmarks/substrate_slab_fe.py R D L [--full] [--json FILE]`` (``--quick``
+Run: ``python validation/substrate_slab_fe.py R D L [--full] [--json FILE]`` (``--quick``
 meshes by default: a few minutes on an idle core).
 """
 
 import argparse
 import json
-import platform
 import time
-from datetime import datetime, timezone
 
 from inner.slab.simulation import SimulationSpec, simulate
 from outer.substrate import Substrate
 from sulcasym import __version__
 from sulcasym.constants import load_cached_constants
-from sulcasym.substrate import crease_alpha
+from sulcasym.theory import alpha
 
 if __name__ == "__main__":
     ap = argparse.ArgumentParser()
@@ -30,7 +28,7 @@ if __name__ == "__main__":
     ap.add_argument("--json", default=None)
     args = ap.parse_args()
     c = load_cached_constants()
-    theory = crease_alpha(args.L, Substrate(args.R, args.D), c)
+    theory = alpha(args.L, Substrate(args.R, args.D), "one", c)
     spec = SimulationSpec(support="bonded", L=args.L, quick=not args.full,
                           substrate=(args.R, args.D))
     t = time.perf_counter()
@@ -45,10 +43,9 @@ if __name__ == "__main__":
            "fit_range": list(spec.fit_range),
            "branch": [{"h": p.h, "eps": p.eps, "eps_energy_zero": p.eps_energy_zero,
                        "energy_excess": p.energy_excess} for p in res.points],
-           "provenance": {"command": "python benchmarks/substrate_slab_fe.py "
+           "provenance": {"command": "python validation/substrate_slab_fe.py "
                           f"{args.R} {args.D} {args.L}" + (" --full" if args.full else ""),
-                          "version": __version__, "host": platform.node(),
-                          "date": datetime.now(timezone.utc).isoformat(timespec="seconds")}}
+                          "version": __version__}}
     print(f"R = {args.R}, D = {args.D}, L = {args.L}: alpha_fe (energy) = "
           f"{out['alpha_fe_energy']:.4f}, alpha_fe (direct) = {out['alpha_fe']:.4f}, theory "
           f"{theory.alpha:.4f}; eps_c_fe (energy) = {out['eps_c_fe_energy']:.6f} vs "
