@@ -37,7 +37,8 @@ import pathlib
 import matplotlib.pyplot as plt
 import numpy as np
 
-from sulcasym import SimulationSpec, alpha, compare, load_cached_constants, reduced_energy, sim_plots, simulate
+from sulcasym import SimulationSpec, alpha, compare, load_cached_constants, reduced_energy, simulate
+from sulcasym.plotting.simulation import draw_deformed
 
 QUICK = globals().get("QUICK", False)
 OUT = pathlib.Path(globals().get("OUT", "fig1_output"))
@@ -73,7 +74,7 @@ fig = plt.figure(figsize=(11, 6))
 states = sorted(res2.states.items())
 for k, (h, st) in enumerate(states):
     ax = fig.add_subplot(2, len(states), k + 1)
-    sim_plots.draw_deformed(ax, res2.cell, st)
+    draw_deformed(ax, res2.cell, st)
     ax.set_title(f"{k + 1}: h = {h:.3f}, eps = {st.eps:.4f}", fontsize=9)
     ax.set_xticks([])
     ax.set_yticks([])
@@ -145,7 +146,7 @@ print(summary)
 # %%
 import pandas as pd
 
-from sulcasym.sweep_plots import draw_alpha_sweep
+from sulcasym.plotting.sweep import draw_alpha_sweep
 
 SWEEP_TABLE = globals().get("SWEEP_TABLE")
 if SWEEP_TABLE is None and not QUICK:

@@ -30,7 +30,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from outer import eps_biot
-from sulcasym import BuckledSpec, SimulationSpec, buckled_branch, compare, load_cached_constants, sim_plots, simulate
+from sulcasym import BuckledSpec, SimulationSpec, buckled_branch, compare, load_cached_constants, simulate
+from sulcasym.plotting.simulation import draw_deformed
 
 QUICK = globals().get("QUICK", False)
 OUT = pathlib.Path(globals().get("OUT", "fig2_output"))
@@ -91,7 +92,7 @@ inset.set_title(r"$\Delta E$ per period", fontsize=7)
 inset.tick_params(labelsize=6)
 for k, (name, cell, st) in enumerate(labelled):
     a = fig.add_subplot(2, len(labelled), k + 1)
-    sim_plots.draw_deformed(a, cell, st)
+    draw_deformed(a, cell, st)
     a.set_title(f"{k + 1}: {name}, eps = {st.eps:.4f}", fontsize=9)
     a.set_xticks([])
     a.set_yticks([])

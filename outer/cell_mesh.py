@@ -17,7 +17,7 @@ elements are ``aspect`` times wider than tall.
 reference elements has spurious, mesh-scale unstable surface modes from ``eps ~ 0.22`` (their
 number grows like the number of surface elements), far below Biot's ``eps_B = 0.456``; with
 ``aspect = 2`` they appear between 0.30 and 0.354, with ``3`` between 0.36 and 0.40, with ``4``
-between 0.40 and 0.43 (``tests/test_linear_fe.py`` counts them). A reference element of aspect
+between 0.40 and 0.43 (``tests/outer/test_linear_fe.py`` counts them). A reference element of aspect
 ``a`` has aspect ``lam**2 a`` in the compressed configuration; near-square *current* elements
 are what the discrete surface needs. The default ``aspect = 4`` is free of them up to 0.40. Boundaries are named ``mirror0`` (``X1 = 0``),
 ``mirror1`` (``X1 = L/2``), ``top`` (``X2 = 0``) and ``bottom`` (``X2 = -1``).

@@ -11,7 +11,7 @@ q)(det F - 1)`` about ``A(eps)`` has one cubic term, ``-q det grad u`` (``det(A 
 cof A : grad u + det grad u``). The energy is stationary in the fields, so the first-order
 (linear) fields give it to third order in their amplitude: for a pattern of dipoles ``a h**2``
 the outer energy per sulcus gains ``(a h**2)**3 J`` beyond the dipoles' quadratic interaction,
-an ``h**6`` energy, i.e. an ``h**4`` term in the threshold strain (:mod:`sulcasym.next_order`,
+an ``h**6`` energy, i.e. an ``h**4`` term in the threshold strain (:mod:`sulcasym.theory.next_order`,
 "Beyond kappa").
 
 **The finite part.** Near its sulcus ``U = F + R``, ``F`` the half-space dipole
@@ -157,7 +157,7 @@ def pattern_taylor_coefficients(pattern: Pattern, eps: float, rho0_fraction: flo
     """``c_0 .. c_degree`` of the regular field of ``pattern``'s unit dipoles at sulcus 0
     (:func:`taylor_coefficients` on the circle ``rho0 = rho0_fraction * min(L/2, depth)``, as
     :func:`pattern_cubic_energy` uses them). ``a c_3`` and ``a c_4`` are the degree-3 and
-    degree-4 amplitudes of :mod:`sulcasym.next_order` (``S_3``, ``S_4``)."""
+    degree-4 amplitudes of :mod:`sulcasym.theory.next_order` (``S_3``, ``S_4``)."""
     width, depth = _cell_region(pattern)
     return taylor_coefficients(_regular_u(pattern, eps), eps, rho0_fraction * min(width, depth), degree)
 

@@ -1,12 +1,12 @@
-"""Sulcus patterns: which support, which faces, which period, validated once.
+"""Sulcus patterns: a problem (:class:`outer.problem.Problem`) and a period, validated once.
 
-Scaling: lengths by the reference slab thickness; ``L`` is the reference (Lagrangian) period.
+Scaling: lengths by the reference thickness of the top layer; ``L`` is the reference
+(Lagrangian) period.
 
-The rules (each with one message): ``support`` is one of :data:`SUPPORTS`
-(:func:`check_support`, defined with the slab in :mod:`outer.modes`), ``faces`` one of :data:`FACES` (:func:`check_faces`), sulci on both
-faces need a traction-free bottom (:func:`check_faces_on_support`), and ``0 < L < inf``
-(:func:`outer.prestress.check_period`). :class:`Pattern` applies them when it is built; the
-theory (:mod:`sulcasym.theory`), the slab FE (:mod:`inner.slab`) and the command line take
+The rules (each with one message) are the problem's: ``support`` one of :data:`SUPPORTS` or
+a :class:`outer.substrate.Substrate`, ``faces`` one of :data:`FACES`, sulci on both faces only
+on a traction-free bottom; and ``L_MIN <= L <= L_MAX`` (:func:`outer.validate.check_period`).
+The theory (:mod:`sulcasym.theory`), the slab FE (:mod:`inner.slab`) and the command line take
 their choices and messages from here.
 
 Examples
@@ -23,28 +23,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .errors import ParameterError
 from .layer import Source
 from .modes import SUPPORTS, Slab, check_support
-from .prestress import check_period
+from .problem import FACES, Problem
+from .substrate import Substrate
+from .validate import check_period
 
-__all__ = ["Pattern", "FACES", "SUPPORTS", "check_support", "check_faces", "check_faces_on_support"]
-
-FACES = ("one", "both")
-
-
-def check_faces(faces: str) -> str:
-    """``'one'`` (sulci on the top face) or ``'both'``; raises :class:`ParameterError` otherwise."""
-    if faces not in FACES:
-        raise ParameterError(f"faces = {faces!r} is not one of {', '.join(FACES)}")
-    return faces
-
-
-def check_faces_on_support(faces: str, support: str) -> None:
-    """Sulci on both faces need a traction-free bottom face."""
-    if faces == "both" and support != "free":
-        raise ParameterError(
-            f"faces = 'both' needs a traction-free bottom face (support = 'free'), got support = {support!r}")
+__all__ = ["Pattern", "FACES", "SUPPORTS", "check_support"]
 
 
 @dataclass(frozen=True)
@@ -54,32 +39,33 @@ class Pattern:
     Parameters
     ----------
     support
-        Bottom support: ``'sliding'``, ``'bonded'`` or ``'free'`` (unsupported).
+        Bottom support: ``'sliding'``, ``'bonded'`` or ``'free'`` (unsupported), or a
+        :class:`~outer.substrate.Substrate` (a film on a substrate).
     L
-        Reference period, ``0 < L < inf``.
+        Reference period, ``L_MIN <= L <= L_MAX``.
     faces
         ``'one'``: a sulcus at ``X1 = 0`` on the top face; ``'both'``: also one on the bottom face
         at ``X1 = L/2`` (only for ``support='free'``).
     """
 
-    support: str
+    support: str | Substrate
     L: float
     faces: str = "one"
 
     def __post_init__(self):
-        check_support(self.support)
-        check_faces(self.faces)
-        check_faces_on_support(self.faces, self.support)
+        Problem(self.support, self.faces)
         object.__setattr__(self, "L", check_period(self.L))
 
     @property
+    def problem(self) -> Problem:
+        """The problem description of the pattern."""
+        return Problem(self.support, self.faces)
+
+    @property
     def slab(self) -> Slab:
-        """The slab of unit thickness with this bottom support and a free top face."""
-        return Slab(bottom=self.support)
+        """The layered slab of the outer problem (free top face)."""
+        return self.problem.slab
 
     def sources(self) -> list[Source]:
         """Unit dipoles at the sulcus points of one period."""
-        out = [Source(0.0, "top", "dipole", 1.0)]
-        if self.faces == "both":
-            out.append(Source(0.5 * self.L, "bottom", "dipole", 1.0))
-        return out
+        return self.problem.sources(self.L)

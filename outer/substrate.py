@@ -51,6 +51,7 @@ from .errors import ConvergenceError, ParameterError
 from .modes import Layer, Slab, bc_matrix
 from .prestress import check_period
 from .thresholds import degeneracy_order
+from .validate import check_modulus_ratio, check_real, check_substrate_depth
 
 __all__ = ["Substrate", "WrinklingThreshold", "wrinkling_curve", "wrinkling_strain",
            "critical_wrinkling", "unstable_band", "stable_periods", "critical_modulus_ratio",
@@ -63,7 +64,7 @@ HALFSPACE_FIELD_DEPTH = 20.0
 #: ``K_MAX`` the film's skin is a half-space to ``exp(-2 K_MAX)``, so ``eps_w = eps_B``.
 K_MIN, K_MAX, N_K = 1e-3, 60.0, 43
 #: Strain grid on which the first sign change of the determinant is bracketed (spacing 0.005
-#: above 0.02; ``tests/test_substrate.py`` checks the first roots against the 4x finer grid of
+#: above 0.02; ``tests/outer/test_substrate.py`` checks the first roots against the 4x finer grid of
 #: :func:`outer.thresholds.mode_thresholds`).
 _EPS_GRID = np.concatenate([np.geomspace(1e-6, 0.02, 30), np.linspace(0.02, 1.0, 197)[1:]])
 _MAX_ILLINOIS, _ROOT_TOL = 100, 1e-14  # root polishing: bound and bracket width
@@ -79,16 +80,6 @@ def _eps_b() -> float:
     return eps_biot()
 
 
-def _positive(value, name: str) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{name} must be a number, got {value!r}") from None
-    if not (math.isfinite(v) and v > 0):
-        raise ParameterError(f"{name} = {value!r} is invalid: it must be a finite number > 0")
-    return v
-
-
 @dataclass(frozen=True)
 class Substrate:
     """A film (thickness 1, modulus 1) on a substrate of modulus ratio ``modulus``.
@@ -96,19 +87,21 @@ class Substrate:
     Parameters
     ----------
     modulus
-        ``R = mu_substrate / mu_film``, a finite number ``> 0``.
+        ``R = mu_substrate / mu_film``, ``1e-6 <= R <= 1e4`` (:data:`outer.validate.R_MIN`, ``R_MAX``)
+        (:func:`outer.validate.check_modulus_ratio`).
     depth
-        Reference depth ``D`` of a substrate layer on a rigid base; ``None`` (default): a
-        half-space substrate.
+        Reference depth ``D`` of a substrate layer on a rigid base, ``1e-3 <= D <= 1e3``
+        (:func:`outer.validate.check_substrate_depth`); ``None`` (default): a half-space
+        substrate.
     """
 
     modulus: float
     depth: float | None = None
 
     def __post_init__(self):
-        object.__setattr__(self, "modulus", _positive(self.modulus, "substrate modulus ratio R"))
+        object.__setattr__(self, "modulus", check_modulus_ratio(self.modulus))
         if self.depth is not None:
-            object.__setattr__(self, "depth", _positive(self.depth, "substrate depth D"))
+            object.__setattr__(self, "depth", check_substrate_depth(self.depth))
 
     @property
     def slab(self) -> Slab:
@@ -289,7 +282,7 @@ def unstable_band(substrate: Substrate, eps: float, k_min: float = K_MIN) -> lis
     """
     from scipy.optimize import brentq, minimize_scalar  # lazy import
 
-    k_min = _positive(k_min, "k_min")
+    k_min = check_real(k_min, "k_min", lo=0.0, lo_open=True)
     eps = float(eps)
     if not (0.0 < eps < _eps_b()):
         raise ParameterError(f"eps = {eps!r} must satisfy 0 < eps < eps_B = {_eps_b():.6f}")
@@ -372,7 +365,7 @@ def critical_modulus_ratio(eps: float, depth: float | None = None,
     if not (0.0 < eps < _eps_b()):
         raise ParameterError(f"eps = {eps!r} must satisfy 0 < eps < eps_B = {_eps_b():.6f}")
     R_lo, R_hi = (1e-3, 0.999) if bracket is None else bracket
-    lo, hi = math.log(_positive(R_lo, "bracket")), math.log(_positive(R_hi, "bracket"))
+    lo, hi = math.log(check_real(R_lo, "bracket", lo=0.0, lo_open=True)), math.log(check_real(R_hi, "bracket", lo=0.0, lo_open=True))
     g_lo, g_hi = _instability_margin(R_lo, depth, eps), _instability_margin(R_hi, depth, eps)
     if not (g_lo > 0 > g_hi):
         raise ParameterError(f"no modulus ratio in [{R_lo:g}, {R_hi:g}] has minimal wrinkling "
@@ -417,5 +410,5 @@ def classical_wrinkling(R: float) -> tuple[float, float]:
     The plate-on-foundation formulas of the module notes (plane strain, incompressible,
     half-space substrate); the exact thresholds tend to them as ``R -> 0``.
     """
-    R = _positive(R, "substrate modulus ratio R")
+    R = check_modulus_ratio(R)
     return (3 * R) ** (2 / 3) / 4, 2 * np.pi * (3 * R) ** (-1 / 3)

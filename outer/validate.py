@@ -27,8 +27,18 @@ sulcus relieves the compression, its energy falls with strain (``d Delta E / d e
 ``k > 0``, :func:`inner.multipole.dipole_from_energy_slope`), which in the reciprocity
 normalisation is a negative dipole; ``a >= 0`` would be a crease that stiffens the slab, and
 ``alpha ~ 1 / a`` changes sign with it (a positive ``a`` makes every pattern "subcritical").
-Its size is of order one (this package computes -1.058, the paper -1.17); outside two decades
-about that the number is a unit or normalisation error, not a sulcus.
+Its size is of order one (this package computes -1.058); outside two decades about that the
+number is a unit or normalisation error, not a sulcus.
+
+``R`` (modulus ratio of a substrate to its film): ``R_MIN <= R <= R_MAX`` = ``1e-6 <= R <=
+1e4``. Below ``1e-6`` the film is a free plate to better than ``1e-4`` in strain (it wrinkles at
+``eps ~ (3 R)**(2/3) / 4 < 5.2e-5`` with periods ``> 430``, and at ``R = 1e-9`` the mode
+determinant is lost in round-off); above ``1e4`` the substrate is rigid to ``1e-4``.
+
+``D`` (depth of a substrate layer on a rigid base, in film thicknesses): ``D_MIN <= D <= D_MAX``
+= ``1e-3 <= D <= 1e3``. A thinner layer needs ``O(1/D)`` harmonics (its cost grows without
+bound: ``D = 1e-9`` exhausts the memory) and is the bonded slab to ``O(D)``; at ``D >= 10`` the
+crease's ``alpha`` already equals the half-space's to 1e-10 (give no depth for a half-space).
 """
 
 from __future__ import annotations
@@ -46,7 +56,8 @@ from .errors import ParameterError
 __all__ = ["L_MIN", "L_MAX", "A_MIN", "A_MAX", "check_real", "check_int", "check_period",
            "check_strain", "check_dipole", "check_periods", "check_choice", "check_output_file",
            "check_output_dir", "SIM_L_MIN", "SIM_L_MAX", "L_R_MAX", "check_simulation_period",
-           "check_bending_length"]
+           "check_bending_length", "R_MIN", "R_MAX", "D_MIN", "D_MAX", "check_modulus_ratio",
+           "check_substrate_depth"]
 
 L_MIN, L_MAX = 1e-3, 1e3
 A_MIN, A_MAX = -10.0, -0.1
@@ -56,6 +67,9 @@ SIM_L_MIN, SIM_L_MAX = 0.5, 16.0
 # The bending length must stay below the smallest fitted tip depth (h >= 0.005 full, 0.012
 # quick): a fold rounded on a larger scale than h is no longer a crease.
 L_R_MAX = 0.005
+
+R_MIN, R_MAX = 1e-6, 1e4
+D_MIN, D_MAX = 1e-3, 1e3
 
 PERIOD_REASON = ("in slab thicknesses; above 1e3 the longest harmonic's flexural threshold is "
                  "lost in round-off, below 1e-3 the slab is a half-space on the period's scale")
@@ -191,6 +205,20 @@ def check_bending_length(l_r, name: str = "l_r") -> float:
     """The surface bending length ``0 <= l_r <= L_R_MAX = 0.005`` (0: no bending energy)."""
     return check_real(l_r, name, lo=0.0, hi=L_R_MAX,
                       reason="below the smallest tip depth of the fit, h = 0.005")
+
+
+def check_modulus_ratio(R, name: str = "substrate_modulus") -> float:
+    """The modulus ratio ``R = mu_substrate / mu_film``, ``R_MIN <= R <= R_MAX`` (see the module)."""
+    return check_real(R, name, lo=R_MIN, hi=R_MAX,
+                      reason="below 1e-6 the film is a free plate, above 1e4 the substrate is rigid, "
+                             "both to round-off")
+
+
+def check_substrate_depth(D, name: str = "substrate_depth") -> float:
+    """The depth ``D_MIN <= D <= D_MAX`` of a substrate layer on a rigid base (see the module)."""
+    return check_real(D, name, lo=D_MIN, hi=D_MAX,
+                      reason="a thinner layer is the bonded slab and costs O(1/D) harmonics; from "
+                             "D = 10 on it is a half-space to 1e-10 (give no depth for one)")
 
 
 def check_choice(value, name: str, choices) -> str:

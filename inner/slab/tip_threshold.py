@@ -9,9 +9,9 @@ discretisation gives the FE threshold ``eps_c_fe`` an error of a few ``1e-6`` ag
 ``eps_c``, and a single branch cannot tell that error from ``alpha`` and the next-order cubic
 (docs/next_order.md, "The tip offset"). Every one-face supported cell with ``L = 2`` or
 ``L/2 > 1.5`` has the same mesh about its top crease (the isosceles fan with legs 1), so it
-has the same ``eps_c_fe``; ``benchmarks/next_order_fe.py --write-tip-thresholds`` fits it
+has the same ``eps_c_fe``; ``validation/next_order_fe.py --write-tip-thresholds`` fits it
 jointly over the stored branches of that family and writes this file (with provenance), and
-:func:`sulcasym.finite_depth.simulation_keys` uses it for one run's fits. A family is keyed by
+:func:`sulcasym.fe.fits.simulation_keys` uses it for one run's fits. A family is keyed by
 its mesh: ``unit-fan n_seg=8 r_min=1e-05 aspect=1``.
 
 Integrity: :func:`write` is atomic (:func:`inner.cache.write_text_atomic`); :func:`load`
@@ -97,7 +97,7 @@ def load(path=None) -> dict:
     p = Path(path) if path is not None else default_path()
     if not p.is_file():
         raise SulcasymError(f"no tip-threshold file at {p}; write it with "
-                            "`python benchmarks/next_order_fe.py STORE --write-tip-thresholds FILE`")
+                            "`python validation/next_order_fe.py STORE --write-tip-thresholds FILE`")
     try:
         data = json.loads(p.read_text())
     except (OSError, UnicodeDecodeError) as exc:

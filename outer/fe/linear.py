@@ -317,7 +317,7 @@ class LinearSolver:
     def _pardiso_solve(self, bs: np.ndarray) -> np.ndarray:
         # all columns in one call: the bordered Newton's two columns cost 0.65x two calls
         # (3e4-dof slab tangent); one and two columns alternate on the same factors
-        # (tests/test_fe_solve.py checks it against separate solves)
+        # (tests/outer/test_fe_solve.py checks it against separate solves)
         return np.ascontiguousarray(self._call(33, bs))
 
     def _superlu(self, bs: np.ndarray) -> np.ndarray:

@@ -143,7 +143,7 @@ def graded_quarter_disc(spec: QuarterDiscSpec) -> MeshQuad:
 
     Built by splitting each triangle of :func:`graded_triangles` into three quads (the surface
     layer of such meshes is free of the mesh-scale surface modes that a plain polar quad mesh
-    shows under compression with Q2/P1disc; see ``tests/test_fe_stability.py``).
+    shows under compression with Q2/P1disc; see ``tests/inner/test_fe_stability.py``).
     ``mirror`` is ``X1 = 0``, ``surface`` is ``X2 = 0`` and ``far`` the outer polygonal arc
     ``|X| = R``. The origin is node 0.
 

@@ -1,0 +1,118 @@
+"""Command-line interface: ``sulcasym <command> ...`` (also ``python -m sulcasym``).
+
+Each subcommand is a module (or class) with ``NAME``, ``HELP``, ``add_args(parser)`` and
+``run(args) -> int``, listed in :data:`COMMANDS`; this file only wires them and turns every
+way a run can end into an exit status:
+
+- 0: success (also when the reader of stdout closes the pipe early: ``... | head``);
+- 2: invalid input or a failed computation: one line ``sulcasym CMD: error: ...`` on stderr,
+  in the command line's words (its options, not the library's parameter names), and with
+  ``--json`` the object ``{"error": ..., "parameter": ..., "input": ...}`` on stdout;
+- 3: a search that selects nothing (``wavelength``: the reduced energy is lowest on an edge of
+  the range searched), said in one line with the edge and the way the energy falls;
+- 130: interrupted (Ctrl-C), one line on stderr;
+- 1: an internal error (a bug): one line, and the traceback with ``-v``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import os
+import re
+import sys
+
+from outer.errors import ParameterError, SulcasymError, convergence_chain
+from outer.fe.threads import single_threaded
+
+from .. import __version__
+from . import inner, phase_diagram, simulate, sweep, theory, thresholds
+from .common import CliUsageError, Parser, cli_words, emit_error
+
+__all__ = ["main", "build_parser", "COMMANDS"]
+
+log = logging.getLogger("sulcasym.cli")
+
+# the subcommands, in the order of the help text; a new one is one more entry here
+COMMANDS = [thresholds, theory.Alpha, theory.Wavelength, theory.Plot, inner, simulate,
+            phase_diagram, sweep]
+
+VERBOSE_HELP = "log progress to stderr (also accepted after the subcommand)"
+
+
+def build_parser() -> Parser:
+    """The argument parser with every subcommand."""
+    parser = Parser(
+        prog="sulcasym",
+        description="Scale and nature of sulcus (crease) patterns in compressed soft layers: slabs "
+                    "on supports and films on substrates.")
+    parser.add_argument("--version", action="version", version=f"sulcasym {__version__}")
+    parser.add_argument("-v", "--verbose", action="store_true", help=VERBOSE_HELP)
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
+    for module in COMMANDS:
+        p = sub.add_parser(module.NAME, help=module.HELP, description=module.HELP)
+        p.add_argument("-v", "--verbose", action="store_true", default=argparse.SUPPRESS,
+                       help=VERBOSE_HELP)
+        module.add_args(p)
+        p.set_defaults(handler=module.run)
+    return parser
+
+
+def _command(argv) -> str:
+    names = {m.NAME for m in COMMANDS}
+    return next((a for a in argv if a in names), "")
+
+
+def _flag_parameter(message: str) -> str | None:
+    """``'L'`` from argparse's ``"argument --L: ..."`` (the parameter of a usage error)."""
+    m = re.match(r"argument (?:-+)?([A-Za-z][\w-]*)", message)
+    return m.group(1).replace("-", "_") if m else None
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the CLI; returns the exit status (0 success, 2 invalid input or failure, 130
+    interrupted)."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    want_json = "--json" in argv
+    cmd = _command(argv)
+    try:
+        try:
+            args = build_parser().parse_args(argv)
+        except CliUsageError as exc:
+            return emit_error(cmd, str(exc), _flag_parameter(str(exc)), want_json)
+        logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
+                            format="%(levelname)s %(name)s: %(message)s")
+        log.info("started: %s", " ".join(argv))
+        try:
+            with single_threaded():  # native libraries one thread each (see outer.fe.threads)
+                return int(args.handler(args))
+        except ParameterError as exc:
+            return emit_error(cmd, cli_words(str(exc), exc.parameter), exc.parameter, want_json,
+                              args=args)
+        except SulcasymError as exc:
+            return emit_error(cmd, str(exc), None, want_json, convergence_chain(exc), args=args)
+        except (KeyboardInterrupt, BrokenPipeError):
+            raise
+        except Exception as exc:  # a bug, not bad input: one line, the traceback with -v
+            if args.verbose:
+                raise
+            emit_error(cmd, f"internal error ({type(exc).__name__}: {exc}); please report it "
+                            "with the traceback that -v prints", None, want_json)
+            return 1
+    except KeyboardInterrupt as exc:
+        detail = f"; {exc}" if str(exc) else ""
+        print(f"sulcasym{' ' + cmd if cmd else ''}: interrupted{detail}", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        # the reader closed stdout (e.g. `| head`): it has what it wanted; leave quietly, and
+        # point stdout at /dev/null so that the interpreter's final flush cannot fail again
+        try:
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
+        except (OSError, ValueError):
+            pass
+        return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

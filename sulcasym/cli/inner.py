@@ -1,0 +1,48 @@
+"""``sulcasym inner``: print (or recompute) the cached inner constants eps_c, a, b."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from outer.errors import ParameterError
+from outer.validate import check_output_file
+
+from .common import emit_json
+
+NAME = "inner"
+HELP = "the inner constants eps_c, a, b (cached; --recompute)"
+
+
+def add_args(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--recompute", action="store_true",
+                        help="run the inner nonlinear FE and write the constants (full: several "
+                             "minutes on 2 cores)")
+    parser.add_argument("--quick", action="store_true",
+                        help="with --recompute: coarse meshes (about a minute), written to a new "
+                             "file in the system's temporary folder unless --out is given")
+    parser.add_argument("--out", default=None, metavar="FILE.json",
+                        help="with --recompute: file to write (default: the package cache; for "
+                             "--quick a temporary file); without: the cache file to print")
+    parser.add_argument("--json", action="store_true", help="print JSON")
+
+
+def run(args) -> int:
+    from inner import cache
+
+    if args.recompute:
+        out = check_output_file(cache.output_path(args.quick, args.out), "out", suffixes={"json"})
+        data = cache.recompute(quick=args.quick, path=out)
+        print(f"sulcasym inner: wrote {out}", file=sys.stderr)
+    else:
+        if args.quick:
+            raise ParameterError("--quick only applies with --recompute", parameter="quick")
+        data = cache.load(args.out)
+    if args.json:
+        emit_json(data, args)
+    else:
+        unc = data.get("uncertainty", {})
+        for key in ("eps_c", "a", "b", "tip_pressure_log_coefficient"):
+            if key in data:
+                print(f"{key:>30} = {data[key]:.6g}  +- {unc.get(key, float('nan')):.2g}")
+    return 0

@@ -1,0 +1,62 @@
+"""``sulcasym phase-diagram``: creases or wrinkles first, against the substrate modulus ratio."""
+
+from __future__ import annotations
+
+import argparse
+
+from outer.validate import D_MAX, D_MIN, R_MAX, R_MIN, check_output_file
+
+from ..theory.phase_diagram import DEFAULT_RATIOS, phase_diagram
+from .common import add_constants, constants_from, emit_json, modulus_ratio, substrate_depth
+
+__all__ = ["add_args", "run"]
+
+
+NAME = "phase-diagram"
+HELP = "film on a substrate: creases or wrinkles first, against R"
+
+
+def add_args(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--substrate-depth", type=substrate_depth, default=None, metavar="D",
+                        help=f"depth of a substrate layer on a rigid base, {D_MIN:g} <= D <= {D_MAX:g} "
+                             "film thicknesses (default: a half-space substrate)")
+    parser.add_argument("--ratios", type=modulus_ratio, nargs="+", default=None, metavar="R",
+                        help=f"modulus ratios R = mu_substrate / mu_film, {R_MIN:g} <= R <= {R_MAX:g} "
+                             "(default: 25 from 0.05 to 20, log-spaced)")
+    parser.add_argument("--out", default=None, metavar="FILE",
+                        help="write the figure (.png, .pdf, .svg; its folder must exist)")
+    add_constants(parser)
+    parser.add_argument("--json", action="store_true", help="print JSON")
+
+
+def _fmt(v, spec):
+    return "-" if v is None else format(v, spec)
+
+
+def run(args) -> int:
+    if args.out:
+        check_output_file(args.out, "out", suffixes={"png", "pdf", "svg"})
+    c = constants_from(args)
+    ratios = DEFAULT_RATIOS if args.ratios is None else args.ratios
+    d = phase_diagram(ratios, args.substrate_depth, c)
+    if args.out:
+        from ..plotting.phase import plot_phase_diagram  # matplotlib only when plotting
+
+        fig = plot_phase_diagram(d)
+        fig.savefig(args.out, dpi=200, bbox_inches="tight")
+    if args.json:
+        emit_json(d.to_json(), args)
+        return 0
+    where = ("a half-space" if d.depth is None else
+             f"a layer of depth D = {d.depth:g} on a rigid base")
+    print(f"Film on {where}; eps_c = {c.eps_c:.6f}, a = {c.a:.6f}. Wrinkles come first for "
+          f"R < R* = {d.R_star:.6f}.")
+    print(f"{'R':>9} {'first':>8} {'strain':>9} {'alpha':>9} {'L*':>8}  nature")
+    for r in d.rows:
+        note = {"pole": " (alpha pole at L*)", "range": " (L* at range edge)",
+                "stability": " (L* at stability edge)"}.get(r.selection, "")
+        print(f"{r.R:9.4g} {r.first_instability:>8} {r.strain:9.5f} {_fmt(r.alpha, '9.4f')} "
+              f"{r.L_star:8.4f}  {r.nature}{note}")
+    if args.out:
+        print(f"wrote {args.out}")
+    return 0

@@ -1,0 +1,92 @@
+"""``sulcasym simulate``: a full nonlinear slab branch compared with the theory.
+
+Writes to ``--out``: ``result.json`` (``status``: ``running`` until the run ends, then
+``complete``, ``interrupted`` or ``failed``; keys ``alpha_fe``, ``alpha_theory``, ``eps_c_fe``,
+``eps_c``, ``a``, ``branch``, ...), ``branch.csv`` (each point appended and flushed as it
+converges), ``bifurcation.png``, ``deformed.png`` and ``sulcus.vtu``. The outputs of an
+earlier run in the same folder are removed first, so nothing stale is left. Progress goes to
+stderr. :func:`sulcasym.fe.run_files.load_run` reads a finished or partial run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+from outer.validate import (L_R_MAX, SIM_L_MAX, SIM_L_MIN, check_bending_length, check_int,
+                            check_output_dir, check_simulation_period)
+
+from .. import __version__
+from ..serialize import json_safe
+from .common import (add_constant_overrides, add_constants, add_problem, checked_type,
+                     constants_from, emit_json, input_spec, problem_from_args)
+
+NAME = "simulate"
+HELP = "full nonlinear FE of a slab (or film) cell: branch vs theory"
+
+
+def add_args(parser: argparse.ArgumentParser) -> None:
+    add_problem(parser)
+    parser.add_argument("--L", type=checked_type(check_simulation_period, "real"), required=True,
+                        help=f"reference period in thicknesses, {SIM_L_MIN:g} <= L <= "
+                             f"{SIM_L_MAX:g}")
+    parser.add_argument("--quick", action="store_true",
+                        help="coarse meshes (about two minutes on 2 cores)")
+    parser.add_argument("--out", required=True, metavar="DIR",
+                        help="output folder (created; earlier outputs in it are replaced)")
+    parser.add_argument("--json", action="store_true", help="print the result JSON to stdout")
+    add_constants(parser)
+    add_constant_overrides(parser)
+    parser.add_argument("--l-r", type=checked_type(check_bending_length, "real"),
+                        default=0.0, help=f"surface bending regularisation length, 0 <= l_r <= "
+                                          f"{L_R_MAX:g} (0: none, the mesh alone)")
+    parser.add_argument("--stability-every", type=checked_type(lambda v: check_int(
+        v, "stability_every", lo=0, hi=1000), "int"), default=0,
+                        help="count unstable modes at every k-th branch point (slow; 0 = never)")
+
+
+def run(args) -> int:
+    from ..fe.comparison import run_comparison
+    from ..fe.run_files import RunFiles, write_vtu
+    from ..fe.spec import simulation_spec
+    from ..plotting.simulation import plot_bifurcation, plot_deformed
+    from ..theory import alpha
+
+    problem = problem_from_args(args)
+    spec = simulation_spec(problem, args.L, quick=args.quick, stability_every=args.stability_every,
+                           l_r=args.l_r)
+    constants = constants_from(args)
+    alpha(args.L, problem.support, problem.faces, constants)  # refuses a flat layer already buckled
+    out = check_output_dir(args.out, "out")
+    files = RunFiles(out, {"sulcasym_version": __version__, "input": input_spec(args)})
+    files.start()
+    t0 = time.perf_counter()
+
+    def progress(msg):
+        print(f"[simulate {time.perf_counter() - t0:7.1f}s] {msg}", file=sys.stderr, flush=True)
+
+    try:
+        result, record = run_comparison(spec, constants, progress, on_point=files.point)
+    except KeyboardInterrupt:
+        files.abort("interrupted", "interrupted by the user (Ctrl-C)")
+        raise KeyboardInterrupt(f"{len(files.points)} branch points saved in {out}/branch.csv "
+                                "(result.json: status interrupted)") from None
+    except Exception as exc:
+        files.abort("failed", f"{type(exc).__name__}: {exc}")
+        raise
+    record = json_safe(record)
+    files.finish(record)
+    plot_bifurcation(record, out / "bifurcation.png")
+    plot_deformed(result.cell, result.states, out / "deformed.png")
+    write_vtu(result.cell, result.states[max(result.states)], out / "sulcus.vtu")
+    progress(f"wrote {out}/result.json, branch.csv, bifurcation.png, deformed.png, sulcus.vtu")
+    if args.json:
+        emit_json({"status": "complete", **record}, args)
+    else:
+        print(f"alpha_fe = {record['alpha_fe']:.4f}   alpha_theory = {record['alpha_theory']}\n"
+              f"alpha_fe (energy route) = {record['alpha_fe_energy']:.4f}\n"
+              f"eps_c_fe = {record['eps_c_fe']:.5f}   eps_c = {record['eps_c']:.5f}")
+        if record["energy_route_note"]:
+            print(f"note: {record['energy_route_note']}")
+    return 0

@@ -1,0 +1,40 @@
+"""``sulcasym thresholds``: Biot's strain and the buckling (or wrinkling) strain of a flat layer
+of period L."""
+
+from __future__ import annotations
+
+import argparse
+
+from ..theory.thresholds import N_HARMONICS, linear_thresholds
+from .common import PERIOD_RANGE, add_problem, emit_json, period, problem_from_args
+
+NAME = "thresholds"
+HELP = "linear thresholds: Biot's strain and the buckling of the flat layer"
+
+
+def add_args(parser: argparse.ArgumentParser) -> None:
+    add_problem(parser, faces=False)
+    parser.add_argument("--L", type=period, required=True,
+                        help=f"reference period in thicknesses, {PERIOD_RANGE}")
+    parser.add_argument("--json", action="store_true", help="print JSON")
+
+
+def run(args) -> int:
+    problem = problem_from_args(args)
+    t = linear_thresholds(args.L, problem.support, N_HARMONICS)
+    if args.json:
+        emit_json(t.to_json(), args)
+        return 0
+    what = problem.describe().split(",")[0]
+    print(f"Biot's surface instability of the half-space: eps_B = {t.eps_biot:.10f}")
+    b = t.buckling
+    if b is None:
+        print(f"{what}, L = {args.L:g}: no linear instability below eps_B (harmonics k = 2 pi n "
+              f"/ L, n <= {N_HARMONICS})")
+    else:
+        kind = "wrinkles" if b.family == "wrinkling" else f"{b.family} buckling"
+        print(f"{what}, L = {args.L:g}: {kind} at eps = {b.eps:.10f} (k = {b.k:.6g})")
+    where = (f"eps = {t.lowest_eps:.10f} at L = {t.lowest_L:.6g}" if t.lowest_L is not None
+             else f"eps = {t.lowest_eps:.10g}")
+    print(f"lowest over all periods: {where} ({t.lowest_note})")
+    return 0

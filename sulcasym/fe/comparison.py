@@ -1,0 +1,175 @@
+"""Nonlinear slab simulations compared with the matching theory.
+
+Scaling: lengths by the reference slab thickness; ``h`` the top tip depth; energies per period
+(the cell energies of :mod:`inner.slab.cell` doubled) unless said otherwise.
+
+Notes
+-----
+From a branch (:func:`inner.slab.simulation.simulate`) the near-threshold fit ``eps = eps_c_fe +
+h**2 / alpha_fe`` (:func:`inner.slab.branch.fit_alpha`) is compared with ``alpha(L)`` of the
+theory (:func:`sulcasym.theory.alpha`) and ``eps_c_fe`` with the inner ``eps_c``. The energy
+``Delta E`` per period is compared with ``Delta E~ L delta**2`` through the least-squares ratio
+``E~_fe = sum(E delta**2) / (L sum(delta**4))`` over the points with ``h <= h_energy`` and
+``delta = eps - eps_c`` with the FE's own threshold, so that the comparison tests the quadratic
+law and its coefficient rather than the threshold: the energy route's ``eps_c_fe_energy``
+(within a few 1e-6 of the inner ``eps_c`` on every mesh, where the direct fit's carries the
+contact front's ~5e-5), or with ``l_r > 0`` the direct ``eps_c_fe``. The law is leading order,
+with relative corrections ``O(h)``; ``h_energy = 0.07`` by default, and
+``reduced_energy_fe_by_h_max`` reports the ratio for ``h_energy`` = 0.05, 0.07, 0.1 and 0.15
+(docs/slab_simulations.md: the wide cells come out ~5 % high with 0.07, ~17 % with 0.15).
+
+The energy route (:func:`inner.slab.branch.fit_alpha_energy`) gives ``alpha`` a second way,
+from the strains at which each branch point's crease costs no energy; it is reported as
+``alpha_fe_energy`` with its own window spread, and ``a_fe_energy`` is the dipole strength of
+the slab's crease from the same energy slope (the inner ``a`` at leading order).
+
+At finite depth (:mod:`sulcasym.fe.fits`, :mod:`sulcasym.theory.next_order`) the record also
+carries ``kappa_theory`` (and ``kappa_energy_route_theory``), the FE's own cubic coefficients
+``kappa_fe`` / ``kappa_fe_energy`` with their window spreads, and ``alpha_fe_constrained``
+(``_energy``): the one-parameter fit with ``eps_c`` and the cubic held at the theory's.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import asdict
+
+import numpy as np
+
+from inner.sulcus.multipole import dipole_from_energy_slope
+from inner.slab.branch import fit_alpha, fit_alpha_energy
+from outer.errors import ParameterError
+from outer.validate import check_simulation_period
+
+from ..constants import InnerConstants
+from ..theory.patterns import alpha as theory_alpha
+from .fits import simulation_keys
+from .spec import spec_problem
+
+__all__ = ["compare", "run_comparison", "window_spread", "branch_row"]
+
+def branch_row(p) -> dict:
+    """One branch point (a :class:`inner.slab.branch.SlabBranchPoint`) as a record row, with
+    the energy per period (the cell holds half a period)."""
+    return asdict(p) | {"energy_per_period": 2.0 * p.energy_excess}
+
+log = logging.getLogger(__name__)
+
+
+def _theory(spec, constants: InnerConstants):
+    try:
+        p = spec_problem(spec)
+        r = theory_alpha(spec.L, p.support, p.faces, constants)
+        return r.alpha, r.reduced_energy, None
+    except ParameterError as exc:  # e.g. a free slab already buckled at eps_c
+        return float("nan"), float("nan"), str(exc)
+
+
+def window_spread(h, eps, fit_range, fit=fit_alpha) -> list:
+    """``[min, max]`` of ``alpha_fe`` over the fits a reader might equally choose: the cubic
+    model on ``[lo, hi]`` with ``lo`` the default or doubled and ``hi`` = 0.1, 0.07 or 0.05,
+    and the linear model on ``[lo, 0.05]`` (windows with too few points are skipped). It is
+    the honest size of the fit-model uncertainty of ``alpha_fe`` (see docs/slab_simulations.md).
+    ``fit=fit_alpha_energy`` with the energy-zero strains as ``eps`` does the same for the
+    energy route."""
+    lo = fit_range[0]
+    fits = [(l, hi, 2) for l in (lo, 2 * lo) for hi in (fit_range[1], 0.07, 0.05)] + [(lo, 0.05, 1)]
+    vals = []
+    for l, hi, order in fits:
+        m = (h >= l) & (h <= hi)
+        if m.sum() >= order + 3:
+            vals.append(fit(h, eps, l, hi, order=order).alpha)
+    return [float(min(vals)), float(max(vals))] if vals else [float("nan"), float("nan")]
+
+
+def compare(result, constants: InnerConstants, h_energy: float = 0.07) -> dict:
+    """The comparison record (the JSON of ``sulcasym simulate``) of a :class:`SimulationResult`."""
+    spec, fit = result.spec, result.fit
+    a_th, e_th, why = _theory(spec, constants)
+    h = np.array([p.h for p in result.points])
+    eps = np.array([p.eps for p in result.points])
+    E = 2.0 * np.array([p.energy_excess for p in result.points])
+    fe = result.fit_energy
+    note = _energy_route_note(spec.l_r)
+    eps_c_energy = fit.eps_c if note else fe.eps_c
+
+    def reduced_energy(h_max):
+        m = (h >= fit.h_range[0]) & (h <= h_max)
+        d = eps[m] - eps_c_energy
+        return float(np.sum(E[m] * d**2) / (spec.L * np.sum(d**4))) if m.sum() else float("nan")
+
+    on_grid = np.min(np.abs(np.log(h[:, None] / result.grid[None, :])), axis=1) < 1e-9
+    lin = fit_alpha(h[on_grid], eps[on_grid], fit.h_range[0], min(fit.h_range[1], 0.05), order=1)
+    spread = window_spread(h[on_grid], eps[on_grid], spec.fit_range)
+    eps0 = np.array([p.eps_energy_zero for p in result.points])
+    spread_e = window_spread(h[on_grid], eps0[on_grid], spec.fit_range, fit=fit_alpha_energy)
+    a_fe = _dipole_from_branch(h[on_grid], np.array([p.energy_slope for p in result.points])[on_grid],
+                               spec.fit_range, fe.eps_c, n_creases=2 if spec.faces == "both" else 1)
+    return {
+        **spec_problem(spec).to_json(), "L": spec.L, "quick": spec.quick,
+        "alpha_fe": fit.alpha, "alpha_fe_stderr": fit.alpha_stderr, "alpha_theory": a_th,
+        "alpha_rel_error": (fit.alpha - a_th) / a_th if math.isfinite(a_th) else float("nan"),
+        "eps_c_fe": fit.eps_c, "eps_c_fe_stderr": fit.eps_c_stderr,
+        "eps_c": constants.eps_c, "a": constants.a, "constants_source": constants.source,
+        "reduced_energy_fe": reduced_energy(h_energy), "reduced_energy_h_max": h_energy,
+        "reduced_energy_eps_c": eps_c_energy,
+        "reduced_energy_fe_by_h_max": {f"{x:g}": reduced_energy(x) for x in (0.05, 0.07, 0.1, 0.15)},
+        "reduced_energy_theory": e_th, "theory_note": why,
+        "fit_h_range": list(fit.h_range), "fit_points": fit.n_points, "fit_order": fit.order,
+        "alpha_fe_linear_fit": lin.alpha, "eps_c_fe_linear_fit": lin.eps_c,
+        "alpha_fe_window_spread": spread,
+        "alpha_fe_energy": fe.alpha, "alpha_fe_energy_stderr": fe.alpha_stderr,
+        "alpha_energy_rel_error": (fe.alpha - a_th) / a_th if math.isfinite(a_th) else float("nan"),
+        "eps_c_fe_energy": fe.eps_c, "alpha_fe_energy_window_spread": spread_e,
+        "a_fe_energy": a_fe, "energy_route_note": note,
+        **simulation_keys(spec, constants, h[on_grid], eps[on_grid], eps0[on_grid]),  # next order
+        "linear_fit_h_range": list(lin.h_range),
+        "n_dofs": result.n_dofs, "smallest_element": result.tip_size,
+        "mesh": asdict(result.cell.mesh), "seconds": result.seconds,
+        "l_r": spec.l_r,
+        "regularisation": (f"surface bending energy, l_r = {spec.l_r:g}" if spec.l_r > 0
+                           else "mesh only (no surface bending energy)"),
+        "continuation": "tip-depth control (bordered Newton in eps)",
+        "branch": [branch_row(p) for p in result.points],
+    }
+
+
+def _energy_route_note(l_r: float) -> str:
+    """Why the energy route is no estimate of ``alpha`` with a bending regularisation."""
+    if l_r == 0:
+        return ""
+    return (f"l_r = {l_r:g} > 0: the fold's bending energy (about l_r**2, independent of h) is part of "
+            "Delta E and moves eps_0 by about l_r**2 / h**2, so alpha_fe_energy is not an estimate of "
+            "alpha; run with l_r = 0 for the energy route (the direct fit alpha_fe sees only its "
+            "h-derivative)")
+
+
+def _dipole_from_branch(h, slope, fit_range, eps_c, n_creases: int = 1) -> float:
+    """The slab's own dipole strength: ``k = -(d Delta E / d eps) / (n_creases h**2)`` per half
+    sulcus (the cell holds half of each crease, like the inner quarter disc), extrapolated
+    linearly in ``h`` to 0 over the fit window, through
+    :func:`inner.sulcus.multipole.dipole_from_energy_slope` (compare the inner ``a``)."""
+    m = (h >= fit_range[0]) & (h <= fit_range[1])
+    if m.sum() < 3:
+        return float("nan")
+    k0 = np.polyfit(h[m], -slope[m] / (n_creases * h[m] ** 2), 1)[1]
+    return dipole_from_energy_slope(float(k0), eps_c)
+
+
+def run_comparison(spec, constants: InnerConstants, progress=None, on_point=None):
+    """Simulate ``spec`` and compare; returns ``(result, record)``.
+
+    ``progress(message)`` reports stages; ``on_point(row)`` receives each branch point as it
+    converges (a :func:`branch_row` dict, in the order traced), so a caller can write the
+    branch incrementally; an exception raised there (e.g. ``KeyboardInterrupt``) ends the run.
+    """
+    from inner.slab.simulation import simulate
+
+    check_simulation_period(spec.L, "spec.L")
+    if not isinstance(constants, InnerConstants):
+        raise ParameterError(f"constants must be an InnerConstants, got {type(constants).__name__}",
+                             parameter="constants")
+    tap = None if on_point is None else (lambda p: on_point(branch_row(p)))
+    result = simulate(spec, progress=progress, on_point=tap)
+    return result, compare(result, constants)

@@ -1,0 +1,149 @@
+"""Phase diagram of a film on a compliant substrate: creases or wrinkles first, and the nature
+and spacing of the creases, against the modulus ratio ``R = mu_substrate / mu_film``.
+
+Scaling: lengths by the reference film thickness, strains nominal; ``D`` the substrate depth
+(``None``: a half-space).
+
+Notes
+-----
+Under increasing compression the flat bilayer either creases at ``eps_c`` (the inner constant:
+the crease is small against the film) or wrinkles at the minimal wrinkling strain ``eps_w``
+(:func:`outer.substrate.critical_wrinkling`), whichever is lower; they are equal at ``R*``
+(:func:`outer.substrate.critical_modulus_ratio`). For each ``R`` the creases are then described
+at ``eps_c`` over the periods where the flat bilayer is still flat
+(:func:`sulcasym.theory.select_wavelength`):
+
+- ``selection = 'interior'``: the period ``L*`` minimising ``Delta E~`` lies inside the stable
+  window; ``nature`` is the sign of ``alpha(L*)``.
+- ``selection = 'range'`` or ``'stability'``: no period is selected, the energy is lowest on the
+  edge of the search range or of the stable window (:class:`sulcasym.theory.NoSelection`);
+  ``L_star`` is that edge, with ``alpha`` and the nature there.
+- ``selection = 'pole'``: ``alpha`` changes sign in the stable window (soft substrates). There
+  ``1/alpha`` crosses zero at ``L_p`` and ``Delta E~ -> -inf`` as ``L -> L_p`` from the
+  supercritical side, so the leading order selects ``L* = L_p`` but cannot tell the nature
+  (``'indeterminate'``, ``alpha`` reported as ``None``): it is set by the next order in ``h``.
+
+For ``R < R*`` the crease columns describe creases in cells short enough that the flat state
+survives to ``eps_c``; an unconstrained film has wrinkled before.
+
+Runtime: about 0.2 s per modulus ratio plus about 2 s for ``R*`` on an idle core.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from outer.errors import ParameterError
+from outer.substrate import Substrate, critical_modulus_ratio, critical_wrinkling, stable_periods
+
+from outer.problem import L_RANGE
+
+from ..constants import InnerConstants, load_cached_constants
+from .film import alpha_poles
+from .wavelength import NoSelection, select_wavelength
+
+__all__ = ["PhaseRow", "PhaseDiagram", "phase_row", "phase_diagram", "DEFAULT_RATIOS"]
+
+#: Default modulus ratios: 25 on a log scale from 0.05 to 20.
+DEFAULT_RATIOS = tuple(float(r) for r in np.geomspace(0.05, 20.0, 25))
+
+
+@dataclass(frozen=True)
+class PhaseRow:
+    """One modulus ratio: the first instability and the creases at ``eps_c``.
+
+    ``strain`` is ``min(eps_c, eps_wrinkle)``; ``L_wrinkle`` is ``None`` when the first
+    linear instability is Biot's at vanishing wavelength. See the module notes for
+    ``selection`` and ``nature``.
+    """
+
+    R: float
+    first_instability: str
+    strain: float
+    eps_wrinkle: float
+    L_wrinkle: float | None
+    alpha: float | None
+    L_star: float
+    reduced_energy: float | None
+    nature: str
+    selection: str
+    window: tuple
+
+    def to_json(self) -> dict:
+        """The row as a JSON-ready dict."""
+        return {"R": self.R, "first_instability": self.first_instability,
+                "strain": self.strain, "alpha": self.alpha, "L_star": self.L_star,
+                "nature": self.nature, "selection": self.selection,
+                "reduced_energy": self.reduced_energy, "eps_wrinkle": self.eps_wrinkle,
+                "L_wrinkle": self.L_wrinkle, "stable_window": list(self.window)}
+
+
+@dataclass(frozen=True)
+class PhaseDiagram:
+    """Rows over ``R`` for one substrate depth, with ``R*`` and the constants used."""
+
+    depth: float | None
+    R_star: float
+    rows: tuple
+    constants: InnerConstants
+    L_range: tuple
+
+    def to_json(self) -> dict:
+        """The diagram as a JSON-ready dict (keys ``R_star`` and ``rows`` among them)."""
+        c = self.constants
+        return {"substrate_depth": self.depth, "R_star": self.R_star, "eps_c": c.eps_c,
+                "a": c.a, "constants_source": c.source, "L_range": list(self.L_range),
+                "rows": [r.to_json() for r in self.rows]}
+
+
+def phase_row(R: float, depth: float | None = None,
+              constants: InnerConstants | None = None) -> PhaseRow:
+    """The :class:`PhaseRow` of one modulus ratio (about 0.2 s)."""
+    c = load_cached_constants() if constants is None else constants
+    s = Substrate(R, depth)
+    w = critical_wrinkling(s)
+    first = "crease" if c.eps_c < w.eps else "wrinkle"
+    lo, hi = L_RANGE
+    windows = stable_periods(s, c.eps_c, lo, hi)
+    if not windows:
+        raise ParameterError(f"the flat bilayer ({s.describe()}) has wrinkled at eps_c for "
+                             f"every period in {lo:g} <= L <= {hi:g}")
+    poles = alpha_poles(s, c, windows=windows)
+    if poles:
+        L_star = float(poles[0])
+        alpha = energy = None
+        nature, selection = "indeterminate", "pole"
+    else:
+        try:
+            sel = select_wavelength(s, "one", c, windows=windows)
+            L_star, alpha, energy, selection = sel.L, sel.alpha, sel.reduced_energy, "interior"
+        except NoSelection as edge:
+            L_star, alpha, energy = edge.L, edge.alpha, edge.reduced_energy
+            selection = "stability" if edge.edge == "stability" else "range"
+        nature = "supercritical" if alpha > 0 else "subcritical"
+    window = next((a, b) for a, b in windows if a <= L_star <= b)
+    return PhaseRow(float(s.modulus), first, float(min(c.eps_c, w.eps)), float(w.eps),
+                    None if w.at_biot else float(w.L), alpha, L_star, energy, nature,
+                    selection, (float(window[0]), float(window[1])))
+
+
+def phase_diagram(ratios=DEFAULT_RATIOS, depth: float | None = None,
+                  constants: InnerConstants | None = None) -> PhaseDiagram:
+    """Rows for every ratio in ``ratios`` and ``R*`` (bracketed by the rows where possible)."""
+    c = load_cached_constants() if constants is None else constants
+    ratios = sorted(Substrate(R).modulus for R in ratios)  # validates each R
+    if depth is not None:
+        Substrate(1.0, depth)  # validates D
+    rows = tuple(phase_row(R, depth, c) for R in ratios)
+    R_star = critical_modulus_ratio(c.eps_c, depth, bracket=_bracket(rows, c.eps_c))
+    return PhaseDiagram(depth, R_star, rows, c, L_RANGE)
+
+
+def _bracket(rows, eps_c):
+    """Adjacent ratios whose minimal wrinkling strains straddle ``eps_c``, or ``None``."""
+    for r0, r1 in zip(rows[:-1], rows[1:]):
+        if (r0.eps_wrinkle - eps_c) * (r1.eps_wrinkle - eps_c) < 0:
+            return (r0.R, r1.R)
+    return None

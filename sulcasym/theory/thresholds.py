@@ -1,0 +1,91 @@
+"""The linear thresholds of the flat layer: Biot's strain, the buckling (or wrinkling) strain
+of a period, and the lowest threshold over all periods.
+
+Scaling: lengths by the reference thickness of the top layer; strains nominal; ``L`` the
+reference period, harmonics ``k_n = 2 pi n / L``.
+
+Notes
+-----
+Biot's surface instability ``eps_B`` of the half-space (:func:`outer.biot.eps_biot`) bounds the
+flat state of every layer. Below it, :meth:`outer.problem.Problem.buckling` finds the lowest
+threshold over the first harmonics of the period. Over all periods: a supported slab has no
+threshold below ``eps_B``; an unsupported slab buckles flexurally at a strain that vanishes as
+``L -> inf`` (Euler: ``pi**2 / (3 L**2)``); a film's lowest wrinkling strain and its period
+come from :func:`outer.substrate.critical_wrinkling` (Biot's, at vanishing wavelength, for a
+substrate at least as stiff as the film).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from outer.biot import eps_biot
+from outer.problem import Problem
+from outer.substrate import Substrate, critical_wrinkling
+from outer.thresholds import Threshold
+from outer.validate import check_int, check_period
+
+__all__ = ["LinearThresholds", "linear_thresholds", "N_HARMONICS"]
+
+#: Harmonics of the period searched by default.
+N_HARMONICS = 8
+
+
+@dataclass(frozen=True)
+class LinearThresholds:
+    """Biot's strain, the lowest threshold of one period and over all periods.
+
+    ``buckling`` is ``None`` if no harmonic ``n <= harmonics`` has a threshold below Biot's.
+    ``lowest_eps``/``lowest_L``: the lowest threshold over all periods and its period (``None``
+    for ``L``: at vanishing wavelength, Biot's, or at infinite period); ``lowest_note`` says
+    which.
+    """
+
+    problem: Problem
+    L: float
+    eps_biot: float
+    buckling: Threshold | None
+    harmonics: int
+    lowest_eps: float
+    lowest_L: float | None
+    lowest_note: str
+
+    def to_json(self) -> dict:
+        """The thresholds as JSON fields (the same keys for every support)."""
+        t = self.buckling
+        return {**self.problem.to_json(), "L": self.L, "eps_biot": self.eps_biot,
+                "buckling_strain": None if t is None else t.eps,
+                "buckling_mode": None if t is None else {"k": t.k, "family": t.family},
+                "lowest_over_periods": {"eps": self.lowest_eps, "L": self.lowest_L,
+                                        "note": self.lowest_note},
+                "searched": {"eps_max": self.eps_biot, "harmonics": self.harmonics}}
+
+
+def linear_thresholds(L: float, support: str | Substrate = "sliding",
+                      harmonics: int = N_HARMONICS) -> LinearThresholds:
+    """The linear thresholds of the flat layer of period ``L`` (see the module).
+
+    Parameters
+    ----------
+    L
+        Reference period, ``1e-3 <= L <= 1e3``.
+    support
+        A slab support or a :class:`~outer.substrate.Substrate`.
+    harmonics
+        Harmonics searched, ``1 <= harmonics <= 1000``.
+    """
+    problem = Problem(support)
+    L = check_period(L)
+    harmonics = check_int(harmonics, "harmonics", lo=1, hi=1000, reason="harmonics of the period searched")
+    eb = eps_biot()
+    t = problem.buckling(L, harmonics)
+    s = problem.substrate
+    if s is not None:
+        w = critical_wrinkling(s)
+        low = (w.eps, None, "Biot's, at vanishing wavelength") if w.at_biot else (
+            w.eps, w.L, "the film's lowest wrinkling strain")
+    elif problem.support == "free":
+        low = (0.0, None, "flexural buckling, vanishing as L -> inf (Euler: pi^2 / (3 L^2))")
+    else:
+        low = (eb, None, "Biot's, at vanishing wavelength: a supported slab has no lower threshold")
+    return LinearThresholds(problem, L, eb, t, harmonics, *low)
