@@ -31,12 +31,12 @@ from pathlib import Path
 THEORY = {
     "wavelength_sliding": ["wavelength", "--support", "sliding", "--json"],
     "wavelength_bonded": ["wavelength", "--support", "bonded", "--json"],
-    "alpha_sliding": ["alpha", "--support", "sliding", "--L", "0.5", "1", "2", "3", "4.29", "8", "--json"],
-    "alpha_free": ["alpha", "--support", "free", "--faces", "both", "--L", "1", "2.4", "--json"],
+    "alpha_sliding": ["alpha", "--support", "sliding", "--L", "0.5", "1", "2", "3", "4.29", "8", "--json", "--next-order"],
+    "alpha_free": ["alpha", "--support", "free", "--faces", "both", "--L", "1", "2.4", "--json", "--next-order"],
     "inner": ["inner", "--json"],
     "wavelength_substrate": ["wavelength", "--support", "substrate", "--substrate-modulus", "2", "--json"],
     "alpha_substrate": ["alpha", "--support", "substrate", "--substrate-modulus", "2", "--substrate-depth", "3",
-                        "--L", "1", "2", "4", "--json"],
+                        "--L", "1", "2", "4", "--json", "--next-order"],
     "phase_diagram": ["phase-diagram", "--ratios", "0.5", "2", "10", "--json"],
 }
 SIMULATE = ["simulate", "--support", "sliding", "--L", "2", "--quick", "--json"]

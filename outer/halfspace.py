@@ -102,7 +102,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import sympy as sp
 
 from .errors import ParameterError
 from .incremental import face_traction
@@ -388,12 +387,14 @@ def surface_compliance(k: float, eps: float) -> np.ndarray:
     return U @ np.linalg.inv(surface_mode_matrix(k, eps))
 
 
-def derive_stream_function_operator() -> sp.Expr:
+def derive_stream_function_operator() -> "sympy.Expr":
     """Eliminate ``q`` symbolically: returns ``lam**2 (d2 eq1 lam - d1 eq2 / lam)`` for ``psi``.
 
     ``eq1 = Lap u1 - q,1/lam``, ``eq2 = Lap u2 - lam q,2`` with ``u`` from the stream function
     ``psi(X1, X2)``; the result equals ``Lap (d11 + lam**4 d22) psi``.
     """
+    import sympy as sp  # here only: sympy costs 0.35 s of import for every command
+
     X1, X2 = sp.symbols("X1 X2", real=True)
     lam = sp.symbols("lam", positive=True)
     psi = sp.Function("psi")(X1, X2)

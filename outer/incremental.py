@@ -39,7 +39,6 @@ from __future__ import annotations
 from functools import lru_cache
 
 import numpy as np
-import sympy as sp
 
 from .prestress import check_strain
 
@@ -161,7 +160,7 @@ def incremental_moduli(eps: float) -> np.ndarray:
 
 
 @lru_cache(maxsize=1)
-def derive_incremental_operators() -> dict[str, sp.Expr | sp.Matrix]:
+def derive_incremental_operators() -> "dict[str, sympy.Expr | sympy.Matrix]":
     """Linearise ``S(F, p) = F - p cof F`` and ``det F`` about ``(A, p0)`` symbolically.
 
     Returns
@@ -174,6 +173,8 @@ def derive_incremental_operators() -> dict[str, sp.Expr | sp.Matrix]:
         ``'base_traction_e2'``: ``S(A, p0) . e2`` (zero: the base state is traction-free);
         ``'cofA'``: ``det(A) A^-T`` computed from its definition.
     """
+    import sympy as sp  # here only: sympy costs 0.35 s of import for every command
+
     lam = sp.symbols("lam", positive=True)
     t, q = sp.symbols("t q")
     G = sp.Matrix(2, 2, lambda i, j: sp.Symbol(f"G{i + 1}{j + 1}"))

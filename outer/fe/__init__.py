@@ -7,19 +7,24 @@
 - :mod:`outer.fe.stability` -- unstable-mode count of saddle-point tangents.
 """
 
-from .assembly import FixedPattern
-from .mesh import QuarterDiscSpec, graded_quarter_disc
-from .linear import LinearSolver, solve
-from .space import MixedSpace
-from .stability import count_unstable_modes, inertia
+from importlib import import_module
 
-__all__ = [
-    "FixedPattern",
-    "LinearSolver",
-    "MixedSpace",
-    "QuarterDiscSpec",
-    "count_unstable_modes",
-    "graded_quarter_disc",
-    "inertia",
-    "solve",
-]
+# loaded on first use: `outer.fe.threads` (which every CLI command enters) must not pull in
+# scipy.sparse and scikit-fem
+_EXPORTS = {
+    "FixedPattern": "assembly", "QuarterDiscSpec": "mesh", "graded_quarter_disc": "mesh",
+    "LinearSolver": "linear", "solve": "linear", "MixedSpace": "space",
+    "count_unstable_modes": "stability", "inertia": "stability",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str):
+    if name in _EXPORTS:
+        return getattr(import_module(f"{__name__}.{_EXPORTS[name]}"), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))

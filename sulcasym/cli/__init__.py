@@ -23,7 +23,6 @@ import re
 import sys
 
 from outer.errors import ParameterError, SulcasymError, convergence_chain
-from outer.fe.threads import single_threaded
 
 from .. import __version__
 from . import inner, phase_diagram, simulate, sweep, theory, thresholds
@@ -33,6 +32,8 @@ __all__ = ["main", "build_parser", "COMMANDS"]
 
 log = logging.getLogger("sulcasym.cli")
 
+# The command modules import the library inside their run(): `sulcasym --help` and a usage
+# error cost the parser, not the theory (sympy, scipy.sparse) or the FE.
 # the subcommands, in the order of the help text; a new one is one more entry here
 COMMANDS = [thresholds, theory.Alpha, theory.Wavelength, theory.Plot, inner, simulate,
             phase_diagram, sweep]
@@ -84,6 +85,8 @@ def main(argv: list[str] | None = None) -> int:
                             format="%(levelname)s %(name)s: %(message)s")
         log.info("started: %s", " ".join(argv))
         try:
+            from outer.fe.threads import single_threaded  # scipy.sparse: not for --help
+
             with single_threaded():  # native libraries one thread each (see outer.fe.threads)
                 return int(args.handler(args))
         except ParameterError as exc:

@@ -6,7 +6,6 @@ import argparse
 
 from outer.validate import D_MAX, D_MIN, R_MAX, R_MIN, check_output_file
 
-from ..theory.phase_diagram import DEFAULT_RATIOS, phase_diagram
 from .common import add_constants, constants_from, emit_json, modulus_ratio, substrate_depth
 
 __all__ = ["add_args", "run"]
@@ -34,6 +33,8 @@ def _fmt(v, spec):
 
 
 def run(args) -> int:
+    from ..theory.phase_diagram import DEFAULT_RATIOS, phase_diagram
+
     if args.out:
         check_output_file(args.out, "out", suffixes={"png", "pdf", "svg"})
     c = constants_from(args)

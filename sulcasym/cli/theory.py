@@ -7,15 +7,10 @@ import argparse
 import csv
 import sys
 
-import numpy as np
-
 from outer.errors import ParameterError
 from outer.problem import L_RANGE
 from outer.validate import check_output_file
 
-from ..theory import NoSelection, alpha_curve, select_wavelength
-from ..theory.next_order import with_cubic
-from ..theory.wavelength import energy_curve
 from .common import (EXIT_NO_SELECTION, PERIOD_RANGE, add_constants, add_problem, cli_words,
                      constants_from, count, emit_error, emit_json, next_order_json, period,
                      problem_from_args)
@@ -42,19 +37,26 @@ class Alpha:
                             help=f"one or more reference periods, {PERIOD_RANGE}")
         add_constants(parser)
         out = parser.add_mutually_exclusive_group()
-        out.add_argument("--json", action="store_true",
-                         help="print JSON, with the next order (kappa, ...) per period")
+        out.add_argument("--json", action="store_true", help="print JSON")
         out.add_argument("--csv", action="store_true", help="print CSV (L, alpha, energy, nature)")
+        parser.add_argument("--next-order", action="store_true",
+                            help="with --json: also the next order per period (kappa, "
+                                 "kappa_energy_route, the depth gauge and the quadrupole terms; "
+                                 "about 10 ms a period)")
         parser.add_argument("--higher-order", action="store_true",
-                            help="with --json, slabs only: also the h^4 and h^5 terms' computed parts "
+                            help="with --json, slabs only: the next order and the h^4 and h^5 terms' computed parts "
                                  "per L (cubic_energy_coefficient, degree4_amplitude; about 0.4 s per "
                                  "L) and their derived log coefficients")
 
     @staticmethod
     def run(args) -> int:
+        from ..theory import alpha_curve
+
         problem = problem_from_args(args)
-        if args.higher_order and not args.json:
-            raise ParameterError("--higher-order adds JSON keys: give it with --json", "higher_order")
+        for flag in ("next_order", "higher_order"):
+            if getattr(args, flag) and not args.json:
+                raise ParameterError(f"--{flag.replace('_', '-')} adds JSON keys: give it with --json",
+                                     flag)
         if args.higher_order and problem.substrate is not None:
             raise ParameterError("--higher-order is computed for the slabs (sliding, bonded, free), "
                                  "not for --support substrate", "higher_order")
@@ -65,8 +67,11 @@ class Alpha:
         if args.json:
             extra = {}
             for row, r in zip(rows, results):  # the next order (sulcasym.theory.next_order)
-                row.update(next_order_json(r.next_order))
+                if args.next_order or args.higher_order:
+                    row.update(next_order_json(r.next_order))
                 if args.higher_order:
+                    from ..theory.next_order import with_cubic
+
                     n = with_cubic(r.next_order, c)
                     row.update({"cubic_energy_coefficient": n.cubic_energy_coefficient,
                                 "degree4_amplitude": n.degree4_amplitude})
@@ -108,6 +113,8 @@ class Wavelength:
 
     @staticmethod
     def run(args) -> int:
+        from ..theory import NoSelection, select_wavelength
+
         problem = problem_from_args(args)
         c = constants_from(args)
         try:
@@ -168,7 +175,10 @@ class Plot:
                 f"the flat {problem.describe()} is linearly unstable at eps_c = {c.eps_c:.6f} for "
                 f"some periods in {args.L_min:g} <= L <= {args.L_max:g}; valid: --L-min and --L-max "
                 f"inside a stable window ({where})", parameter="L_max")
+        import numpy as np
+
         from ..plotting.theory import energy_minimum, plot_alpha, plot_energy, poles, title
+        from ..theory.wavelength import energy_curve
 
         Ls = np.geomspace(args.L_min, args.L_max, args.points)
         a, E = energy_curve(problem, Ls, c)

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import argparse
 
-from ..theory.thresholds import N_HARMONICS, linear_thresholds
 from .common import PERIOD_RANGE, add_problem, emit_json, period, problem_from_args
 
 NAME = "thresholds"
@@ -20,6 +19,8 @@ def add_args(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args) -> int:
+    from ..theory.thresholds import N_HARMONICS, linear_thresholds
+
     problem = problem_from_args(args)
     t = linear_thresholds(args.L, problem.support, N_HARMONICS)
     if args.json:

@@ -140,3 +140,23 @@ def test_alpha_higher_order_keys_are_the_librarys(cache, capsys):
                   "--higher-order"]):
         assert main(argv) == 2
         assert "--higher-order" in capsys.readouterr().err
+
+
+def test_the_parser_and_alpha_leave_the_heavy_libraries_unloaded():
+    # reason: `sulcasym --help` and `alpha` are formula evaluations; sympy (0.35 s of import),
+    # scipy.sparse and scikit-fem (0.4 s) belong to the derivations and the FE only
+    # (benchmarks/theory_speed.py times the commands)
+    import subprocess
+    import sys
+
+    heavy = ("sympy", "scipy.sparse", "skfem")
+    code = ("import sys, contextlib, io\n"
+            "from sulcasym.cli import build_parser, main\n"
+            "build_parser().format_help()\n"
+            f"print(sorted(m for m in {heavy!r} if m in sys.modules))\n"
+            "with contextlib.redirect_stdout(io.StringIO()):\n"
+            "    main(['alpha', '--support', 'sliding', '--L', '2', '--json'])\n"
+            f"print(sorted(m for m in {heavy!r} if m in sys.modules))\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split("\n")[:2] == ["[]", "[]"], out.stdout

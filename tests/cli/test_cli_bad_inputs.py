@@ -147,12 +147,12 @@ def test_constants_option_is_used(files, tmp_path, capsys):
 
 def test_ctrl_c_exits_130_with_one_line(files, monkeypatch, capsys):
     # reason: an interrupt is not an error to report with 29-43 lines of traceback
-    from sulcasym.cli import theory as cli_theory
+    import sulcasym.theory  # the command imports alpha_curve from here when it runs
 
     def interrupted(*a, **k):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(cli_theory, "alpha_curve", interrupted)
+    monkeypatch.setattr(sulcasym.theory, "alpha_curve", interrupted)
     assert main(["alpha", S, "sliding", "--L", "2"]) == 130
     assert capsys.readouterr().err.strip() == "sulcasym alpha: interrupted"
 

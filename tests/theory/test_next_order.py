@@ -90,12 +90,15 @@ def test_missing_b_leaves_only_the_depth_term():
 
 
 def test_alpha_json_carries_kappa(capsys, constants):
-    # reason: `sulcasym alpha --json` gives kappa per L, the library's value (same numbers)
+    # reason: `sulcasym alpha --json --next-order` gives kappa per L, the library's value (same
+    # numbers); without --next-order the JSON has none of its keys (it is not computed)
     import json
 
     from sulcasym.cli import main
 
     assert main(["alpha", "--support", "bonded", "--L", "2", "--json"]) == 0
+    assert "kappa" not in json.loads(capsys.readouterr().out)["results"][0]
+    assert main(["alpha", "--support", "bonded", "--L", "2", "--json", "--next-order"]) == 0
     row = json.loads(capsys.readouterr().out)["results"][0]
     r = next_order(2.0, "bonded", constants=constants)
     assert row["kappa"] == pytest.approx(r.kappa, rel=1e-12)
