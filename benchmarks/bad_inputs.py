@@ -273,7 +273,6 @@ def main(argv=None) -> int:
                     help="wall seconds after which a row counts as hung (the machine is shared)")
     ap.add_argument("--jobs", type=int, default=2)
     a = ap.parse_args(argv)
-    load = os.getloadavg()[0]
     with tempfile.TemporaryDirectory() as tmp:
         files = _files(Path(tmp))
         with ThreadPoolExecutor(a.jobs) as pool:
@@ -286,6 +285,8 @@ def main(argv=None) -> int:
             run = load_run(s2)
             partial = (f"row \"Ctrl-C on simulate\": result.json status = {run['status']!r}, "
                        f"{len(run['branch'])} branch points (the interrupt came during nucleation)")
+        for r in cli:  # the temporary folder as TMP: the table names no path of the machine
+            r["command"], r["message"] = (r[k].replace(tmp, "TMP") for k in ("command", "message"))
     api = [run_api(r) for r in api_rows()]
     rows = cli + api
     table = markdown(rows)
@@ -294,15 +295,15 @@ def main(argv=None) -> int:
                f"tracebacks: {sum(r['traceback'] for r in rows)}; "
                f"multi-line stderr: {sum(r['n_stderr_lines'] > 1 for r in rows)}; "
                f"most CPU {max(r['cpu'] for r in rows):.1f} s (limit {CPU_LIMIT:g}), longest wall "
-               f"{max(r['seconds'] for r in rows):.1f} s; load average at start {load:.1f} on "
-               f"{os.cpu_count()} cores")
+               f"{max(r['seconds'] for r in rows):.1f} s")
     print(table)
     print()
     print(summary)
     if partial:
         print(partial)
     if a.markdown:
-        Path(a.markdown).write_text(table + "\n\n" + summary + "\n" + (partial + "\n" if partial else ""))
+        head = "Output of `python benchmarks/bad_inputs.py --markdown FILE`.\n\n"
+        Path(a.markdown).write_text(head + table + "\n\n" + summary + "\n" + (partial + "\n" if partial else ""))
     return n_bad
 
 

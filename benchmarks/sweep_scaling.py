@@ -12,8 +12,8 @@ All in one run (so the ratios share the machine's load):
 
 Usage (about 10 minutes on an idle 2-core machine; ``--task cpu`` about 1 minute)::
 
-    python benchmarks/sweep_scaling.py --out /tmp/sweep_bench.json
-    python benchmarks/sweep_scaling.py --task cpu --out /tmp/sweep_bench_cpu.json
+    python benchmarks/sweep_scaling.py --out sweep_bench.json
+    python benchmarks/sweep_scaling.py --task cpu --out sweep_bench_cpu.json
 """
 
 import argparse

@@ -62,11 +62,11 @@ conditions force (complex) ``alpha = beta = 0`` unless the map
 **Fourier view.** Decaying modes ``psi = exp(i k X1 + mu X2)`` with ``mu = |k|`` and
 ``mu = |k|/lam**2`` (:func:`surface_mode_matrix`, :func:`surface_compliance`). With
 ``z = lam**2`` and Biot's cubic ``c(z) = z**3 + z**2 + 3 z - 1``, the surface compliance
-``u_hat(k, 0) = H(k) t_hat(k)`` is
+``u_hat(k, 0) = H(k) t_hat(k)`` is::
 
     H = [[z**2 (1+z), i s z (z-1)], [i s z (1-z), z (1+z)]] / (|k| c(z)),    s = sign k.
 
-**Closed forms** (``r**2 = X1**2 + X2**2``, ``rb**2 = X1**2 + X2**2/lam**4``):
+**Closed forms** (``r**2 = X1**2 + X2**2``, ``rb**2 = X1**2 + X2**2/lam**4``)::
 
     f1/r:  u = g (lam**2 X1, X2),   g = 1/r**2 - 2 X2**2/(lam**4 r**2 rb**2)
            (isotropic limit: u = cos(2 theta) e_r / r),

@@ -20,11 +20,11 @@ radial cutoff, ``chi = 1`` for ``r < r0`` and ``0`` for ``r > r1`` with ``r1 < m
 Write ``u = chi u_h + w``, ``q = chi q_h + s``. Then ``dS[u, q] = chi dS_h + M + dS[w, s]``
 with ``M = C : (u_h (x) grad chi)``. Take the weak form ``int dS[u] : grad v = int_top t . v``
 (``t`` the dipole traction, ``v`` admissible). Because ``u_h`` is the half-space response to
-``t`` and ``chi = 1`` near the origin, testing the half-space problem with ``chi v`` gives
+``t`` and ``chi = 1`` near the origin, testing the half-space problem with ``chi v`` gives::
 
     int chi dS_h : grad v = int_top t . v - int dS_h,ij chi_,j v_i,
 
-so the concentrated load and the non-integrable ``1/r**2`` stresses cancel *exactly*, and
+so the concentrated load and the non-integrable ``1/r**2`` stresses cancel *exactly*, and::
 
     B(w, s; v) = int dS_h,ij chi_,j v_i - M : grad v  dX                     (volume form)
                = int (dS_h,ij chi_,j + (div M)_i) v_i dX - int_top (M e2) . v ds

@@ -5,7 +5,7 @@ Scaling: shear modulus 1; reference coordinates; lengths in the mesh's unit.
 Notes
 -----
 With total displacement ``u`` (``x = X + u``), ``F = I + grad u`` and pressure ``p``, the
-mixed energy is
+mixed energy is::
 
     Pi(u, p) = int W(F) - p (det F - 1) dX,   W = 1/2 (|F|^2 - 2),
 

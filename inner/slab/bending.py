@@ -6,7 +6,7 @@ regularisation length (a bending modulus ``l_r**3`` in units of the shear modulu
 Notes
 -----
 On a face that is flat in the reference configuration, with reference arclength ``S`` along it
-and deformed position ``x(S)``,
+and deformed position ``x(S)``::
 
     E_b = (l_r**3 / 2) int |d^2 x / dS^2|^2 dS,
 

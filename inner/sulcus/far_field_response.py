@@ -28,7 +28,7 @@ adds a logarithm. For the incompressible neo-Hookean solid in 2D, ``W = |F|**2/2
 quadratic and ``det(A + grad u) = 1 + cof A : grad u + det grad u``. So the only cubic term of
 the Lagrangian ``W - (p0 + q)(det F - 1)`` is ``-q det grad u``. With the crease's far field
 ``u_d = a h**2 F_-1`` and the imposed ``S F_3`` (the energy is stationary in the fields, so
-first-order fields give it correctly to third order), the part linear in ``S`` is
+first-order fields give it correctly to third order), the part linear in ``S`` is::
 
     W_3 = -S a**2 h**4 int [q_3 det grad F_-1 + q_-1 M(grad F_-1, grad F_3)] dA
         = -S a**2 h**4 I ln(R/h) + (terms without the logarithm),

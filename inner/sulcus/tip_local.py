@@ -14,7 +14,7 @@ incompressibility ``det F = |f|^2 phi' = 1`` with the polar angle ``phi`` of ``f
 neo-Hookean solid, ``S = F - p cof F`` and ``div(cof F) = 0`` give the equilibrium
 ``Laplacian(x) = F^{-T} grad p``, i.e. ``grad p = F^T Laplacian(x)``. With
 ``Laplacian(r f) = (f + f'') / r``: the angular component ``f' . (f + f'')`` vanishes for this
-``f`` and the radial one is ``f . (f + f'') / r``, so ``p = c ln r + const`` with
+``f`` and the radial one is ``f . (f + f'') / r``, so ``p = c ln r + const`` with::
 
     c = f . (f + f'') = |f|^2 (1 - phi'^2) = -3/2,
 

@@ -21,6 +21,9 @@ def _run(name, tmp_path):
         plt.close("all")
 
 
+# The docs build executes both notebooks once per CI run (.ci/run), with these checks as a hidden
+# last cell (docs/_ext/notebook_pages.py, CHECKS), so the default run does not execute them again.
+@pytest.mark.slow  # ~40 s; executed and checked by the docs build in CI
 def test_fig1_notebook(tmp_path):
     # reason: Fig. 1 a-c must be produced from the package's runs; on the coarse quick meshes
     # (tip ring 1e-3, branch to h = 0.07) the fitted alpha of the sliding slab agrees with the
@@ -37,7 +40,7 @@ def test_fig1_notebook(tmp_path):
         assert abs(rec["eps_c_fe"] - rec["eps_c"]) < 2e-3, L
 
 
-@pytest.mark.slow  # ~100 s (two free-slab branches and the buckled branch): keeps the default run under 5 min
+@pytest.mark.slow  # ~100 s (two free-slab branches and the buckled branch); executed and checked by the docs build
 def test_fig2_notebook(tmp_path):
     # reason: Fig. 2 must show both sulcus patterns of the free slab L = 2.4 subcritical
     # (alpha_fe < 0, as the theory and the paper say), and the buckled branch starting at the
