@@ -1,4 +1,4 @@
-"""The bad-input table of issue 15: every command fed what a new user or a QA engineer would.
+"""The bad-input table: every command fed what a new user or a QA engineer would.
 
 Each row runs one command line (``python -m sulcasym ...``, in a fresh process) or one library
 call, and records the exit status (for library calls: the exception, or the value returned),

@@ -42,7 +42,7 @@ THEORY = {
 SIMULATE = ["simulate", "--support", "sliding", "--L", "2", "--quick", "--json"]
 # where and when a run happened, not what it computed
 SKIP = {"constants_source", "seconds", "out", "files", "path", "date", "machine", "versions", "git_commit"}
-BRANCH_TOL = 1e-10  # the acceptance bound of issue 10: same branch to 1e-10
+BRANCH_TOL = 1e-10  # the acceptance bound: the same branch to 1e-10
 
 
 def _cli(args: list[str]) -> dict:

@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
-# Issue 14's measurements in one run: whole commands interleaved (after, before, ...), then the
+# The solver-speed measurements in one run: whole commands interleaved (after, before, ...), then the
 # Newton-iteration anchors interleaved per size (before, after, DOLFINx, FElupe), rounds 1-2 with
 # default threads and round 3 with one thread per library. See docs/performance.md.
 #   bash benchmarks/speed_pairs.sh BEFORE_TREE AFTER_TREE [DOLFINX_PYTHON]
 # Each tree has its own .venv (python -m venv .venv && .venv/bin/pip install -e .); the
 # anchor script of AFTER_TREE is used for both trees (it imports the core by two names).
 # DOLFINX_PYTHON: a Python 3.12 with dolfinx-solver-real (../shared/bench/README.md);
-# FElupe runs in AFTER_TREE's venv if it has felupe. About 25 minutes on an idle 2-core machine.
+# FElupe runs in AFTER_TREE's venv if it has felupe. About 25 minutes on 2 cores.
 set -euo pipefail
 B=$(cd "$1" && pwd); A=$(cd "$2" && pwd); DX=${3:-}
 BENCH=$(cd "$(dirname "$0")/../../shared/bench" 2>/dev/null && pwd || true)

@@ -8,7 +8,7 @@ Each command runs as a whole process (``python -m sulcasym ...``, start-up inclu
 package of this checkout and with the one in ``OTHER_TREE`` (a checkout or ``git worktree`` of
 another commit), alternately, ``--runs`` times each after one warm-up; it prints the median
 wall time of each and the median of the pair-by-pair ratios (this / other). The machine should
-be otherwise idle. The commands are those of issue 29's first item: ``--help``, ``alpha`` for
+be otherwise idle. The commands: ``--help``, ``alpha`` for
 200 periods with and without ``--json`` (and with ``--next-order``), ``wavelength`` for the
 sliding and bonded slabs (the free slab selects no period) and a substrate, ``phase-diagram``
 with its default ratios. A tree that does not know ``--next-order`` (its ``--json`` computed

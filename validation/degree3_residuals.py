@@ -11,7 +11,7 @@ mesh (:mod:`branch_pairs`: the tip offset cancels), on top of the theory's two t
 the depth relation resummed, with the log coefficient held at the prediction. The ratio
 ``gamma = l / min(L/2, H)`` (``H = 1``, the thickness) is then used for every single branch,
 so that check is not independent of the branches that fixed ``gamma``. The residuals are
-those of item 1 of issue 11 (the energy route within 10% of ``h**2/|alpha|`` for ``h <=
+those of the acceptance test of the law (the energy route within 10% of ``h**2/|alpha|`` for ``h <=
 0.05``), recomputed from the stored branches: worst ``|eps_0 - law| / (h**2/|alpha|)`` for
 ``h <= 0.05``, with the branch's own offset (as in :func:`pooled_fits.resolved_table`). The
 laws are the leading order, the two terms, the two terms resummed, and the resummed two terms
@@ -47,7 +47,7 @@ from inner.sulcus.far_field_response import degree4_log_coefficient
 from provenance import markdown_output, repo_path
 from sulcasym.constants import load_cached_constants
 
-#: The cases of item 3 of issue 11 (sliding L = 0.5 .. 8, bonded 2 and 4, unsupported 1 and 2.4,
+#: The cases of the FE comparison (sliding L = 0.5 .. 8, bonded 2 and 4, unsupported 1 and 2.4,
 #: one and both faces), and the unsupported slab at L = 1.5 and 2 besides.
 CASES = ([("sliding", L, "one") for L in (0.5, 1.0, 2.0, 3.0, 4.29, 8.0)] + [("bonded", L, "one") for L in (2.0, 4.0)]
          + [("free", L, f) for L in (1.0, 1.5, 2.0, 2.4) for f in ("one", "both")])

@@ -1,4 +1,4 @@
-"""Where the leading-order law holds on the FE branches: the README's depth-range table (issue 11).
+"""Where the leading-order law holds on the FE branches: the README's depth-range table.
 
 For every stored full ``simulate`` record (a sweep store's ``*.json``), the energy-route
 residual ``(eps_0 - eps_c - h**2/(2 alpha)) / (h**2/|alpha|)`` with the theory's ``alpha`` and

@@ -1,4 +1,4 @@
-"""FE branches at finite depth against the two-term theory (issue 11, item 3-4): the table.
+"""FE branches at finite depth against the two-term theory: the table.
 
 Reads stored ``sulcasym simulate --json`` records (any ``*.json`` with a ``branch`` under the
 given directories, default ``runs/sweep-fig1c/results``: the store of the Fig. 1c sweep, which

@@ -1,4 +1,4 @@
-"""Benchmark: full-resolution slab branches against the matching theory (issue 5).
+"""Benchmark: full-resolution slab branches against the matching theory.
 
 Runs ``simulate`` for each period given and prints ``alpha_fe``, ``alpha(L)``, their ratio,
 ``eps_c_fe`` against the inner ``eps_c``, and the reduced energy ratio; each for the direct fit

@@ -1,4 +1,4 @@
-"""The film-on-substrate FE branches against the theory, leading order and next order (issue 12).
+"""The film-on-substrate FE branches against the theory, leading order and next order.
 
 Reads the JSON files written by ``validation/substrate_slab_fe.py R D L [--full] --json FILE``
 (default: ``docs/data/substrate_fe/*.json``) and prints, per run: the energy-route ``alpha_fe``

@@ -1,4 +1,4 @@
-"""The tip offset on a second mesh (issue 11): pooled energy-route fits at ``n_seg = 8`` and 12.
+"""The tip offset on a second mesh: pooled energy-route fits at ``n_seg = 8`` and 12.
 
 Runs (or reads) the full-resolution slab branches of sliding ``L = 0.5, 1, 2, 3 (unit fan), 4.29,
 8`` and bonded ``L = 2, 4`` with ``n_seg = 12`` (finer angular resolution at every scale, 1.4-1.6e5 dofs,

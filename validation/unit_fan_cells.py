@@ -1,4 +1,4 @@
-"""Cells whose own tip mesh kept them out of the pooled fit, recomputed with the unit fan (issue 11).
+"""Cells whose own tip mesh kept them out of the pooled fit, recomputed with the unit fan.
 
 Sliding ``L = 2.5, 3`` and bonded ``L = 3`` (``1 < L/2 <= 1.5``: by default a cell half cut by
 its diagonal, a tip mesh of their own) are run at full resolution with

@@ -22,8 +22,8 @@ def test_degree2_field_is_quadratic_and_symmetric():
 
 def test_driven_domain_carries_the_field_on_the_arc():
     # reason: the arc data must be A(eps) X + S F_2(X) exactly, both in the initial guess and in
-    # the Dirichlet values the Newton solve imposes (the constraints: until 2026-12-20 they held
-    # the homogeneous values only, and the driven branches equalled the undriven ones to 1e-15);
+    # the Dirichlet values the Newton solve imposes (constraints holding the
+    # homogeneous values only would make the driven branches equal the undriven ones to 1e-15);
     # with the field following the strain, its eps-derivative is in dvalues (centred difference
     # of a smooth field: 1e-8)
     spec = QuarterDiscSpec(R=1.0, r_min=1e-2, n_theta=4, aspect=1.5)
@@ -57,7 +57,7 @@ def test_threshold_shift_in_a_degree2_field_has_the_quadrupole_slope():
     # b = +1.21). The arc field follows the strain (F_2(X; eps): a fixed F_2(X; eps_c) leaves a
     # mismatch whose strain mimics the signal, measured -0.2 instead). Odd part in S (removes the
     # S^2 response of the flat disc), fitted as k1 + k2 h over h = 0.02..0.05 (the finite domain
-    # adds O(S h^2)). Measured on 6 sectors, S = 0.03 (2026-12-15): k1 = -0.100, k2 = +1.2, i.e.
+    # adds O(S h^2)). Measured on 6 sectors, S = 0.03: k1 = -0.100, k2 = +1.2, i.e.
     # b = -0.44. Tolerance 0.035 on k1 (+-0.15 in b, the h-trend's extrapolation): confirms the
     # size and sign of the inner b and the 3/2 of the derivation, and excludes the paper's value.
     # ~4 CPU-minutes.
@@ -108,7 +108,7 @@ def test_degree3_log_slope_agrees_with_the_measured_one():
 def test_threshold_shift_in_a_degree3_field_has_the_derived_log_slope():
     # reason: the branch shift per S h^2 in a degree-3 field is c0 + c1 ln(R/h) with the derived
     # c1 = 2 a I / m = -1.89; one disc (R = 1, 8 sectors, S = 0.01) over h = 0.015 .. 0.05 gave
-    # -1.83 (2026-12-20). Tolerance 15%: one disc spans only ln(0.05/0.015) = 1.2 in the
+    # -1.83. Tolerance 15%: one disc spans only ln(0.05/0.015) = 1.2 in the
     # logarithm, and the amplitude moves c1 by ~10%. ~1 CPU-minute
     from inner.sulcus.far_field_response import degree3_log_slope, response_branches
     from sulcasym.constants import load_cached_constants
@@ -154,7 +154,7 @@ def _disc_terms(n_theta=8):
 
 def test_disc_image_integrals_are_mesh_converged_and_pinned():
     # reason: X1, X2 are integrals of bounded fields over the unit disc on the inner solver's
-    # graded mesh; 6, 8 and 12 sectors agreed to 5e-4 (2026-12-21: -1.0662 / -1.1834 on 8).
+    # graded mesh; 6, 8 and 12 sectors agreed to 5e-4 (-1.0662 / -1.1834 on 8).
     # Tolerances: 2e-3 between meshes; 3e-3 against the values the docs and the committed
     # kappa_3 use (a sign, a factor or a dropped mirror doubling moves them by 100%)
     six, eight = _disc_terms(6), _disc_terms(8)
@@ -165,7 +165,7 @@ def test_disc_image_integrals_are_mesh_converged_and_pinned():
 def test_kappa3_from_disc_reproduces_the_committed_values():
     # reason: the conversion c0 -> kappa_3 = c0 + c1/4 - (2a/m)[(2 - theta) X1 - (1 - theta) X2]
     # with the committed disc fits (c0 at the derived c1, depths h: +3.384 clamped, +3.658 transparent)
-    # and the disc terms gave +2.161 and +2.342 (2026-12-21; hand check: 2a/m = -0.7902,
+    # and the disc terms gave +2.161 and +2.342 (hand check: 2a/m = -0.7902,
     # corrections -0.750 and -0.843). Tolerance 1e-3 (the inputs' rounding)
     from inner.sulcus.far_field_response import degree3_log_slope, kappa3_from_disc
 
@@ -195,7 +195,7 @@ def _committed_kappa3(name, theta, refer=True):
 
 def test_clamped_and_transparent_discs_give_one_kappa3():
     # reason: kappa_3 is the crease's own constant; recomputed from the committed branches the
-    # clamped and transparent discs gave +2.30 and +2.34 (2026-12-21). Tolerance 8%: c0 carries
+    # clamped and transparent discs gave +2.30 and +2.34. Tolerance 8%: c0 carries
     # the fits' rms of 0.1-0.25. The file's own value must be this recomputation (2e-3)
     k0, d0 = _committed_kappa3("degree3_response.json", 0.0)
     k1, _ = _committed_kappa3("degree3_response_transparent.json", 1.0)
@@ -206,7 +206,7 @@ def test_clamped_and_transparent_discs_give_one_kappa3():
 def test_kappa3_does_not_depend_on_the_arc_once_depths_are_referred():
     # reason: with theta a h^2 F_-1 on the arc (theta = 0, 1, 2, 4 at R = 1) the disc terms and
     # the image's translation of the crease are the whole set-up dependence, so kappa_3 must not
-    # trend with theta. Measured (2026-12-21): slope +0.00 per unit theta with the depths
+    # trend with theta. Measured: slope +0.00 per unit theta with the depths
     # referred to h_in, +0.14 without (disc terms alone). Tolerance 0.06 per unit theta, half
     # the unreferred slope (theta = 4 is the noisiest run, rms 0.47)
     runs = [("degree3_response_theta0.json", 0.0), ("degree3_response_transparent.json", 1.0),
@@ -298,7 +298,7 @@ def test_degree4_lambda4_does_not_depend_on_the_arc():
     # none of these. Refitted from the committed branches (S R^3 = 0.01, h >= 0.015, P held),
     # lambda4 must be the same with them accounted for: measured 8.62 against 8.53. Tolerance
     # 0.25: without the referral the clamped value is 8.15 (0.38 off), with the transparent P
-    # held instead of P(theta = 0) about 10.5; both must fail it (2026-12-21)
+    # held instead of P(theta = 0) about 10.5; both must fail it
     import json
     import pathlib
 

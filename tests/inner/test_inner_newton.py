@@ -15,7 +15,7 @@ def dom():
 
 
 def test_quadratic_convergence(dom):
-    # reason: exact tangent => error_{k+1} ~ C error_k^2; we require the observed order
+    # reason: exact tangent => error_{k+1} ~ C error_k^2; the test requires the observed order
     # log(r_{k+1}) / log(r_k) (residuals made relative to the first) to reach >= 1.8 on the
     # last pre-asymptotic step, and convergence to 1e-11 in a few iterations
     eps = 0.30

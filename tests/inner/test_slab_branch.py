@@ -46,9 +46,9 @@ def test_quick_branch_is_a_supercritical_parabola(quick_run):
 
 def test_quick_sliding_L2_within_10_percent(quick_run):
     # reason: issue 5: with --quick alpha_fe within 10 % of alpha(L = 2) and eps_c_fe within
-    # 0.002 of the inner eps_c (measured -7.5 % and 1e-5 on 2026-12-13); the energy per period
+    # 0.002 of the inner eps_c (measured -7.5 % and 1e-5); the energy per period
     # follows Delta E~ L delta^2 within 5 % (points up to h = 0.07, delta <~ 0.002 from the
-    # energy route's threshold; measured -0.7 % on 2026-12-14)
+    # energy route's threshold; measured -0.7 %)
     rec, _ = quick_run
     assert abs(rec["alpha_fe"] / rec["alpha_theory"] - 1) < 0.10
     assert abs(rec["eps_c_fe"] - rec["eps_c"]) < 0.002
@@ -85,7 +85,7 @@ def test_full_resolution_sliding_L2_within_3_percent():
     # reason: issue 5: at full resolution alpha within 3 % of alpha(L = 2) and eps_c_fe within
     # 0.002 of the inner eps_c. The energy route is the full-resolution estimate because the
     # direct slope fit carries the contact front's strain steps (~3e-5, docs/slab_simulations.md):
-    # measured 2026-12-14: energy route +2.1 % (this default mesh, n_seg = 8) and +1.3 %
+    # measured: energy route +2.1 % (this default mesh, n_seg = 8) and +1.3 %
     # (n_seg = 12), thresholds within 5e-5 / 2e-6 of eps_c; 95 s single-threaded
     from sulcasym.constants import load_cached_constants
     from sulcasym.fe.comparison import run_comparison

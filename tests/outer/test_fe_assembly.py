@@ -26,7 +26,7 @@ def test_assembly_matches_coo_sum():
 
 
 def test_pattern_survives_zeros_and_constraints():
-    # reason: skfem.asm drops explicit zeros; our pattern must not change (PARDISO reuses it)
+    # reason: skfem.asm drops explicit zeros; the fixed pattern must not change (PARDISO reuses it)
     dofs = np.array([[0, 1, 2], [2, 3, 1]])
     P = FixedPattern(dofs, 5)
     A0 = P.assemble(np.zeros((2, 3, 3)))

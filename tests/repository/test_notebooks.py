@@ -27,7 +27,7 @@ def _run(name, tmp_path):
 def test_fig1_notebook(tmp_path):
     # reason: Fig. 1 a-c must be produced from the package's runs; on the coarse quick meshes
     # (tip ring 1e-3, branch to h = 0.07) the fitted alpha of the sliding slab agrees with the
-    # theory within 12 % (measured 2026-12-14: -11.7 % at L = 2, -6.5 % at L = 3: the short
+    # theory within 12 % (measured: -11.7 % at L = 2, -6.5 % at L = 3: the short
     # branch's window sits on the contact front's strain step), the energy-route alpha within
     # 8 % (measured -0.9 %, -5.9 %; the full-resolution 3 % is a benchmark) and eps_c_fe within
     # 0.002 of the inner eps_c (issue 5)

@@ -180,8 +180,8 @@ def test_one_real_coarse_task(client, tmp_path):
     e = report.entries[0]
     assert e["status"] == "ok", e["error"]
     rec = e["record"]
-    # reason: the simulate record with its branch comes back through the store (measured
-    # 2026-12-15 in one process: 8 branch points, alpha_fe +14.9 % and the energy route +6.3 %
+    # reason: the simulate record with its branch comes back through the store (measured in
+    # one process: 8 branch points, alpha_fe +14.9 % and the energy route +6.3 %
     # of the theory's 0.685, the coarse branch's fit window sitting on the contact front's
     # strain step); eps_c_fe within the notebook test's 2e-3 of the inner eps_c
     assert len(rec["branch"]) >= 6
