@@ -10,8 +10,9 @@ table). Scaling: strains nominal; ``a``, ``b`` normalised by the tip depth.
 Integrity: :func:`write` is atomic (a temporary file in the same folder, flushed and
 ``fsync``-ed, then ``os.replace``), so a reader sees the old file or the new one, never a
 half-written one, and a write killed half-way leaves the old cache intact. :func:`load`
-checks every field's type and range (:mod:`outer.validate`) and names the file and the field
-of the first one that fails.
+checks every field's type and range (:mod:`outer.validate`; a bool or the string ``"0.35"`` is
+not a number), refuses unknown and repeated fields, and names the file and the field of the
+first one that fails.
 """
 
 from __future__ import annotations
@@ -27,7 +28,8 @@ from importlib import resources
 from pathlib import Path
 
 from outer.errors import ParameterError, SulcasymError
-from outer.validate import check_dipole, check_output_file, check_real, check_strain
+from outer.validate import (check_dipole, check_estimates, check_output_file, check_path, check_real,
+                            check_strain)
 
 __all__ = ["recompute", "load", "validate", "write", "write_text_atomic", "default_path", "output_path", "SCHEMA"]
 
@@ -46,15 +48,6 @@ def _optional_real(lo: float, hi: float, reason: str):
         return float("nan") if v is None else check_real(v, name, lo=lo, hi=hi, reason=reason,
                                                          allow_nan=True)
     return check
-
-
-def _uncertainty(v, name):
-    if not isinstance(v, dict):
-        raise ParameterError(f"{name} must be an object (key: error estimate), got "
-                             f"{type(v).__name__}", parameter=name)
-    return {str(k): (float("nan") if x is None else
-                     check_real(x, f"{name}.{k}", lo=0.0, reason="an error estimate", allow_nan=True))
-            for k, x in v.items()}
 
 
 def _object(v, name):
@@ -76,7 +69,7 @@ SCHEMA = {
     "b": (False, _optional_real(-100.0, 100.0, "a quadrupole strength of order one")),
     "eps_c_energy": (False, lambda v, n: float("nan") if v is None else check_strain(v, n)),
     "tip_pressure_log_coefficient": (False, _optional_real(-100.0, 100.0, "the local solution has -3/2")),
-    "uncertainty": (False, _uncertainty),
+    "uncertainty": (False, check_estimates),
     "provenance": (False, _object),
     "convergence": (False, _table),
 }
@@ -88,6 +81,10 @@ def validate(data, path) -> dict:
     if not isinstance(data, dict):
         raise ParameterError(f"inner-constant cache {path}: the file must hold a JSON object, got "
                              f"{type(data).__name__}", parameter="constants")
+    unknown = sorted(set(data) - set(SCHEMA), key=str)
+    if unknown:
+        raise ParameterError(f"inner-constant cache {path}: unknown field {unknown[0]!r} (the "
+                             f"fields are {', '.join(SCHEMA)})", parameter="constants")
     out = dict(data)
     for key, (required, check) in SCHEMA.items():
         if key not in data:
@@ -103,26 +100,45 @@ def validate(data, path) -> dict:
     return out
 
 
+def _no_duplicates(path):
+    """A ``json.loads`` hook that refuses a field given twice (JSON keeps the last silently)."""
+    def hook(pairs):
+        seen = set()
+        for k, _ in pairs:
+            if k in seen:
+                raise ParameterError(f"inner-constant cache {path}: field {k!r} is given twice",
+                                     parameter="constants")
+            seen.add(k)
+        return dict(pairs)
+    return hook
+
+
 def load(path=None) -> dict:
     """Read and validate a cache file (default: the packaged one).
 
     Raises
     ------
     SulcasymError
-        The file does not exist (run ``sulcasym inner --recompute``) or cannot be read.
+        The package's file does not exist (run ``sulcasym inner --recompute``), or a file
+        cannot be read.
     ParameterError
-        It is not JSON, or a field is missing, of the wrong type or out of range.
+        ``path`` is not a path or names no file; the file is not JSON, or a field is missing,
+        unknown, given twice, of the wrong type or out of range.
     """
-    p = Path(path) if path is not None else default_path()
+    p = check_path(path, "path") if path is not None else default_path()
     if not p.is_file():
-        raise SulcasymError(f"no cached inner constants at {p}; run `sulcasym inner --recompute`"
-                            + ("" if path is None else " --out FILE to make one"))
+        what = "is a folder" if p.is_dir() else "does not exist"
+        if path is None:  # the installation lacks its data file
+            raise SulcasymError(f"no cached inner constants at {p}; run `sulcasym inner --recompute`")
+        raise ParameterError(f"constants = {str(path)!r}: no cached inner constants there (the "
+                             f"file {what}); run `sulcasym inner --recompute --out FILE` to make "
+                             "one", parameter="constants")
     try:
         text = p.read_text()
     except (OSError, UnicodeDecodeError) as exc:
         raise SulcasymError(f"inner-constant cache {p} cannot be read: {exc}") from None
     try:
-        data = json.loads(text)
+        data = json.loads(text, object_pairs_hook=_no_duplicates(p))
     except json.JSONDecodeError as exc:
         raise ParameterError(f"inner-constant cache {p} is not valid JSON (line {exc.lineno}, "
                              f"column {exc.colno}: {exc.msg}); rewrite it with `sulcasym inner "

@@ -53,7 +53,9 @@ class Pattern:
     faces: str = "one"
 
     def __post_init__(self):
-        Problem(self.support, self.faces)
+        problem = Problem(self.support, self.faces)
+        object.__setattr__(self, "support", problem.support)  # plain strings (np.str_ too)
+        object.__setattr__(self, "faces", problem.faces)
         object.__setattr__(self, "L", check_period(self.L))
 
     @property

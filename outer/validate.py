@@ -47,6 +47,7 @@ import math
 import numbers
 import os
 import tempfile
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -57,7 +58,9 @@ __all__ = ["L_MIN", "L_MAX", "A_MIN", "A_MAX", "check_real", "check_int", "check
            "check_strain", "check_dipole", "check_periods", "check_choice", "check_output_file",
            "check_output_dir", "SIM_L_MIN", "SIM_L_MAX", "L_R_MAX", "check_simulation_period",
            "check_bending_length", "R_MIN", "R_MAX", "D_MIN", "D_MAX", "check_modulus_ratio",
-           "check_substrate_depth"]
+           "check_substrate_depth", "check_flag", "check_text", "check_instance", "check_callable",
+           "check_path", "check_sequence", "check_estimates", "check_tip_depth", "check_tip_element",
+           "check_segments", "TIP_R_MIN", "TIP_R_MAX"]
 
 L_MIN, L_MAX = 1e-3, 1e3
 A_MIN, A_MAX = -10.0, -0.1
@@ -70,6 +73,10 @@ L_R_MAX = 0.005
 
 R_MIN, R_MAX = 1e-6, 1e4
 D_MIN, D_MAX = 1e-3, 1e3
+# Smallest element of a slab cell's graded mesh (`r_min`): 1e-5 at full resolution, 1e-4 quick
+# (the fitted depths keep h >~ 100 r_min); below 1e-8 the rings only add cost, above 0.1 no
+# crease tip is resolved.
+TIP_R_MIN, TIP_R_MAX = 1e-8, 0.1
 
 PERIOD_REASON = ("in slab thicknesses; above 1e3 the longest harmonic's flexural threshold is "
                  "lost in round-off, below 1e-3 the slab is a half-space on the period's scale")
@@ -170,13 +177,8 @@ def check_period(L, name: str = "L", *, allow_inf: bool = False) -> float:
 
 
 def check_periods(Ls, name: str = "Ls") -> list[float]:
-    """A non-empty sequence of periods (not a string), each :func:`check_period`."""
-    if isinstance(Ls, (str, bytes)) or not hasattr(Ls, "__iter__"):
-        raise ParameterError(f"{name} must be a sequence of periods, got {Ls!r}", parameter=name)
-    out = [check_period(L, f"{name}[{i}]") for i, L in enumerate(Ls)]
-    if not out:
-        raise ParameterError(f"{name} is empty: give at least one period", parameter=name)
-    return out
+    """A non-empty sequence of periods (:func:`check_sequence`), each :func:`check_period`."""
+    return list(check_sequence(Ls, name, check_period, what="periods"))
 
 
 def check_strain(eps, name: str = "eps", *, allow_beyond_biot: bool = False) -> float:
@@ -207,6 +209,27 @@ def check_bending_length(l_r, name: str = "l_r") -> float:
                       reason="below the smallest tip depth of the fit, h = 0.005")
 
 
+def check_tip_depth(h, name: str = "h") -> float:
+    """A crease-tip (or trough) depth of the slab FE, ``0 < h <= 1`` slab thicknesses."""
+    return check_real(h, name, lo=0.0, hi=1.0, lo_open=True, reason="a depth within the slab")
+
+
+def check_tip_element(r, name: str = "r_min") -> float:
+    """The smallest element of a slab cell's mesh, ``TIP_R_MIN <= r <= TIP_R_MAX`` = ``1e-8 <= r
+    <= 0.1`` slab thicknesses (full resolution 1e-5, quick 1e-4)."""
+    return check_real(r, name, lo=TIP_R_MIN, hi=TIP_R_MAX,
+                      reason="the smallest element, in slab thicknesses (full 1e-5, quick 1e-4)")
+
+
+def check_segments(n, name: str = "n_seg") -> int:
+    """Angular segments of a slab cell's graded mesh: even, ``2 <= n <= 256`` (the mirror
+    cell halves them)."""
+    n = check_int(n, name, lo=2, hi=256, reason="angular segments of the graded mesh")
+    if n % 2:
+        raise ParameterError(f"{name} = {n} must be even (the mirror cell halves it)", parameter=name)
+    return n
+
+
 def check_modulus_ratio(R, name: str = "substrate_modulus") -> float:
     """The modulus ratio ``R = mu_substrate / mu_film``, ``R_MIN <= R <= R_MAX`` (see the module)."""
     return check_real(R, name, lo=R_MIN, hi=R_MAX,
@@ -222,11 +245,118 @@ def check_substrate_depth(D, name: str = "substrate_depth") -> float:
 
 
 def check_choice(value, name: str, choices) -> str:
-    """One of ``choices`` (strings), exactly."""
+    """One of ``choices`` (strings), exactly; returned as a plain ``str`` (a NumPy string too)."""
     if not isinstance(value, str) or value not in choices:
         raise ParameterError(f"{name} = {value!r} is not one of {', '.join(choices)}",
                              parameter=name)
+    return str(value)
+
+
+def check_flag(value, name: str) -> bool:
+    """A switch: ``True`` or ``False`` (a NumPy bool too), not a number or a string that a
+    truth test would read as one."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise ParameterError(f"{name} must be True or False, got {value!r} ({type(value).__name__})",
+                             parameter=name)
+    return bool(value)
+
+
+def check_text(value, name: str) -> str:
+    """A string (a NumPy string too), returned as a plain ``str``."""
+    if not isinstance(value, str):
+        raise ParameterError(f"{name} must be a string, got {value!r} ({type(value).__name__})",
+                             parameter=name)
+    return str(value)
+
+
+def check_instance(value, name: str, cls: type, what: str | None = None):
+    """An instance of ``cls`` (``what`` names it in the message; default the class name)."""
+    if not isinstance(value, cls):
+        raise ParameterError(f"{name} must be {what or 'a ' + cls.__name__}, got "
+                             f"{type(value).__name__}", parameter=name)
     return value
+
+
+def check_callable(value, name: str):
+    """``None`` or a callable (a progress or result callback), checked before the work that
+    would call it."""
+    if value is not None and not callable(value):
+        raise ParameterError(f"{name} must be a function (or None), got {type(value).__name__}",
+                             parameter=name)
+    return value
+
+
+def check_path(value, name: str) -> Path:
+    """A file system path: a string or an ``os.PathLike`` (not bytes, not a number)."""
+    if not isinstance(value, (str, os.PathLike)) or isinstance(os.fspath(value), bytes):
+        raise ParameterError(f"{name} must be a path (a string), got {value!r} "
+                             f"({type(value).__name__})", parameter=name)
+    if "\x00" in os.fspath(value):
+        raise ParameterError(f"{name} = {os.fspath(value)!r} contains a NUL character, which no "
+                             "file name can", parameter=name)
+    return Path(value)
+
+
+def check_sequence(values, name: str, check=None, *, length: int | None = None,
+                   empty_ok: bool = False, what: str = "values") -> tuple:
+    """A list, tuple or 1-d NumPy array (not a string, set, mapping, scalar or 0-d array:
+    those have no order or are no sequence), each element ``check(element, f"{name}[i]")``.
+
+    Parameters
+    ----------
+    values
+        The candidate.
+    name
+        Its name in the message and ``ParameterError.parameter`` (also for an element's
+        failure, whose message names the element, ``name[i]``).
+    check
+        The checker of one element (``None``: elements unchecked).
+    length
+        The exact number of elements, if fixed (a pair: 2).
+    empty_ok
+        Accept an empty sequence.
+    what
+        What the elements are, for the message.
+
+    Returns
+    -------
+    tuple
+        The checked elements.
+    """
+    ok = (isinstance(values, np.ndarray) and values.ndim == 1) or (
+        isinstance(values, Sequence) and not isinstance(values, (str, bytes, bytearray)))
+    if not ok:
+        raise ParameterError(f"{name} must be a list of {what}, got {values!r} "
+                             f"({type(values).__name__})", parameter=name)
+    if length is not None and len(values) != length:
+        raise ParameterError(f"{name} must have {length} elements, got {len(values)}: {values!r}",
+                             parameter=name)
+    if not len(values) and not empty_ok:
+        raise ParameterError(f"{name} is empty: give at least one of the {what}", parameter=name)
+    if check is None:
+        return tuple(values)
+    out = []
+    for i, v in enumerate(values):
+        try:
+            out.append(check(v, f"{name}[{i}]"))
+        except ParameterError as exc:
+            raise ParameterError(str(exc), parameter=name) from None
+    return tuple(out)
+
+
+def check_estimates(values, name: str) -> dict:
+    """Error estimates: a mapping of names (strings) to reals ``>= 0``, each NaN (or
+    ``None``, JSON's null) when unknown; returned as a new ``dict`` of floats."""
+    if not isinstance(values, dict):
+        raise ParameterError(f"{name} must be an object (key: error estimate), got "
+                             f"{type(values).__name__}", parameter=name)
+    out = {}
+    for k, x in values.items():
+        if not isinstance(k, str):
+            raise ParameterError(f"{name} has a key {k!r} that is not a string", parameter=name)
+        out[k] = math.nan if x is None else check_real(
+            x, f"{name}.{k}", lo=0.0, reason="an error estimate", allow_nan=True)
+    return out
 
 
 def _writable_dir(d: Path) -> bool:
@@ -248,6 +378,8 @@ def check_output_file(path, name: str = "out", *, suffixes=None) -> Path:
     a folder, and (if given) its suffix is one of ``suffixes``. Checked before a computation,
     so that nothing is computed for a result that cannot be saved."""
     p = Path(path)
+    if str(path) == "":
+        raise ParameterError(f"{name} is empty: give a file name", parameter=name)
     if p.is_dir():
         raise ParameterError(f"{name} = {str(path)!r} is a folder; give a file name", parameter=name)
     if suffixes is not None and p.suffix.lower().lstrip(".") not in suffixes:
@@ -268,12 +400,23 @@ def check_output_file(path, name: str = "out", *, suffixes=None) -> Path:
     return p
 
 
-def check_output_dir(path, name: str = "out") -> Path:
+def check_output_dir(path, name: str = "out", *, create: bool = True) -> Path:
     """An output folder: an existing writable folder, or one that is created here (with its
-    parents), before the computation that will fill it."""
+    parents), before the computation that will fill it. With ``create=False`` (a dry run)
+    nothing is created: the nearest existing ancestor must be a writable folder."""
     p = Path(path)
+    if str(path) == "":
+        raise ParameterError(f"{name} is empty: give a folder", parameter=name)
     if p.exists() and not p.is_dir():
         raise ParameterError(f"{name} = {str(path)!r} exists and is not a folder", parameter=name)
+    if not create:
+        anc = p.absolute()
+        while not anc.exists():
+            anc = anc.parent
+        if not anc.is_dir() or not _writable_dir(anc):
+            raise ParameterError(f"{name} = {str(path)!r} cannot be created: {str(anc)!r} is not a "
+                                 "writable folder", parameter=name)
+        return p
     try:
         p.mkdir(parents=True, exist_ok=True)
     except OSError as exc:

@@ -14,8 +14,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from outer.errors import ParameterError
-from outer.validate import check_dipole, check_real, check_strain
+from outer.validate import check_dipole, check_estimates, check_path, check_real, check_strain, check_text
 
 __all__ = ["InnerConstants", "load_cached_constants"]
 
@@ -37,7 +36,7 @@ class InnerConstants:
     source
         Where the numbers came from (a file path, or ``'user'``).
     uncertainty
-        Error estimates, keyed like the values.
+        Error estimates, keyed like the values: reals ``>= 0``, NaN (or ``None``) when unknown.
     """
 
     eps_c: float
@@ -51,21 +50,22 @@ class InnerConstants:
         object.__setattr__(self, "a", check_dipole(self.a, "InnerConstants.a"))
         object.__setattr__(self, "b", check_real(self.b, "InnerConstants.b", lo=-100.0, hi=100.0,
                                                  allow_nan=True, reason="of order one"))
-        if not isinstance(self.source, str):
-            raise ParameterError(f"InnerConstants.source must be a string, got {self.source!r}",
-                                 parameter="InnerConstants.source")
+        object.__setattr__(self, "source", check_text(self.source, "InnerConstants.source"))
+        object.__setattr__(self, "uncertainty",
+                           check_estimates(self.uncertainty, "InnerConstants.uncertainty"))
 
 
 def load_cached_constants(path=None) -> InnerConstants:
     """The inner constants of a cache file (default: the package's, written by ``sulcasym
     inner --recompute``), validated by :func:`inner.cache.load`.
 
-    Raises :class:`SulcasymError` if the file does not exist (the package never falls back to
-    literature values) and :class:`ParameterError` naming the file and field if it is invalid.
+    Raises :class:`SulcasymError` if the package's file does not exist (the package never falls
+    back to literature values) and :class:`ParameterError` if ``path`` is not a path, names no
+    file, or the file is invalid (naming the file and the field).
     """
     from inner import cache  # the cache's owner (light: the FE loads only to recompute)
 
-    data = cache.load(path)
+    data = cache.load(None if path is None else check_path(path, "path"))
     p = cache.default_path() if path is None else path
     b = data.get("b", math.nan)
     return InnerConstants(eps_c=data["eps_c"], a=data["a"], b=b, source=str(p),

@@ -22,6 +22,7 @@ Expected runtime on 2 cores: ~10-30 s (~1e4 dofs, no graded tip).
 
 from __future__ import annotations
 
+import functools
 import time
 from dataclasses import dataclass, field
 
@@ -31,6 +32,8 @@ from outer.biot import eps_biot
 from outer.errors import ParameterError
 from outer.modes import Slab
 from outer.thresholds import buckling_strain
+from outer.validate import (L_MIN, SIM_L_MAX, check_callable, check_instance, check_int, check_real,
+                            check_segments, check_tip_depth, check_tip_element)
 
 from .cell import SlabCell
 from .branch import trace_depths
@@ -46,16 +49,20 @@ class BuckledSpec:
     Parameters
     ----------
     L
-        Reference period (> 0).
+        Reference period, ``1e-3 <= L <= 16`` (:data:`outer.validate.L_MIN`, the slab cell's
+        largest, :data:`outer.validate.SIM_L_MAX`); :func:`buckled_branch` refuses one too short
+        to buckle below Biot's strain.
     h_min, h_max, n_points
-        Geometric grid of trough depths traced.
+        Geometric grid of trough depths traced: ``0 < h_min < h_max <= 1``, ``2 <= n_points
+        <= 1000``.
     n_seg, r_min
-        Mesh (:class:`inner.slab.mesh.SlabMeshSpec`); no tip needs resolving. The defaults keep
+        Mesh (:class:`inner.slab.mesh.SlabMeshSpec`; ``n_seg`` even, ``2 <= n_seg <= 256``,
+        ``1e-8 <= r_min <= 0.1``); no tip needs resolving. The defaults keep
         the tangent free of spurious surface modes along the branch (one unstable mode, the
         buckling mode; measured in ``docs/slab_simulations.md``).
     max_halvings
         Depth-step halvings before the trace stops (near the end of the branch the surface
-        at the trough is at Biot's threshold and Newton stalls).
+        at the trough is at Biot's threshold and Newton stalls), ``0 <= max_halvings <= 20``.
     """
 
     L: float = 2.4
@@ -67,10 +74,21 @@ class BuckledSpec:
     max_halvings: int = 3
 
     def __post_init__(self):
-        if not (np.isfinite(self.L) and self.L > 0):
-            raise ParameterError(f"L = {self.L!r} must be a finite positive period")
-        if not (0 < self.h_min < self.h_max) or self.n_points < 2:
-            raise ParameterError("need 0 < h_min < h_max and n_points >= 2")
+        set_ = functools.partial(object.__setattr__, self)
+        set_("L", check_real(self.L, "L", lo=L_MIN, hi=SIM_L_MAX,
+                             reason="a period; the slab cell is exercised up to L = 16 (a short "
+                                    "period that does not buckle is refused by buckled_branch)"))
+        set_("h_min", check_tip_depth(self.h_min, "h_min"))
+        set_("h_max", check_tip_depth(self.h_max, "h_max"))
+        if not self.h_min < self.h_max:
+            raise ParameterError(f"h_min = {self.h_min:g} must be below h_max = {self.h_max:g}",
+                                 parameter="h_min")
+        set_("n_points", check_int(self.n_points, "n_points", lo=2, hi=1000,
+                                   reason="trough depths traced"))
+        set_("n_seg", check_segments(self.n_seg, "n_seg"))
+        set_("r_min", check_tip_element(self.r_min, "r_min"))
+        set_("max_halvings", check_int(self.max_halvings, "max_halvings", lo=0, hi=20,
+                                       reason="each halves the depth step"))
 
 
 @dataclass
@@ -100,7 +118,10 @@ def trough_strain(cell: SlabCell, state) -> float:
 
 
 def buckled_branch(spec: BuckledSpec, progress=None) -> BuckledResult:
-    """Trace the buckled branch from the linear threshold (see the module notes)."""
+    """Trace the buckled branch from the linear threshold (see the module notes); the
+    arguments are checked before any work."""
+    check_instance(spec, "spec", BuckledSpec)
+    check_callable(progress, "progress")
     t0 = time.perf_counter()
     thr = buckling_strain(Slab("free"), spec.L)
     if thr is None:

@@ -9,6 +9,7 @@ Expected runtime on 2 cores: ``quick`` (~3e4 dofs) about 1-2 minutes, full resol
 
 from __future__ import annotations
 
+import functools
 import logging
 import time
 from dataclasses import dataclass, field
@@ -18,7 +19,10 @@ import numpy as np
 from outer.biot import eps_biot
 from outer.errors import ConvergenceError, ParameterError
 from outer.pattern import Pattern
-from outer.validate import check_bending_length, check_simulation_period
+from outer.validate import (check_bending_length, check_callable, check_flag, check_instance, check_int,
+                            check_modulus_ratio, check_real, check_segments, check_sequence,
+                            check_simulation_period, check_strain, check_substrate_depth,
+                            check_tip_depth, check_tip_element)
 
 from .cell import CellState, SlabCell
 from .branch import AlphaFit, fit_alpha, fit_alpha_energy, nucleate, trace_depths, transfer
@@ -29,10 +33,10 @@ __all__ = ["SimulationSpec", "SimulationResult", "simulate"]
 
 log = logging.getLogger(__name__)
 
-
 @dataclass(frozen=True)
 class SimulationSpec:
-    """What to simulate and how finely.
+    """What to simulate and how finely; every field is checked here (:mod:`outer.validate`), so
+    a spec that exists can be run.
 
     Parameters
     ----------
@@ -50,11 +54,15 @@ class SimulationSpec:
         relative corrections of the matching expansion, e.g. the outer field's shift of the
         surface at the tip, which is large for a free slab near flexural buckling).
     h_max
-        Deepest point traced (for the bifurcation diagram).
+        Deepest point traced (for the bifurcation diagram), ``0 < h_max <= 1``, above the
+        fit range's lower end.
     n_seg, r_min
-        Fine-mesh resolution (defaults depend on ``quick``).
+        Fine-mesh resolution (defaults depend on ``quick``): ``n_seg`` even, ``2 <= n_seg <=
+        256``; ``1e-8 <= r_min <= 0.1``.
+    aspect
+        Aspect ratio of the tip elements, ``0.1 <= aspect <= 10``.
     stability_every
-        Count the unstable modes at every k-th point (0: never).
+        Count the unstable modes at every k-th point (0: never), ``0 <= stability_every <= 1000``.
     l_r
         Surface bending regularisation length (:mod:`inner.slab.bending`; 0: none, the mesh alone
         regularises the fold).
@@ -73,12 +81,44 @@ class SimulationSpec:
     aspect: float = 1.0
     stability_every: int = 0
     l_r: float = 0.0
-    substrate: tuple | None = None  # (R, D): a film on a substrate (support 'bonded')
+    substrate: tuple | None = None  # (R, D): a film on a substrate (support 'bonded', faces 'one')
 
     def __post_init__(self):
-        Pattern(self.support, self.L, self.faces)  # the support, faces and period rules
-        object.__setattr__(self, "L", check_simulation_period(self.L))
-        object.__setattr__(self, "l_r", check_bending_length(self.l_r))
+        pattern = Pattern(self.support, self.L, self.faces)  # the support, faces and period rules
+        set_ = functools.partial(object.__setattr__, self)
+        set_("support", pattern.support)
+        set_("faces", pattern.faces)
+        set_("L", check_simulation_period(self.L))
+        set_("quick", check_flag(self.quick, "quick"))
+        if self.eps_nucleate is not None:
+            set_("eps_nucleate", check_strain(self.eps_nucleate, "eps_nucleate"))
+        if self.h_fit is not None:
+            lo, hi = check_sequence(self.h_fit, "h_fit", check_tip_depth, length=2,
+                                    what="tip depths (lo, hi)")
+            if not lo < hi:
+                raise ParameterError(f"h_fit = ({lo:g}, {hi:g}) must have lo < hi", parameter="h_fit")
+            set_("h_fit", (lo, hi))
+        set_("fit_order", check_int(self.fit_order, "fit_order", lo=1, hi=2,
+                                    reason="1: eps_c + h**2/alpha; 2: with the c h**3 term"))
+        set_("h_max", check_tip_depth(self.h_max, "h_max"))
+        if not self.h_max > self.fit_range[0]:
+            raise ParameterError(f"h_max = {self.h_max:g} must exceed the lower end of the fit "
+                                 f"range, h = {self.fit_range[0]:g}", parameter="h_max")
+        if self.n_seg is not None:
+            set_("n_seg", check_segments(self.n_seg, "n_seg"))
+        if self.r_min is not None:
+            set_("r_min", check_tip_element(self.r_min, "r_min"))
+        set_("aspect", check_real(self.aspect, "aspect", lo=0.1, hi=10.0,
+                                  reason="the tip elements' aspect ratio"))
+        set_("stability_every", check_int(self.stability_every, "stability_every", lo=0, hi=1000))
+        set_("l_r", check_bending_length(self.l_r))
+        if self.substrate is not None:
+            if self.support != "bonded" or self.faces != "one":
+                raise ParameterError("substrate = (R, D) is a film bonded to a substrate layer on a "
+                                     "rigid base: it needs support = 'bonded' and faces = 'one', got "
+                                     f"{self.support!r}, {self.faces!r}", parameter="substrate")
+            R, D = check_sequence(self.substrate, "substrate", length=2, what="numbers (R, D)")
+            set_("substrate", (check_modulus_ratio(R), check_substrate_depth(D)))
 
     @property
     def pattern(self) -> Pattern:
@@ -174,7 +214,11 @@ def _switch_on_bending(spec: SimulationSpec, st: CellState, h0: float, fine: Sla
 def simulate(spec: SimulationSpec, progress=None, on_point=None) -> SimulationResult:
     """Run the branch of ``spec``; ``progress(message)`` is called after each stage/point and
     ``on_point(point)`` with each converged branch point as it is found (in the order traced:
-    down from the nucleated depth, then up), so that a caller can save the branch as it grows."""
+    down from the nucleated depth, then up), so that a caller can save the branch as it grows.
+    The arguments are checked before any work."""
+    check_instance(spec, "spec", SimulationSpec)
+    check_callable(progress, "progress")
+    check_callable(on_point, "on_point")
     t_start = time.perf_counter()
     say = progress or (lambda m: None)
     tap = on_point or (lambda p: None)

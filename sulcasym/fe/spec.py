@@ -14,17 +14,29 @@ from __future__ import annotations
 from outer.errors import ParameterError
 from outer.problem import Problem
 from outer.substrate import Substrate
+from outer.validate import check_instance
 
 __all__ = ["simulation_spec", "spec_problem"]
 
 
 def simulation_spec(problem: Problem, L: float, **options):
     """The :class:`inner.slab.simulation.SimulationSpec` of ``problem`` at period ``L``
-    (``options``: its mesh and run fields). A film is simulated on a substrate layer of depth
-    ``D`` on a rigid base (the FE meshes no half-space): ``support='bonded'`` with
-    ``substrate=(R, D)``."""
+    (``options``: its mesh and run fields, each checked by the spec; the problem's own fields,
+    ``support``, ``faces`` and ``substrate``, come from ``problem``). A film is simulated on a
+    substrate layer of depth ``D`` on a rigid base (the FE meshes no half-space):
+    ``support='bonded'`` with ``substrate=(R, D)``."""
+    from dataclasses import fields
+
     from inner.slab.simulation import SimulationSpec
 
+    check_instance(problem, "problem", Problem)
+    allowed = {f.name for f in fields(SimulationSpec)} - {"support", "L", "faces", "substrate"}
+    for name in options:
+        if name not in allowed:
+            why = ("is set by the problem" if name in {"support", "faces", "substrate"}
+                   else "is not an option of the simulation")
+            raise ParameterError(f"{name} {why} (options: {', '.join(sorted(allowed))})",
+                                 parameter=name)
     s = problem.substrate
     if s is None:
         return SimulationSpec(support=problem.support, L=L, faces=problem.faces, **options)

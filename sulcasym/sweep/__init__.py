@@ -23,11 +23,12 @@ Expected runtime: the engine adds well under a second per task (``docs/sweep.md`
 simulation, about 2 minutes (``--quick``) to several minutes (full resolution) on one core.
 """
 
-from .grid import RESOLUTIONS, SweepGrid, load_grid_file, parse_periods
+from .grid import MAX_PERIODS, RESOLUTIONS, SweepGrid, load_grid_file, parse_periods
 from .run import SINGLE_THREAD_ENV, SweepReport, collect, local_client, run_sweep, simulate_task
 from .store import DEFAULT_TASK_NAME, ResultStore, task_key
 from .table import sweep_table, write_table
 
-__all__ = ["SweepGrid", "ResultStore", "SweepReport", "SINGLE_THREAD_ENV", "RESOLUTIONS", "DEFAULT_TASK_NAME",
+__all__ = ["SweepGrid", "ResultStore", "SweepReport", "SINGLE_THREAD_ENV", "RESOLUTIONS", "MAX_PERIODS",
+           "DEFAULT_TASK_NAME",
            "parse_periods", "load_grid_file", "task_key", "simulate_task", "run_sweep", "collect",
            "local_client", "sweep_table", "write_table"]

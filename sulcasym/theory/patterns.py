@@ -139,6 +139,12 @@ def longest_stable_period(support: str, eps: float) -> float:
     (``inf`` if all are; :func:`outer.thresholds.longest_stable_period`).
 
     Supported slabs have no threshold below Biot's. An unsupported slab buckles flexurally at
-    long wavelengths: this solves ``eps_buckle(k = 2 pi / L) = eps`` for ``L``.
+    long wavelengths: this solves ``eps_buckle(k = 2 pi / L) = eps`` for ``L``. A film on a
+    substrate is refused: its stable periods are windows, not a longest period
+    (:meth:`outer.problem.Problem.stable_windows`).
     """
+    if isinstance(support, Substrate):
+        raise ParameterError("support must be a slab support (sliding, bonded or free): the stable "
+                             "periods of a film on a substrate are windows, not a longest period "
+                             "(Problem(Substrate(...)).stable_windows)", parameter="support")
     return _longest_stable_period(Problem(support).slab, check_strain(eps))

@@ -31,7 +31,7 @@ import numpy as np
 from outer.errors import ParameterError, SulcasymError
 from outer.problem import L_RANGE, Problem
 from outer.substrate import Substrate
-from outer.validate import check_int, check_period
+from outer.validate import check_int, check_period, check_sequence
 
 from ..constants import InnerConstants
 from .energy import refuse_sign_change
@@ -111,12 +111,25 @@ def energy_curve(problem: Problem, Ls, constants: InnerConstants) -> tuple[np.nd
 def _range(L_range) -> tuple[float, float]:
     if L_range is None:
         return L_RANGE
-    if isinstance(L_range, (str, bytes)) or not hasattr(L_range, "__len__") or len(L_range) != 2:
-        raise ParameterError(f"L_range = {L_range!r} must be a pair (L_min, L_max)", parameter="L_range")
-    lo, hi = check_period(L_range[0], "L_min"), check_period(L_range[1], "L_max")
+    pair = check_sequence(L_range, "L_range", length=2, what="periods (L_min, L_max)")
+    lo, hi = check_period(pair[0], "L_min"), check_period(pair[1], "L_max")
     if not lo < hi:
         raise ParameterError(f"L_min = {lo:g} must be below L_max = {hi:g}", parameter="L_min")
     return lo, hi
+
+
+def _check_windows(windows, lo: float, hi: float) -> list:
+    """Stable windows given by the caller: non-empty, each a pair of periods ``a < b`` in the
+    search range ``[lo, hi]``."""
+    def window(w, name):
+        a, b = check_sequence(w, name, check_period, length=2, what="periods (start, end)")
+        if not (lo <= a < b <= hi):
+            raise ParameterError(f"{name} = ({a:g}, {b:g}) must satisfy L_min = {lo:g} <= start "
+                                 f"< end <= L_max = {hi:g}", parameter="windows")
+        return a, b
+
+    return list(check_sequence(windows, "windows", window,
+                               what="stable windows (None: computed here)"))
 
 
 def _windows(problem: Problem, eps_c: float, lo: float, hi: float) -> list:
@@ -171,6 +184,8 @@ def select_wavelength(support: str | Substrate = "sliding", faces: str = "one",
     lo, hi = _range(L_range)
     if windows is None:
         windows = _windows(problem, c.eps_c, lo, hi)
+    else:
+        windows = _check_windows(windows, lo, hi)
     if not windows:
         elsewhere = _windows(problem, c.eps_c, *L_RANGE)
         where = ", ".join(f"{a:.5g} < L < {b:.5g}" for a, b in elsewhere) or "none"

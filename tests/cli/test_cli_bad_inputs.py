@@ -64,7 +64,7 @@ ROWS = [
     (["alpha", S, "sliding", "--faces", "both", "--L", "2"], ("faces", None)),
     (["alpha", S, "sliding", "--L", "2", "--constants", "{trunc}"], "constants"),
     (["alpha", S, "sliding", "--L", "2", "--constants", "{a_str}"], "constants"),
-    (["alpha", S, "sliding", "--L", "2", "--constants", "{d}/none.json"], None),
+    (["alpha", S, "sliding", "--L", "2", "--constants", "{d}/none.json"], "constants"),
     (["wavelength", S, "sliding", "--constants", "{a_pos}"], "constants"),
     (["wavelength", S, "sliding", "--constants", "{a_true}"], "constants"),
     (["wavelength", S, "sliding", "--constants", "{a_tiny}"], "constants"),
