@@ -75,14 +75,14 @@ class Problem:
 
     def __post_init__(self):
         if not isinstance(self.support, Substrate):
-            check_choice(self.support, "support", SUPPORTS)
-        check_choice(self.faces, "faces", FACES)
+            object.__setattr__(self, "support", check_choice(self.support, "support", SUPPORTS))
+        object.__setattr__(self, "faces", check_choice(self.faces, "faces", FACES))
         if self.faces == "both" and self.support != "free":
             raise ParameterError(
                 f"faces = 'both' needs a traction-free bottom face (support = 'free'), got "
                 f"support = {self.support_name!r}", parameter="faces")
-        check_choice(self.loading, "loading", LOADINGS)
-        check_choice(self.material, "material", MATERIALS)
+        object.__setattr__(self, "loading", check_choice(self.loading, "loading", LOADINGS))
+        object.__setattr__(self, "material", check_choice(self.material, "material", MATERIALS))
 
     @property
     def support_name(self) -> str:
@@ -115,12 +115,19 @@ class Problem:
         return f"{self.support} slab, sulci on {'one face' if self.faces == 'one' else 'both faces'}"
 
     def to_json(self) -> dict:
-        """The description as JSON fields (the same keys for every support)."""
+        """The description as JSON fields (the same keys for every support; a ``None`` has its
+        reason under ``notes``)."""
         s = self.substrate
-        return {"support": self.support_name, "faces": self.faces,
-                "substrate_modulus": None if s is None else s.modulus,
-                "substrate_depth": None if s is None else s.depth,
-                "loading": self.loading, "material": self.material}
+        out = {"support": self.support_name, "faces": self.faces,
+               "substrate_modulus": None if s is None else s.modulus,
+               "substrate_depth": None if s is None else s.depth,
+               "loading": self.loading, "material": self.material}
+        if s is None:
+            out["notes"] = {"substrate_modulus": "a slab: no substrate",
+                            "substrate_depth": "a slab: no substrate"}
+        elif s.depth is None:
+            out["notes"] = {"substrate_depth": "a half-space substrate"}
+        return out
 
     def stable_windows(self, eps: float, L_min: float, L_max: float) -> list[tuple[float, float]]:
         """The intervals of ``L_min <= L <= L_max`` in which the flat layer is linearly stable

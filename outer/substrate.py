@@ -241,6 +241,7 @@ def critical_wrinkling(substrate: Substrate) -> WrinklingThreshold:
     # three best points gives the final minimum
     x = np.log(ks[i - 1:i + 2])
     fx = np.array([e[i - 1], e[i], e[i + 1]])
+    fx = np.where(np.isfinite(fx), fx, _eps_b())  # a neighbour with no mode below eps_B (as local)
     history = [float(e[i])]
     for _ in range(_REFINE_ROUNDS):
         # unimodal on the bracket: eps_w there lies in [min fx - spread, max fx]

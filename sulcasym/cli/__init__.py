@@ -21,6 +21,7 @@ import logging
 import os
 import re
 import sys
+import warnings
 
 from outer.errors import ParameterError, SulcasymError, convergence_chain
 
@@ -65,9 +66,41 @@ def _command(argv) -> str:
 
 
 def _flag_parameter(message: str) -> str | None:
-    """``'L'`` from argparse's ``"argument --L: ..."`` (the parameter of a usage error)."""
-    m = re.match(r"argument (?:-+)?([A-Za-z][\w-]*)", message)
-    return m.group(1).replace("-", "_") if m else None
+    """The parameter of a usage error: ``'L'`` from argparse's ``"argument --L: ..."``, the
+    first missing option of ``"the following arguments are required: --support, ..."``, the
+    first unknown word of ``"unrecognized arguments: --bogus"``."""
+    for pattern in (r"argument (?:-+)?([A-Za-z][\w-]*)", r"the following arguments are required: "
+                    r"(?:-+)?([A-Za-z][\w-]*)", r"unrecognized arguments: (?:-+)?(\S+)"):
+        m = re.match(pattern, message)
+        if m:
+            return m.group(1).replace("-", "_")
+    return None
+
+
+class _StderrHandler(logging.StreamHandler):
+    """A handler writing to the ``sys.stderr`` of the moment a line is written (not of the
+    moment it was made: a caller may have redirected stderr since)."""
+
+    @property
+    def stream(self):
+        return sys.stderr
+
+    @stream.setter
+    def stream(self, value):
+        pass
+
+
+def _quiet_logging(verbose: bool) -> None:
+    """Log lines on stderr with ``-v`` only (the package's at INFO, other libraries' at
+    WARNING); without it every logger is silent, Dask's own handlers included."""
+    root = logging.getLogger()
+    if not any(getattr(h, "_sulcasym", False) for h in root.handlers):
+        handler = _StderrHandler()
+        handler.setFormatter(logging.Formatter("%(levelname)s %(name)s: %(message)s"))
+        handler._sulcasym = True
+        root.addHandler(handler)
+    root.setLevel(logging.INFO if verbose else logging.WARNING)
+    logging.disable(logging.NOTSET if verbose else logging.CRITICAL)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -80,15 +113,19 @@ def main(argv: list[str] | None = None) -> int:
         try:
             args = build_parser().parse_args(argv)
         except CliUsageError as exc:
-            return emit_error(cmd, str(exc), _flag_parameter(str(exc)), want_json)
-        logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
-                            format="%(levelname)s %(name)s: %(message)s")
+            return emit_error(cmd, str(exc), _flag_parameter(str(exc)), want_json, args=argv)
+        _quiet_logging(args.verbose)
         log.info("started: %s", " ".join(argv))
         try:
             from outer.fe.threads import single_threaded  # scipy.sparse: not for --help
 
-            with single_threaded():  # native libraries one thread each (see outer.fe.threads)
-                return int(args.handler(args))
+            with single_threaded(), warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always")
+                try:
+                    return int(args.handler(args))
+                finally:
+                    for w in caught:  # a library's warning is a log line: shown with -v
+                        log.info("warning from %s:%d: %s", w.filename, w.lineno, w.message)
         except ParameterError as exc:
             return emit_error(cmd, cli_words(str(exc), exc.parameter), exc.parameter, want_json,
                               args=args)

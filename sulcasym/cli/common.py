@@ -30,6 +30,9 @@ __all__ = ["Parser", "CliUsageError", "StoreOnce", "checked_type", "period", "re
            "modulus_ratio", "substrate_depth", "EXIT_NO_SELECTION"]
 
 PERIOD_RANGE = f"{L_MIN:g} <= L <= {L_MAX:g}"
+#: The most values a list option takes (``--L``, ``--ratios``, ...): checked before any value
+#: is used, so that a typo cannot ask for a computation without end.
+MAX_VALUES = 10_000
 #: Exit status of a search that selects nothing (``wavelength``: the energy is lowest on an
 #: edge of the range). 2 is bad input, 1 an internal error.
 EXIT_NO_SELECTION = 3
@@ -41,7 +44,8 @@ OPTIONS = {"L": "--L", "Ls": "--L", "L_min": "--L-min", "L_max": "--L-max", "L_r
            "substrate_depth": "--substrate-depth", "eps_c": "--eps-c", "a": "--a", "l_r": "--l-r",
            "constants": "--constants", "out": "--out", "points": "--points", "ratios": "--ratios",
            "higher_order": "--higher-order", "quick": "--quick", "workers": "--workers",
-           "scheduler": "--scheduler", "spec": "--spec", "stability_every": "--stability-every"}
+           "scheduler": "--scheduler", "spec": "--spec", "stability_every": "--stability-every",
+           "store": "--store", "dry_run": "--dry-run", "dashboard": "--dashboard", "next_order": "--next-order"}
 
 
 class CliUsageError(Exception):
@@ -57,6 +61,9 @@ class StoreOnce(argparse.Action):
             parser.error(f"argument {option_string}: given more than once (give it once"
                          + (", with several values" if self.nargs in ("+", "*") else "") + ")")
         seen.add(self.dest)
+        if self.nargs in ("+", "*") and len(values) > MAX_VALUES:
+            parser.error(f"argument {option_string}: {len(values)} values, more than the "
+                         f"{MAX_VALUES} it takes")
         setattr(namespace, self.dest, values)
 
 
@@ -185,6 +192,14 @@ def add_constant_overrides(parser: argparse.ArgumentParser) -> None:
                              "--constants or the package cache)")
 
 
+def add_dry_run(parser: argparse.ArgumentParser, what: str) -> None:
+    """``--dry-run``: check every input and output path, print what would run and its size,
+    start nothing (``what``: the work that is not started)."""
+    parser.add_argument("--dry-run", action="store_true",
+                        help=f"check every input and the output paths, print what would run and "
+                             f"its size, and start nothing (no {what}; nothing is written)")
+
+
 def constants_from(args):
     """The :class:`~sulcasym.constants.InnerConstants` of ``--constants FILE`` (always read and
     validated when given) or the package cache, with ``--eps-c``/``--a`` replacing one value
@@ -203,7 +218,7 @@ def constants_from(args):
 
 def input_spec(args) -> dict:
     """The command's inputs as parsed (what a JSON result echoes)."""
-    skip = {"handler", "json", "csv", "verbose", "_given", "run"}
+    skip = {"handler", "json", "csv", "verbose", "_given", "run", "argv"}
     return json_safe({k: v for k, v in vars(args).items() if k not in skip})
 
 
@@ -226,11 +241,15 @@ def emit_json(data: dict, args=None) -> None:
 def cli_words(message: str, parameter: str | None) -> str:
     """``message`` of a library error in the command line's words: the parameter's name where
     it stands as ``name =`` (or before ``must``/``is``) becomes its option (:data:`OPTIONS`),
-    e.g. ``L_min = 0.2`` -> ``--L-min = 0.2``."""
+    e.g. ``L_min = 0.2`` -> ``--L-min = 0.2``; a message that names no option is headed by
+    the refused parameter's option."""
     for name in {parameter, "L_min", "L_max", "L_range"} - {None}:
         option = OPTIONS.get(name)
         if option:
             message = re.sub(rf"(?<![\w\-.]){re.escape(name)}(?=\s*(=|must\b|is\b|to\b|\[))", option, message)
+    option = OPTIONS.get(parameter)
+    if option and not any(o in message for o in option.split("/")):
+        message = f"{option}: {message}"  # the option that was refused, named first
     return message
 
 
@@ -244,8 +263,12 @@ def emit_error(command: str, message: str, parameter: str | None, want_json: boo
     print(f"sulcasym{' ' + command if command else ''}: error: {message}", file=sys.stderr)
     if want_json:
         out = {"error": message, "parameter": parameter, "sulcasym_version": __version__}
-        if args is not None:
+        if parameter is None:
+            out["notes"] = {"parameter": "the error is not tied to one option"}
+        if args is not None and not isinstance(args, list):
             out["input"] = input_spec(args)
+        else:  # refused before the options were parsed: the command line as given
+            out["input"] = {"command": command or None, "argv": list(args or [])}
         if convergence:
             out["convergence"] = convergence
         out.update(extra or {})

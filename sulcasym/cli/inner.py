@@ -8,7 +8,7 @@ import sys
 from outer.errors import ParameterError
 from outer.validate import check_output_file
 
-from .common import emit_json
+from .common import add_dry_run, emit_json
 
 NAME = "inner"
 HELP = "the inner constants eps_c, a, b (cached; --recompute)"
@@ -19,19 +19,36 @@ def add_args(parser: argparse.ArgumentParser) -> None:
                         help="run the inner nonlinear FE and write the constants (full: several "
                              "minutes on 2 cores)")
     parser.add_argument("--quick", action="store_true",
-                        help="with --recompute: coarse meshes (about a minute), written to a new "
+                        help="with --recompute: coarse meshes (15-30 s), written to a new "
                              "file in the system's temporary folder unless --out is given")
     parser.add_argument("--out", default=None, metavar="FILE.json",
                         help="with --recompute: file to write (default: the package cache; for "
                              "--quick a temporary file); without: the cache file to print")
     parser.add_argument("--json", action="store_true", help="print JSON")
+    add_dry_run(parser, "finite elements")
 
 
 def run(args) -> int:
     from inner import cache
 
+    if args.dry_run and not args.recompute:
+        raise ParameterError("--dry-run applies with --recompute (without it nothing is run)",
+                             parameter="dry_run")
     if args.recompute:
         out = check_output_file(cache.output_path(args.quick, args.out), "out", suffixes={"json"})
+        if args.dry_run:
+            from inner.sulcus.inner_constants import FULL, QUICK
+
+            settings = QUICK if args.quick else FULL
+            plan = {"dry_run": True, "mode": "quick" if args.quick else "full", "out": str(out),
+                    "meshes": [list(m) for m in settings.meshes],
+                    "depths": list(settings.depths)}
+            if args.json:
+                emit_json(plan, args)
+            else:
+                print(f"would recompute the inner constants ({plan['mode']} mode): "
+                      f"{len(plan['meshes'])} meshes x {len(plan['depths'])} tip depths; into {out}")
+            return 0
         data = cache.recompute(quick=args.quick, path=out)
         print(f"sulcasym inner: wrote {out}", file=sys.stderr)
     else:

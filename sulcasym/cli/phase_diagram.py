@@ -50,14 +50,17 @@ def run(args) -> int:
         return 0
     where = ("a half-space" if d.depth is None else
              f"a layer of depth D = {d.depth:g} on a rigid base")
-    print(f"Film on {where}; eps_c = {c.eps_c:.6f}, a = {c.a:.6f}. Wrinkles come first for "
-          f"R < R* = {d.R_star:.6f}.")
+    first = (f"Wrinkles come first for R < R* = {d.R_star:.6f}." if d.R_star is not None
+             else d.R_star_note)
+    print(f"Film on {where}; eps_c = {c.eps_c:.6f}, a = {c.a:.6f}. {first}")
     print(f"{'R':>9} {'first':>8} {'strain':>9} {'alpha':>9} {'L*':>8}  nature")
     for r in d.rows:
         note = {"pole": " (alpha pole at L*)", "range": " (L* at range edge)",
                 "stability": " (L* at stability edge)"}.get(r.selection, "")
         print(f"{r.R:9.4g} {r.first_instability:>8} {r.strain:9.5f} {_fmt(r.alpha, '9.4f')} "
               f"{r.L_star:8.4f}  {r.nature}{note}")
+    for R, why in d.refused:
+        print(f"{R:9.4g}  refused: {why}")
     if args.out:
         print(f"wrote {args.out}")
     return 0

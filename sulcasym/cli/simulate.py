@@ -19,7 +19,7 @@ from outer.validate import (L_R_MAX, SIM_L_MAX, SIM_L_MIN, check_bending_length,
 
 from .. import __version__
 from ..serialize import json_safe
-from .common import (add_constant_overrides, add_constants, add_problem, checked_type,
+from .common import (add_constant_overrides, add_constants, add_dry_run, add_problem, checked_type,
                      constants_from, emit_json, input_spec, problem_from_args)
 
 NAME = "simulate"
@@ -32,7 +32,7 @@ def add_args(parser: argparse.ArgumentParser) -> None:
                         help=f"reference period in thicknesses, {SIM_L_MIN:g} <= L <= "
                              f"{SIM_L_MAX:g}")
     parser.add_argument("--quick", action="store_true",
-                        help="coarse meshes (about two minutes on 2 cores)")
+                        help="coarse meshes (about half a minute)")
     parser.add_argument("--out", required=True, metavar="DIR",
                         help="output folder (created; earlier outputs in it are replaced)")
     parser.add_argument("--json", action="store_true", help="print the result JSON to stdout")
@@ -44,6 +44,24 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--stability-every", type=checked_type(lambda v: check_int(
         v, "stability_every", lo=0, hi=1000), "int"), default=0,
                         help="count unstable modes at every k-th branch point (slow; 0 = never)")
+    add_dry_run(parser, "finite elements")
+
+
+def plan(spec, problem, constants, out) -> dict:
+    """What ``simulate`` would run: the cell, its fine mesh and the branch (``--dry-run``)."""
+    from inner.slab.mesh import slab_cell_mesh
+
+    mesh = slab_cell_mesh(spec.fine_mesh())
+    if spec.substrate is not None:  # the film's cell and the substrate layer below it
+        from outer.substrate_fe import with_substrate
+
+        mesh = with_substrate(mesh, spec.substrate[1])
+    n_v, n_e, n_t = mesh.p.shape[1], mesh.facets.shape[1], mesh.t.shape[1]
+    return {"dry_run": True, **problem.to_json(), "L": spec.L, "quick": spec.quick,
+            "elements": int(n_t), "dofs": int(2 * (n_v + n_e + n_t) + 3 * n_t),  # Q2 u, P1disc p
+            "branch_points": int(len(spec.depth_grid())), "eps_c": constants.eps_c, "a": constants.a,
+            "constants_source": constants.source, "out": str(out),
+            "files": ["result.json", "branch.csv", "bifurcation.png", "deformed.png", "sulcus.vtu"]}
 
 
 def run(args) -> int:
@@ -58,7 +76,17 @@ def run(args) -> int:
                            l_r=args.l_r)
     constants = constants_from(args)
     alpha(args.L, problem.support, problem.faces, constants)  # refuses a flat layer already buckled
-    out = check_output_dir(args.out, "out")
+    out = check_output_dir(args.out, "out", create=not args.dry_run)
+    if args.dry_run:
+        p = plan(spec, problem, constants, out)
+        if args.json:
+            emit_json(p, args)
+        else:
+            print(f"would simulate a {problem.describe()}, L = {spec.L:g} "
+                  f"({'quick' if spec.quick else 'full'} meshes): {p['elements']} elements, about "
+                  f"{p['dofs']} dofs, {p['branch_points']} branch points; eps_c = {constants.eps_c:.6f}, "
+                  f"a = {constants.a:.6f}; into {out}/ ({', '.join(p['files'])})")
+        return 0
     files = RunFiles(out, {"sulcasym_version": __version__, "input": input_spec(args)})
     files.start()
     t0 = time.perf_counter()
@@ -84,8 +112,11 @@ def run(args) -> int:
     if args.json:
         emit_json({"status": "complete", **record}, args)
     else:
-        print(f"alpha_fe = {record['alpha_fe']:.4f}   alpha_theory = {record['alpha_theory']}\n"
-              f"alpha_fe (energy route) = {record['alpha_fe_energy']:.4f}\n"
+        th = record["alpha_theory"]
+        theory = f"{th:.4f}" if isinstance(th, float) and th == th else "not computed"
+        print(f"alpha_theory = {theory}\n"
+              f"alpha_fe (energy route, the better estimate) = {record['alpha_fe_energy']:.4f}\n"
+              f"alpha_fe (direct fit of the branch) = {record['alpha_fe']:.4f}\n"
               f"eps_c_fe = {record['eps_c_fe']:.5f}   eps_c = {record['eps_c']:.5f}")
         if record["energy_route_note"]:
             print(f"note: {record['energy_route_note']}")

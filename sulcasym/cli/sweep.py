@@ -16,12 +16,15 @@ import time
 
 from outer.errors import ParameterError
 from outer.problem import FACES, SUPPORT_NAMES
-from outer.validate import D_MAX, D_MIN, R_MAX, R_MIN, check_output_dir
+from outer.validate import (D_MAX, D_MIN, L_R_MAX, R_MAX, R_MIN, check_bending_length, check_int,
+                            check_output_dir)
 
-from .common import emit_json, modulus_ratio, substrate_depth
+from .common import add_dry_run, checked_type, emit_json, modulus_ratio, substrate_depth
 
 #: Seconds to wait for a scheduler given by --scheduler before giving up.
 CONNECT_TIMEOUT = 5
+#: Workers of the embedded cluster: each is a process of about 0.3 GB before its first task.
+MAX_WORKERS = 64
 
 
 NAME = "sweep"
@@ -44,9 +47,15 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     res = parser.add_mutually_exclusive_group()
     res.add_argument("--quick", action="store_true", help="coarse meshes (same as --resolution quick)")
     res.add_argument("--resolution", nargs="+", choices=("quick", "full"), help="mesh levels (default: full)")
-    parser.add_argument("--l-r", nargs="+", type=float, help="surface bending regularisation lengths (default 0)")
-    parser.add_argument("--workers", type=int, default=None,
-                        help="single-threaded workers of the embedded LocalCluster (default: one per core)")
+    parser.add_argument("--l-r", nargs="+", type=checked_type(check_bending_length, "real"),
+                        help=f"surface bending regularisation lengths, 0 <= l_r <= {L_R_MAX:g} (default 0)")
+    parser.add_argument("--workers", type=checked_type(lambda v: check_int(
+        v, "workers", lo=1, hi=MAX_WORKERS, reason="each worker is a process"), "int"), default=None,
+                        help=f"single-threaded workers of the embedded LocalCluster, 1 <= workers <= "
+                             f"{MAX_WORKERS} (default: one per core)")
+    parser.add_argument("--dashboard", metavar="ADDRESS", default=None,
+                        help="serve the embedded cluster's Dask dashboard at this address (e.g. :8787; "
+                             "needs bokeh); default: no dashboard")
     parser.add_argument("--scheduler", metavar="ADDRESS", help="connect to this Dask scheduler instead "
                         "(e.g. tcp://host:8786; start its workers with --nthreads 1)")
     parser.add_argument("--out", required=True, help="output directory (created)")
@@ -56,6 +65,7 @@ def add_args(parser: argparse.ArgumentParser) -> None:
                         "the store holds now (tasks not stored yet are rows with status 'pending')")
     parser.add_argument("--plot", action="store_true", help="draw alpha(L): theory and FE points (OUT/alpha_L.png)")
     parser.add_argument("--json", action="store_true", help="print tasks, ran, cached, failed, table as JSON")
+    add_dry_run(parser, "cluster, no task")
 
 
 def grids_from_args(args) -> list:
@@ -139,7 +149,7 @@ def _run(args, specs, constants, store, bar):
             bar.set_postfix_str(f"{entry['spec']['support']} L={entry['spec']['L']:g} "
                                 f"{'cached' if cached else entry['status']}")
 
-    client = _connect(args.scheduler) if args.scheduler else sweep.local_client(args.workers)
+    client = _connect(args.scheduler) if args.scheduler else sweep.local_client(args.workers, args.dashboard)
     try:
         return sweep.run_sweep(specs, constants, store, client, retry_failed=args.retry_failed, on_result=on_result)
     finally:
@@ -151,18 +161,51 @@ def _run(args, specs, constants, store, bar):
             cluster.close()
 
 
+def _dry_run(args, specs, constants, out, store_dir) -> int:
+    """``--dry-run``: the tasks and how many the store already holds; nothing started."""
+    from .. import sweep
+
+    cached = 0
+    if store_dir.is_dir():
+        cached = sweep.collect(specs, constants, sweep.ResultStore(store_dir)).cached
+    where = args.scheduler or f"a local cluster of {args.workers or 'one worker per core'}"
+    plan = {"dry_run": True, "tasks": len(specs), "cached": cached, "to_run": 0 if args.collect else len(specs) - cached,
+            "scheduler": args.scheduler, "workers": args.workers, "out": str(out), "store": str(store_dir),
+            "constants": {"eps_c": constants.eps_c, "a": constants.a, "source": constants.source},
+            "specs": [{"support": s.support, "faces": s.faces, "L": s.L, "quick": s.quick, "l_r": s.l_r,
+                       **({"substrate": list(s.substrate)} if s.substrate else {})} for s in specs]}
+    plan = {k: v for k, v in plan.items() if v is not None}  # no scheduler, no --workers: not given
+    if args.json:
+        emit_json(plan, args)
+        return 0
+    print(f"would {'collect' if args.collect else 'run'} {len(specs)} tasks ({cached} already in {store_dir}, "
+          f"{plan['to_run']} to run) on {where}; table and provenance into {out}/")
+    for s in specs[:20]:
+        print(f"  {s.support} {s.faces} L={s.L:g} {'quick' if s.quick else 'full'} l_r={s.l_r:g}"
+              + (f" R={s.substrate[0]:g} D={s.substrate[1]:g}" if s.substrate else ""))
+    if len(specs) > 20:
+        print(f"  ... and {len(specs) - 20} more")
+    return 0
+
+
 def run(args) -> int:
     from .. import sweep
     from ..constants import load_cached_constants
 
-    if args.workers is not None and args.workers < 1:
-        raise ParameterError(f"--workers {args.workers} must be >= 1")
+    sweep.check_dashboard(args.dashboard)
+    if args.dashboard is not None and args.scheduler:
+        raise ParameterError("--dashboard serves the embedded cluster's; a --scheduler has its own",
+                             parameter="dashboard")
     if args.workers is not None and args.scheduler:
-        raise ParameterError("--workers sets the embedded cluster; with --scheduler the cluster has its own")
+        raise ParameterError("--workers sets the embedded cluster; with --scheduler the cluster has its own",
+                             parameter="workers")
     specs = list(dict.fromkeys(s for grid in grids_from_args(args) for s in grid.specs()))
     constants = load_cached_constants()
-    out = check_output_dir(args.out, "out")
-    store = sweep.ResultStore(args.store or out / "results")
+    out = check_output_dir(args.out, "out", create=not args.dry_run)
+    store_dir = check_output_dir(args.store, "store", create=not args.dry_run) if args.store else out / "results"
+    if args.dry_run:
+        return _dry_run(args, specs, constants, out, store_dir)
+    store = sweep.ResultStore(store_dir)
     t0 = time.perf_counter()
     bar = None if args.collect else _progress_bar(len(specs))
     if args.collect:

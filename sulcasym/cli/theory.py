@@ -24,6 +24,14 @@ def _constants_json(c) -> dict:
     return {"eps_c": c.eps_c, "a": c.a, "constants_source": c.source}
 
 
+def _add_period_range(parser, defaults: tuple, what: str, why: str) -> None:
+    """``--L-min`` and ``--L-max``: the periods a command ``what`` (searched, plotted)."""
+    parser.add_argument("--L-min", type=period, default=defaults[0],
+                        help=f"shortest period {what}, {PERIOD_RANGE}")
+    parser.add_argument("--L-max", type=period, default=defaults[1],
+                        help=f"longest period {what} ({why})")
+
+
 class Alpha:
     """alpha(L) and Delta E~(L) for the given periods."""
 
@@ -103,11 +111,8 @@ class Wavelength:
     @staticmethod
     def add_args(parser: argparse.ArgumentParser) -> None:
         add_problem(parser)
-        parser.add_argument("--L-min", type=period, default=L_RANGE[0],
-                            help=f"shortest period searched, {PERIOD_RANGE}")
-        parser.add_argument("--L-max", type=period, default=L_RANGE[1],
-                            help="longest period searched (the search keeps to the periods at which "
-                                 "the flat layer is still stable at eps_c)")
+        _add_period_range(parser, L_RANGE, "searched", "the search keeps to the periods at which the "
+                                                       "flat layer is still stable at eps_c")
         add_constants(parser)
         parser.add_argument("--json", action="store_true", help="print JSON")
 
@@ -148,12 +153,9 @@ class Plot:
         add_problem(parser)
         parser.add_argument("--out", required=True, metavar="FILE",
                             help="output file (.png, .pdf or .svg; its folder must exist)")
-        parser.add_argument("--L-min", type=period, default=0.3,
-                            help=f"shortest period plotted, {PERIOD_RANGE}")
-        parser.add_argument("--L-max", type=period, default=8.0,
-                            help="longest period plotted (all periods plotted must be flat at eps_c: "
-                                 "a free slab below its longest stable period, L < 2.733 with the "
-                                 "package's constants)")
+        _add_period_range(parser, (0.3, 8.0), "plotted", "all periods plotted must be flat at eps_c: a "
+                                                         "free slab below its longest stable period, "
+                                                         "L < 2.733 with the package's constants")
         parser.add_argument("--points", type=count("points", 2, 1000, "periods on a log grid"),
                             default=200, help="number of periods, 2 <= points <= 1000")
         add_constants(parser)

@@ -40,7 +40,7 @@ import numpy as np
 from inner.sulcus.multipole import dipole_from_energy_slope
 from inner.slab.branch import fit_alpha, fit_alpha_energy
 from outer.errors import ParameterError
-from outer.validate import check_simulation_period
+from outer.validate import check_callable, check_instance, check_tip_depth
 
 from ..constants import InnerConstants
 from ..theory.patterns import alpha as theory_alpha
@@ -84,7 +84,13 @@ def window_spread(h, eps, fit_range, fit=fit_alpha) -> list:
 
 
 def compare(result, constants: InnerConstants, h_energy: float = 0.07) -> dict:
-    """The comparison record (the JSON of ``sulcasym simulate``) of a :class:`SimulationResult`."""
+    """The comparison record (the JSON of ``sulcasym simulate``) of a :class:`SimulationResult`
+    (``h_energy``: the deepest point of the energy comparison, ``0 < h_energy <= 1``)."""
+    from inner.slab.simulation import SimulationResult
+
+    check_instance(result, "result", SimulationResult)
+    check_instance(constants, "constants", InnerConstants, "an InnerConstants")
+    h_energy = check_tip_depth(h_energy, "h_energy")
     spec, fit = result.spec, result.fit
     a_th, e_th, why = _theory(spec, constants)
     h = np.array([p.h for p in result.points])
@@ -106,7 +112,7 @@ def compare(result, constants: InnerConstants, h_energy: float = 0.07) -> dict:
     spread_e = window_spread(h[on_grid], eps0[on_grid], spec.fit_range, fit=fit_alpha_energy)
     a_fe = _dipole_from_branch(h[on_grid], np.array([p.energy_slope for p in result.points])[on_grid],
                                spec.fit_range, fe.eps_c, n_creases=2 if spec.faces == "both" else 1)
-    return {
+    record = {
         **spec_problem(spec).to_json(), "L": spec.L, "quick": spec.quick,
         "alpha_fe": fit.alpha, "alpha_fe_stderr": fit.alpha_stderr, "alpha_theory": a_th,
         "alpha_rel_error": (fit.alpha - a_th) / a_th if math.isfinite(a_th) else float("nan"),
@@ -133,6 +139,19 @@ def compare(result, constants: InnerConstants, h_energy: float = 0.07) -> dict:
         "continuation": "tip-depth control (bordered Newton in eps)",
         "branch": [branch_row(p) for p in result.points],
     }
+    notes = record.pop("notes", {})
+    if why is None:
+        del record["theory_note"]
+    else:  # the theory is not computed for this cell: its keys are null, with the reason
+        notes.update({k: why for k in ("alpha_theory", "alpha_rel_error", "alpha_energy_rel_error",
+                                       "reduced_energy_theory") if not _finite(record[k])})
+    if notes:
+        record["notes"] = notes
+    return record
+
+
+def _finite(v) -> bool:
+    return isinstance(v, (int, float)) and math.isfinite(v)
 
 
 def _energy_route_note(l_r: float) -> str:
@@ -164,12 +183,12 @@ def run_comparison(spec, constants: InnerConstants, progress=None, on_point=None
     converges (a :func:`branch_row` dict, in the order traced), so a caller can write the
     branch incrementally; an exception raised there (e.g. ``KeyboardInterrupt``) ends the run.
     """
-    from inner.slab.simulation import simulate
+    from inner.slab.simulation import SimulationSpec, simulate
 
-    check_simulation_period(spec.L, "spec.L")
-    if not isinstance(constants, InnerConstants):
-        raise ParameterError(f"constants must be an InnerConstants, got {type(constants).__name__}",
-                             parameter="constants")
+    check_instance(spec, "spec", SimulationSpec)
+    check_instance(constants, "constants", InnerConstants, "an InnerConstants")
+    check_callable(progress, "progress")
+    check_callable(on_point, "on_point")
     tap = None if on_point is None else (lambda p: on_point(branch_row(p)))
     result = simulate(spec, progress=progress, on_point=tap)
     return result, compare(result, constants)

@@ -7,6 +7,8 @@ Scaling: lengths by the reference film thickness, strains nominal.
 from __future__ import annotations
 
 import numpy as np
+
+from outer.errors import ParameterError
 from matplotlib.figure import Figure
 
 from outer.biot import eps_biot
@@ -36,7 +38,11 @@ def plot_phase_diagram(diagram):
     (ax1, ax2) = fig.subplots(2, 1, sharex=True,
                                    gridspec_kw={"height_ratios": [1, 1.1], "hspace": 0.08})
     Rs = diagram.R_star
-    for ax in (ax1, ax2):
+    if not rows:
+        raise ParameterError("no modulus ratio of the diagram could be computed: nothing to plot "
+                             f"({diagram.refused[0][1] if diagram.refused else 'no rows'})",
+                             parameter="ratios")
+    for ax in (ax1, ax2) if Rs is not None else ():  # R* unknown: no shading (R_star_note says why)
         ax.axvspan(R.min() / 1.1, Rs, color="tab:orange", alpha=0.08, lw=0)
         ax.axvspan(Rs, R.max() * 1.1, color="tab:blue", alpha=0.06, lw=0)
         ax.axvline(Rs, color="0.3", lw=0.8, ls=":")

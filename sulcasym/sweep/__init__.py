@@ -24,11 +24,11 @@ simulation, about 2 minutes (``--quick``) to several minutes (full resolution) o
 """
 
 from .grid import MAX_PERIODS, RESOLUTIONS, SweepGrid, load_grid_file, parse_periods
-from .run import SINGLE_THREAD_ENV, SweepReport, collect, local_client, run_sweep, simulate_task
+from .run import SINGLE_THREAD_ENV, SweepReport, check_dashboard, collect, local_client, run_sweep, simulate_task
 from .store import DEFAULT_TASK_NAME, ResultStore, task_key
 from .table import sweep_table, write_table
 
-__all__ = ["SweepGrid", "ResultStore", "SweepReport", "SINGLE_THREAD_ENV", "RESOLUTIONS", "MAX_PERIODS",
+__all__ = ["SweepGrid", "ResultStore", "check_dashboard", "SweepReport", "SINGLE_THREAD_ENV", "RESOLUTIONS", "MAX_PERIODS",
            "DEFAULT_TASK_NAME",
            "parse_periods", "load_grid_file", "task_key", "simulate_task", "run_sweep", "collect",
            "local_client", "sweep_table", "write_table"]

@@ -8,6 +8,7 @@ from __future__ import annotations
 import json
 import logging
 import os
+import re
 import socket
 import time
 from dataclasses import asdict, dataclass, field
@@ -157,17 +158,26 @@ def collect(specs, constants: InnerConstants, store: ResultStore, task=None) -> 
                        store=store.root)
 
 
-def local_client(n_workers: int | None = None):
+def check_dashboard(address):
+    """A dashboard address ``HOST:PORT`` or ``:PORT`` (``None``: no dashboard)."""
+    if address is not None and not (isinstance(address, str) and re.fullmatch(r"[\w.\-]*:\d{1,5}", address)):
+        raise ParameterError(f"dashboard = {address!r} is not an address HOST:PORT or :PORT (e.g. :8787)",
+                             parameter="dashboard")
+    return address
+
+
+def local_client(n_workers: int | None = None, dashboard: str | None = None):
     """A ``Client`` on an embedded ``LocalCluster``: ``n_workers`` (default: one per core)
-    single-threaded worker processes with :data:`SINGLE_THREAD_ENV`, no dashboard, no worker
-    profiler."""
+    single-threaded worker processes with :data:`SINGLE_THREAD_ENV`, no worker profiler, and a
+    dashboard only when ``dashboard`` gives its address (e.g. ``":8787"``)."""
     import dask
     from distributed import Client, LocalCluster
 
     n = n_workers or os.cpu_count() or 1
     if n < 1:
-        raise ParameterError(f"workers = {n} must be >= 1")
+        raise ParameterError(f"workers = {n} must be >= 1", parameter="workers")
+    dashboard = check_dashboard(dashboard)
     with dask.config.set(_QUIET_CLUSTER | {"distributed.nanny.pre-spawn-environ": SINGLE_THREAD_ENV}):
-        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=dashboard,
                                scheduler_port=0, env=SINGLE_THREAD_ENV, silence_logs=logging.ERROR)
     return Client(cluster, set_as_default=False)

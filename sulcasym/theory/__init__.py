@@ -15,10 +15,10 @@ onset), :mod:`~sulcasym.theory.next_order` (``eps - eps_c = h**2/alpha + kappa h
 Examples
 --------
 >>> from sulcasym.constants import InnerConstants
->>> from sulcasym.theory import alpha
->>> r = alpha(2.0, support="sliding", constants=InnerConstants(eps_c=0.35, a=-1.0))
->>> r.alpha > 0
-True
+>>> from sulcasym.theory import select_wavelength
+>>> w = select_wavelength("bonded", constants=InnerConstants(eps_c=0.35, a=-1.0))
+>>> 1.0 < w.L < 3.0 and w.nature
+'supercritical'
 """
 
 from outer.problem import L_RANGE

@@ -23,6 +23,12 @@ at ``eps_c`` over the periods where the flat bilayer is still flat
   supercritical side, so the leading order selects ``L* = L_p`` but cannot tell the nature
   (``'indeterminate'``, ``alpha`` reported as ``None``): it is set by the next order in ``h``.
 
+Each ratio is computed or refused on its own: a ratio whose computation fails (a root that
+does not converge, no stable period) is listed in ``refused`` with its reason, and the other
+rows stand; ``R*`` is ``None`` with the reason in ``R_star_note`` (JSON: ``notes``) when it
+cannot be found.
+A ``None`` field of a row has its reason in the row's ``notes``.
+
 For ``R < R*`` the crease columns describe creases in cells short enough that the flat state
 survives to ``eps_c``; an unconstrained film has wrinkled before.
 
@@ -35,13 +41,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from outer.errors import ParameterError
+from outer.errors import ParameterError, SulcasymError
 from outer.substrate import Substrate, critical_modulus_ratio, critical_wrinkling, stable_periods
+from outer.validate import check_modulus_ratio, check_sequence, check_substrate_depth
 
 from outer.problem import L_RANGE
 
-from ..constants import InnerConstants, load_cached_constants
+from ..constants import InnerConstants
 from .film import alpha_poles
+from .patterns import constants_or_cache
 from .wavelength import NoSelection, select_wavelength
 
 __all__ = ["PhaseRow", "PhaseDiagram", "phase_row", "phase_diagram", "DEFAULT_RATIOS"]
@@ -71,37 +79,63 @@ class PhaseRow:
     selection: str
     window: tuple
 
+    def notes(self) -> dict:
+        """Why each ``None`` field of the row is ``None``."""
+        out = {}
+        if self.L_wrinkle is None:
+            out["L_wrinkle"] = "the first linear instability is Biot's, at vanishing wavelength"
+        if self.selection == "pole":
+            why = ("alpha changes sign through a pole at L*: the leading order cannot tell the "
+                   "nature (the next order does)")
+            out["alpha"] = out["reduced_energy"] = why
+        return out
+
     def to_json(self) -> dict:
-        """The row as a JSON-ready dict."""
-        return {"R": self.R, "first_instability": self.first_instability,
+        """The row as a JSON-ready dict (``status`` ``'computed'``, ``notes`` for ``None`` values)."""
+        return {"R": self.R, "status": "computed", "first_instability": self.first_instability,
                 "strain": self.strain, "alpha": self.alpha, "L_star": self.L_star,
                 "nature": self.nature, "selection": self.selection,
                 "reduced_energy": self.reduced_energy, "eps_wrinkle": self.eps_wrinkle,
-                "L_wrinkle": self.L_wrinkle, "stable_window": list(self.window)}
+                "L_wrinkle": self.L_wrinkle, "stable_window": list(self.window),
+                "notes": self.notes()}
 
 
 @dataclass(frozen=True)
 class PhaseDiagram:
-    """Rows over ``R`` for one substrate depth, with ``R*`` and the constants used."""
+    """Rows over ``R`` for one substrate depth, with ``R*`` and the constants used; the
+    ratios that could not be computed are in ``refused`` as ``(R, reason)``."""
 
     depth: float | None
-    R_star: float
+    R_star: float | None
     rows: tuple
     constants: InnerConstants
     L_range: tuple
+    refused: tuple = ()
+    R_star_note: str | None = None
 
     def to_json(self) -> dict:
-        """The diagram as a JSON-ready dict (keys ``R_star`` and ``rows`` among them)."""
+        """The diagram as a JSON-ready dict (keys ``R_star`` and ``rows`` among them; a refused
+        ratio is a row with ``status`` ``'refused'`` and its ``reason``)."""
         c = self.constants
-        return {"substrate_depth": self.depth, "R_star": self.R_star, "eps_c": c.eps_c,
-                "a": c.a, "constants_source": c.source, "L_range": list(self.L_range),
-                "rows": [r.to_json() for r in self.rows]}
+        rows = [r.to_json() for r in self.rows] + [{"R": R, "status": "refused", "reason": why}
+                                                   for R, why in self.refused]
+        out = {"substrate_depth": self.depth, "R_star": self.R_star, "eps_c": c.eps_c,
+               "a": c.a, "constants_source": c.source, "L_range": list(self.L_range),
+               "rows": sorted(rows, key=lambda r: r["R"])}
+        notes = {}
+        if self.R_star is None:
+            notes["R_star"] = self.R_star_note
+        if self.depth is None:
+            notes["substrate_depth"] = "a half-space substrate"
+        if notes:
+            out["notes"] = notes
+        return out
 
 
 def phase_row(R: float, depth: float | None = None,
               constants: InnerConstants | None = None) -> PhaseRow:
     """The :class:`PhaseRow` of one modulus ratio (about 0.2 s)."""
-    c = load_cached_constants() if constants is None else constants
+    c = constants_or_cache(constants)
     s = Substrate(R, depth)
     w = critical_wrinkling(s)
     first = "crease" if c.eps_c < w.eps else "wrinkle"
@@ -132,13 +166,21 @@ def phase_row(R: float, depth: float | None = None,
 def phase_diagram(ratios=DEFAULT_RATIOS, depth: float | None = None,
                   constants: InnerConstants | None = None) -> PhaseDiagram:
     """Rows for every ratio in ``ratios`` and ``R*`` (bracketed by the rows where possible)."""
-    c = load_cached_constants() if constants is None else constants
-    ratios = sorted(Substrate(R).modulus for R in ratios)  # validates each R
+    c = constants_or_cache(constants)
+    ratios = sorted(check_sequence(ratios, "ratios", check_modulus_ratio, what="modulus ratios"))
     if depth is not None:
-        Substrate(1.0, depth)  # validates D
-    rows = tuple(phase_row(R, depth, c) for R in ratios)
-    R_star = critical_modulus_ratio(c.eps_c, depth, bracket=_bracket(rows, c.eps_c))
-    return PhaseDiagram(depth, R_star, rows, c, L_RANGE)
+        depth = check_substrate_depth(depth)
+    rows, refused = [], []
+    for R in ratios:
+        try:
+            rows.append(phase_row(R, depth, c))
+        except SulcasymError as exc:  # this ratio only: the others stand
+            refused.append((R, str(exc)))
+    try:
+        R_star, note = critical_modulus_ratio(c.eps_c, depth, bracket=_bracket(rows, c.eps_c)), None
+    except SulcasymError as exc:
+        R_star, note = None, f"R* not found: {exc}"
+    return PhaseDiagram(depth, R_star, tuple(rows), c, L_RANGE, tuple(refused), note)
 
 
 def _bracket(rows, eps_c):

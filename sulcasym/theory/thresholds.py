@@ -53,12 +53,22 @@ class LinearThresholds:
     def to_json(self) -> dict:
         """The thresholds as JSON fields (the same keys for every support)."""
         t = self.buckling
-        return {**self.problem.to_json(), "L": self.L, "eps_biot": self.eps_biot,
-                "buckling_strain": None if t is None else t.eps,
-                "buckling_mode": None if t is None else {"k": t.k, "family": t.family},
-                "lowest_over_periods": {"eps": self.lowest_eps, "L": self.lowest_L,
-                                        "note": self.lowest_note},
-                "searched": {"eps_max": self.eps_biot, "harmonics": self.harmonics}}
+        p = self.problem.to_json()
+        notes = dict(p.pop("notes", {}))
+        if t is None:
+            notes["buckling_strain"] = notes["buckling_mode"] = (
+                f"no linear instability of the flat layer below eps_B (harmonics n <= {self.harmonics})")
+        lowest = {"eps": self.lowest_eps, "L": self.lowest_L, "note": self.lowest_note}
+        if self.lowest_L is None:
+            lowest["notes"] = {"L": self.lowest_note}
+        out = {**p, "L": self.L, "eps_biot": self.eps_biot,
+               "buckling_strain": None if t is None else t.eps,
+               "buckling_mode": None if t is None else {"k": t.k, "family": t.family},
+               "lowest_over_periods": lowest,
+               "searched": {"eps_max": self.eps_biot, "harmonics": self.harmonics}}
+        if notes:
+            out["notes"] = notes
+        return out
 
 
 def linear_thresholds(L: float, support: str | Substrate = "sliding",

@@ -184,3 +184,14 @@ def test_critical_modulus_ratio_makes_the_minimal_wrinkling_strain_eps(D):
     assert critical_wrinkling(Substrate(Rs, D)).eps == pytest.approx(EPS, abs=1e-8)
     if D is not None:
         assert Rs < critical_modulus_ratio(EPS, None)
+
+
+def test_minimum_beside_a_period_with_no_mode_is_found():
+    # reason (found by tests/cli/test_fuzz.py, phase-diagram --substrate-depth 0.5): at
+    # R = 0.607 and 0.7791 on D = 0.5 a neighbour of the coarse minimum has no mode below eps_B
+    # (eps_w = NaN), which made the refinement bracket NaN and the root polishing fail; the
+    # neighbour counts as eps_B. The minimum must be finite, below eps_B, and rise with R
+    # (strictly, beyond its 1e-9 precision) between the good ratios around them
+    e = [critical_wrinkling(Substrate(R, 0.5)).eps for R in (0.5, 0.607, 0.7, 0.7791, 0.9)]
+    assert np.all(np.isfinite(e)) and max(e) < eps_biot()
+    assert np.all(np.diff(e) > 1e-6)

@@ -208,3 +208,19 @@ def test_killed_worker_is_recorded(client, tmp_path):
     # reason: L = 2 kills every worker it runs on: after the second death it is a failed row
     assert len(rows) == 1 and rows["status"][0] == "failed"
     assert "KilledWorker" in rows["error"][0]
+
+
+def test_a_sweep_run_is_silent_on_stderr_without_v(tmp_path, monkeypatch, capfd):
+    # reason (issue 26): library logging, Dask's included, is silent without -v, and no
+    # dashboard is served unless --dashboard asks; with -v the package's progress lines show
+    from sulcasym.cli import main
+    from sulcasym.sweep import run as sweep_run
+
+    monkeypatch.setattr(sweep_run, "simulate_task", fake_task)
+    argv = ["sweep", "--support", "sliding", "--L", "2", "--quick", "--workers", "1"]
+    assert main(argv + ["--out", str(tmp_path / "a")]) == 0
+    out, err = capfd.readouterr()
+    assert err == "", err
+    assert "1 tasks: 1 ran" in out
+    assert main(argv + ["--out", str(tmp_path / "b"), "-v"]) == 0
+    assert "INFO sulcasym" in capfd.readouterr().err

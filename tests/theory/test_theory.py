@@ -142,3 +142,30 @@ def test_wavelength_refused_where_alpha_changes_sign():
     # Delta E~ diverges; the theory refuses to select rather than return a divergent number
     with pytest.raises(ParameterError, match="changes sign"):
         select_wavelength("free", "one", TEST)
+
+
+@pytest.mark.parametrize("support", ["sliding", "bonded", "free"])
+def test_the_ends_of_the_period_range_give_the_limit_laws(support):
+    # reason (issue 26, the ends of each valid range): at L -> 0 the slab is a half-space on
+    # the period's scale, the only length is L, so alpha = C L**2 and Delta E~ = E1 L with the
+    # same C, E1 for every support (to 1e-9 between L = 1e-3 and 1e-2: the bottom's image is
+    # exp(-2 pi / L) away); at L -> 1e3 alpha tends to the isolated crease's limit of its
+    # support, the bonded slab's within 1e-9 of L = 300, the sliding slab's like 1/L (the
+    # change 300 -> 1000 is 2/3 of 100 -> 300 within 5 %)
+    from sulcasym import alpha
+
+    small = [alpha(L, support=support, constants=TEST) for L in (1e-3, 1e-2)]
+    ref = [alpha(L, support="sliding", constants=TEST) for L in (1e-3, 1e-2)]
+    for r, q, L in zip(small, ref, (1e-3, 1e-2)):
+        assert r.alpha / L**2 == pytest.approx(small[0].alpha / 1e-6, rel=1e-9)
+        assert r.alpha == pytest.approx(q.alpha, rel=1e-9)
+        assert r.reduced_energy == pytest.approx(q.reduced_energy, rel=1e-9)
+        assert r.reduced_energy / L == pytest.approx(small[0].reduced_energy / 1e-3, rel=1e-9)
+    if support == "free":
+        return  # a free slab that long has buckled at eps_c (refused, tests/outer)
+    big = [alpha(L, support=support, constants=TEST).alpha for L in (100.0, 300.0, 1000.0)]
+    if support == "bonded":
+        assert big[2] == pytest.approx(big[1], rel=1e-9)
+    else:
+        assert (big[2] - big[1]) / (big[1] - big[0]) == pytest.approx(
+            (1 / 300 - 1 / 1000) / (1 / 100 - 1 / 300), rel=0.05)
