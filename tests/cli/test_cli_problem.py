@@ -114,3 +114,19 @@ def test_unreachable_scheduler_is_one_line_within_the_timeout(tmp_path, capsys):
                                  "tcp://127.0.0.1:1", "--out", str(tmp_path / "s")])
     assert code == 2 and "tcp://127.0.0.1:1" in err and len(err.splitlines()) == 1
     assert time.perf_counter() - t0 < CONNECT_TIMEOUT + 10
+
+
+def test_overriding_one_constant_keeps_the_others():
+    # reason (issue 26): --eps-c replaces eps_c only; a and b (the next order's quadrupole)
+    # are those of the file or cache, and the source says the command line changed it
+    import argparse
+
+    from sulcasym.cli.common import constants_from
+    from sulcasym.constants import load_cached_constants
+
+    cache = load_cached_constants()
+    c = constants_from(argparse.Namespace(constants=None, eps_c=0.35, a=None))
+    assert (c.eps_c, c.a, c.b) == (0.35, cache.a, cache.b)
+    assert c.source.startswith("command line")
+    c = constants_from(argparse.Namespace(constants=None, eps_c=None, a=-1.2))
+    assert (c.eps_c, c.a, c.b) == (cache.eps_c, -1.2, cache.b)
