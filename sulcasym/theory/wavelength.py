@@ -29,6 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from outer.errors import ParameterError, SulcasymError
+from outer.minimize import minimize_bounded
 from outer.problem import L_RANGE, Problem
 from outer.substrate import Substrate
 from outer.validate import check_int, check_period, check_sequence
@@ -175,8 +176,6 @@ def select_wavelength(support: str | Substrate = "sliding", faces: str = "one",
         For invalid input, if no period of the range is flat at ``eps_c``, or if ``alpha``
         changes sign in a window (a pole: no period is selected at this order).
     """
-    from scipy.optimize import minimize_scalar  # lazy import (CLI start-up time)
-
     problem = Problem(support, faces)
     n_grid = check_int(n_grid, "n_grid", lo=3, hi=1000,
                        reason="at least one interior point to refine; the cost is one alpha per point")
@@ -206,12 +205,8 @@ def select_wavelength(support: str | Substrate = "sliding", faces: str = "one",
     _, i, grid = best
     if i in (0, grid.size - 1):
         raise _no_selection(problem, c, grid, i, lo, hi, windows)
-    res = minimize_scalar(lambda L: energy_curve(problem, [L], c)[1][0],
-                          bounds=(grid[i - 1], grid[i + 1]), method="bounded",
-                          options={"xatol": 1e-6, "maxiter": 200})
-    if not res.success:
-        raise ParameterError(f"wavelength refinement failed: {res.message}")
-    L_best = float(res.x)
+    L_best = float(minimize_bounded(lambda L: energy_curve(problem, [L], c)[1][0],
+                                    grid[i - 1], grid[i + 1], xatol=1e-6, maxiter=200)[0])
     a_best, e_best = energy_curve(problem, [L_best], c)
     return WavelengthResult(problem, L_best, (1 - c.eps_c) * L_best, float(a_best[0]),
                             float(e_best[0]), c, (float(lo), float(hi)),
