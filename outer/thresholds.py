@@ -25,7 +25,7 @@ from .modes import Slab, basis_exponents, bc_matrix, component_factors
 from .validate import L_MAX, L_MIN, check_int, check_period, check_real, check_strain
 
 __all__ = ["degeneracy_order", "mode_determinant", "family_determinants", "mode_thresholds", "Threshold",
-           "buckling_strain", "check_flat_stable", "longest_stable_period"]
+           "buckling_strain", "check_flat_stable", "check_flat_stable_periods", "longest_stable_period"]
 
 _GRID = 400
 _EPS_REF = 1e-7  # reference strain at which every mode of period <= L_MAX = 1e3 is stable
@@ -201,6 +201,30 @@ def check_flat_stable(slab: Slab, eps: float, L: float | None) -> None:
     raise ParameterError(
         f"the flat {slab.bottom}-bottom slab of period L = {L:g} is linearly unstable at "
         f"eps = {eps:.6f}{where}; valid at this strain: L < {L_stable:.5g}", parameter="L")
+
+
+def check_flat_stable_periods(slab: Slab, eps: float, Ls) -> None:
+    """:func:`check_flat_stable` for every period of ``Ls``, with one batched evaluation of the
+    determinants of all their harmonics (the same harmonics, the same reference strain; the
+    first unstable period is refused with :func:`check_flat_stable`'s message)."""
+    eps = check_strain(eps)
+    Ls = [check_period(L) for L in Ls]
+    ks = [2 * np.pi * np.arange(1, max(8, int(np.ceil(L))) + 1) / L for L in Ls]
+    refs = {min(_EPS_REF, _lowest_grid_strain(k[0]) / 3.0) for k in ks}
+    if len(refs) != 1:  # periods beyond the common reference strain: one at a time
+        for L in Ls:
+            check_flat_stable(slab, eps, L)
+        return
+    (eps_ref,) = refs
+    k_all = np.concatenate(ks)
+    flipped = np.zeros(k_all.size, dtype=bool)
+    for d_ref, d in zip(family_determinants(k_all, eps_ref, slab).values(),
+                        family_determinants(k_all, eps, slab).values()):
+        flipped |= np.sign(d_ref) != np.sign(d)
+    ends = np.cumsum([k.size for k in ks])
+    for L, part in zip(Ls, np.split(flipped, ends[:-1])):
+        if part.any():
+            check_flat_stable(slab, eps, L)  # raises, with the message of one period
 
 
 def longest_stable_period(slab: Slab, eps: float) -> float:

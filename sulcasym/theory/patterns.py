@@ -26,6 +26,8 @@ from outer.errors import ParameterError
 from outer.pattern import Pattern
 from outer.problem import L_RANGE, Problem
 from outer.substrate import Substrate
+from outer.layer import moment_per_amplitude, regular_surface_strains
+from outer.thresholds import check_flat_stable_periods
 from outer.thresholds import longest_stable_period as _longest_stable_period
 from outer.validate import check_period, check_periods, check_strain
 
@@ -131,7 +133,22 @@ def alpha_curve(Ls, support: str | Substrate = "sliding", faces: str = "one",
     constants loaded once)."""
     Ls = check_periods(Ls)
     c = constants_or_cache(constants)
-    return [alpha(L, support, faces, c) for L in Ls]
+    patterns = [Pattern(support=support, L=L, faces=faces) for L in Ls]
+    problem = patterns[0].problem
+    if problem.faces != "one":  # two sulci a period: the bifurcation system of each
+        return [alpha(L, support, faces, c) for L in Ls]
+    # one sulcus a period: alpha = 1 / (a M), M the regular surface strain of the row of
+    # dipoles, for all periods in one batched modal solve (the value of alpha() to the last
+    # bit for the slabs, to round-off for a film; tests/theory/test_theory.py)
+    if problem.substrate is None:
+        check_flat_stable_periods(problem.slab, c.eps_c, Ls)
+    else:
+        for L in Ls:
+            problem.check_flat_stable(L, c.eps_c)
+    M = regular_surface_strains(problem.slab, c.eps_c, Ls)
+    a = 1.0 / (c.a * M)
+    E = moment_per_amplitude(c.eps_c) * c.a * a / (2.0 * np.asarray(Ls))
+    return [PatternResult(p, float(x), (float(x),), float(e), c) for p, x, e in zip(patterns, a, E)]
 
 
 def longest_stable_period(support: str, eps: float) -> float:

@@ -37,7 +37,7 @@ from outer.validate import check_int, check_period, check_sequence
 from ..constants import InnerConstants
 from .energy import refuse_sign_change
 from .film import film_curve, window_grid
-from .patterns import alpha, constants_or_cache
+from .patterns import alpha_curve, constants_or_cache
 
 __all__ = ["WavelengthResult", "NoSelection", "select_wavelength", "energy_curve"]
 
@@ -102,10 +102,11 @@ class NoSelection(SulcasymError):
 
 def energy_curve(problem: Problem, Ls, constants: InnerConstants) -> tuple[np.ndarray, np.ndarray]:
     """``(alpha, Delta E~)`` at the periods ``Ls``, all inside the problem's stable windows
-    (the caller's check): one batched solve for a film, :func:`alpha` per period for a slab."""
+    (the caller's check): one batched solve for a film, :func:`alpha_curve` for a slab (batched
+    too, with its stability check, for one sulcus a period)."""
     if problem.substrate is not None:
         return film_curve(Ls, problem.substrate, constants)
-    rs = [alpha(L, problem.support, problem.faces, constants) for L in Ls]
+    rs = alpha_curve([float(L) for L in Ls], problem.support, problem.faces, constants)
     return np.array([r.alpha for r in rs]), np.array([r.reduced_energy for r in rs])
 
 

@@ -169,3 +169,26 @@ def test_the_ends_of_the_period_range_give_the_limit_laws(support):
     else:
         assert (big[2] - big[1]) / (big[1] - big[0]) == pytest.approx(
             (1 / 300 - 1 / 1000) / (1 / 100 - 1 / 300), rel=0.05)
+
+
+@pytest.mark.parametrize("support", ["sliding", "bonded", "free", "film"])
+def test_the_batched_curve_is_alpha_period_by_period(support):
+    # reason: alpha_curve solves one sulcus a period for all periods at once (alpha = 1/(a M),
+    # M batched) and checks their flat stability in one batched determinant; it must give
+    # alpha() of each period (to 1e-13: measured identical to the last bit) and refuse a period
+    # alpha() refuses with the same message
+    from outer.substrate import Substrate
+    from sulcasym import alpha, alpha_curve
+
+    s = Substrate(2.0, 3.0) if support == "film" else support
+    Ls = [0.3, 0.9, 1.7, 2.6] + ([] if support == "free" else [6.0, 40.0])
+    for r, L in zip(alpha_curve(Ls, s, "one", TEST), Ls):
+        q = alpha(L, s, "one", TEST)
+        assert r.alpha == pytest.approx(q.alpha, rel=1e-13)
+        assert r.reduced_energy == pytest.approx(q.reduced_energy, rel=1e-13)
+    if support == "free":
+        with pytest.raises(ParameterError) as single:
+            alpha(3.0, "free", "one", TEST)
+        with pytest.raises(ParameterError) as batched:
+            alpha_curve([1.0, 3.0], "free", "one", TEST)
+        assert str(batched.value) == str(single.value)
