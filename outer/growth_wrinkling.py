@@ -43,12 +43,13 @@ import numpy as np
 from .biot import eps_biot
 from .errors import ConvergenceError, ParameterError
 from .growth import mode_determinant
-from .substrate import Substrate
+from .substrate import Substrate, windows_from_band
 from .validate import (check_instance, check_int, check_modulus_ratio, check_period, check_real,
                        check_sequence, check_strain, check_substrate_depth)
 
 __all__ = ["lowest_threshold", "wrinkling_curve", "wrinkling_strain", "GrowthWrinkling",
-           "critical_wrinkling", "critical_modulus_ratio", "K_MIN", "K_MAX"]
+           "critical_wrinkling", "critical_modulus_ratio", "unstable_band", "stable_periods",
+           "K_MIN", "K_MAX"]
 
 #: Wavenumbers scanned for the minimum of ``eps_w(k)`` (as :mod:`outer.substrate`).
 K_MIN, K_MAX, N_K = 1e-3, 60.0, 22
@@ -145,6 +146,61 @@ def wrinkling_strain(substrate: Substrate, L: float, n_max: int | None = None) -
              else check_int(n_max, "n_max", lo=1, hi=100_000, reason="harmonics searched"))
     e = wrinkling_curve(substrate, 2 * np.pi * np.arange(1, n_max + 1) / L)
     return float(np.nanmin(e)) if np.any(np.isfinite(e)) else float("nan")
+
+
+def unstable_band(substrate: Substrate, eps: float, k_min: float = K_MIN) -> list:
+    """Wavenumber intervals ``(k1, k2)`` in ``[k_min, K_MAX]`` where the flat grown film has
+    a threshold at or below ``eps`` (``eps_w(k) <= eps``): ``eps_w`` on a log grid of 400
+    wavenumbers, each edge a root of ``eps_w(k) = eps`` by Brent's method to ``1e-13`` in
+    ``log k``. A band narrower than the grid spacing (near ``R*``) is found by refining the
+    grid's minimum. An interval reaching ``k_min`` is cut there."""
+    from scipy.optimize import brentq  # lazy import
+
+    s = check_instance(substrate, "substrate", Substrate)
+    eps = check_strain(eps)
+    k_min = check_real(k_min, "k_min", lo=0.0, lo_open=True)
+
+    def g(logk):  # > 0 where unstable
+        v = wrinkling_curve(s, [math.exp(logk)])[0]
+        return eps - (v if np.isfinite(v) else _eps_b())
+
+    ks = np.geomspace(k_min, K_MAX, 400)
+    e = wrinkling_curve(s, ks)
+    gs = eps - np.where(np.isfinite(e), e, _eps_b())
+    if not np.any(gs > 0):
+        w = critical_wrinkling(s)
+        if w.at_biot or w.eps > eps or not (k_min < w.k < K_MAX):
+            return []
+        x = math.log(w.k)
+        lo, hi = math.log(k_min), math.log(K_MAX)
+        return [(math.exp(brentq(g, lo, x, xtol=1e-13, maxiter=100)),
+                 math.exp(brentq(g, x, hi, xtol=1e-13, maxiter=100)))]
+
+    def edge(a, b):
+        return math.exp(brentq(g, math.log(a), math.log(b), xtol=1e-13, maxiter=100))
+
+    unstable = gs > 0
+    bands, start = [], (k_min if unstable[0] else None)
+    for i in range(1, ks.size):
+        if unstable[i] and not unstable[i - 1]:
+            start = edge(ks[i - 1], ks[i])
+        elif unstable[i - 1] and not unstable[i]:
+            bands.append((start, edge(ks[i - 1], ks[i])))
+            start = None
+    if start is not None:
+        bands.append((start, K_MAX))
+    return bands
+
+
+def stable_periods(substrate: Substrate, eps: float, L_min: float, L_max: float) -> list:
+    """Period windows ``(La, Lb)`` within ``[L_min, L_max]`` where the flat grown film is
+    stable at ``eps`` (no harmonic in :func:`unstable_band`), as
+    :func:`outer.substrate.stable_periods` for the bilayer compressed together."""
+    L_min, L_max = check_period(L_min, name="L_min"), check_period(L_max, name="L_max")
+    if not L_min < L_max:
+        raise ParameterError(f"empty period range L_min = {L_min:g} >= L_max = {L_max:g}",
+                             parameter="L_min")
+    return windows_from_band(unstable_band(substrate, eps, k_min=2 * np.pi / L_max), L_min, L_max)
 
 
 @dataclass(frozen=True)

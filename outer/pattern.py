@@ -46,22 +46,26 @@ class Pattern:
     faces
         ``'one'``: a sulcus at ``X1 = 0`` on the top face; ``'both'``: also one on the bottom face
         at ``X1 = L/2`` (only for ``support='free'``).
+    loading
+        ``'compression'`` or ``'growth'`` (:class:`outer.problem.Problem`).
     """
 
     support: str | Substrate
     L: float
     faces: str = "one"
+    loading: str = "compression"
 
     def __post_init__(self):
-        problem = Problem(self.support, self.faces)
+        problem = Problem(self.support, self.faces, self.loading)
         object.__setattr__(self, "support", problem.support)  # plain strings (np.str_ too)
         object.__setattr__(self, "faces", problem.faces)
+        object.__setattr__(self, "loading", problem.loading)
         object.__setattr__(self, "L", check_period(self.L))
 
     @property
     def problem(self) -> Problem:
         """The problem description of the pattern."""
-        return Problem(self.support, self.faces)
+        return Problem(self.support, self.faces, self.loading)
 
     @property
     def slab(self) -> Slab:

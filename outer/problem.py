@@ -13,8 +13,10 @@ Every public function and command takes the same description, validated once, he
 - ``faces``: ``'one'`` (sulci on the top face) or ``'both'`` (also on the bottom face, shifted
   by half a period; a traction-free bottom only).
 - ``loading``: ``'compression'``, the layer (and its substrate) compressed together by the
-  applied nominal strain. Film growth on an unstressed substrate is the next value of this
-  field.
+  applied nominal strain ``eps``; or ``'growth'`` (a film on a substrate only): the film grows
+  in-plane by ``g`` on a substrate that does not grow and is unstressed until the film pushes on
+  it, the film's strain ``eps = 1 - 1/g`` (:mod:`outer.growth`). Lengths are then by the grown
+  film's thickness and ``L`` is the grown film's reference period.
 - ``material``: ``'neo-hookean'`` (incompressible, shear modulus 1). A strain-stiffening law
   is the next value of this field.
 
@@ -45,7 +47,7 @@ __all__ = ["Problem", "FACES", "SUPPORTS", "SUPPORT_NAMES", "LOADINGS", "MATERIA
 FACES = ("one", "both")
 #: Names of the supports: the three slab supports and the film on a substrate.
 SUPPORT_NAMES = SUPPORTS + ("substrate",)
-LOADINGS = ("compression",)
+LOADINGS = ("compression", "growth")
 MATERIALS = ("neo-hookean",)
 #: Default period range (thicknesses): searched for the selected wavelength, and where the
 #: stable periods of a layer that has buckled at some periods are named.
@@ -63,7 +65,8 @@ class Problem:
     faces
         ``'one'`` or ``'both'`` (``'both'`` needs ``support='free'``).
     loading
-        ``'compression'``.
+        ``'compression'`` or ``'growth'`` (``'growth'`` needs a
+        :class:`~outer.substrate.Substrate`).
     material
         ``'neo-hookean'``.
     """
@@ -82,6 +85,11 @@ class Problem:
                 f"faces = 'both' needs a traction-free bottom face (support = 'free'), got "
                 f"support = {self.support_name!r}", parameter="faces")
         object.__setattr__(self, "loading", check_choice(self.loading, "loading", LOADINGS))
+        if self.loading == "growth" and not isinstance(self.support, Substrate):
+            raise ParameterError(
+                f"loading = 'growth' is a film growing on a substrate: give a substrate "
+                f"(support = 'substrate' with its modulus ratio), got support = {self.support_name!r}",
+                parameter="loading")
         object.__setattr__(self, "material", check_choice(self.material, "material", MATERIALS))
 
     @property
@@ -93,6 +101,43 @@ class Problem:
     def substrate(self) -> Substrate | None:
         """The substrate of a film, ``None`` for a slab."""
         return self.support if isinstance(self.support, Substrate) else None
+
+    @property
+    def growth(self) -> bool:
+        """``True`` for a film grown on an unstressed substrate (``loading='growth'``)."""
+        return self.loading == "growth"
+
+    def regular_surface_strains(self, eps: float, Ls) -> np.ndarray:
+        """The regular surface strain ``M(L)`` of a row of unit dipoles on the top face, one
+        sulcus a period (``alpha = 1 / (a M)``): :func:`outer.layer.regular_surface_strains`,
+        or :func:`outer.growth.regular_surface_strains` for a grown film."""
+        if self.growth:
+            from .growth import regular_surface_strains as growth_strains
+
+            return growth_strains(self.substrate, eps, Ls)
+        from .layer import regular_surface_strains
+
+        return regular_surface_strains(self.slab, eps, Ls)
+
+    def wrinkling_strain(self, L: float) -> float:
+        """The film's wrinkling strain at period ``L`` (``NaN`` if none below ``eps_B``)."""
+        if self.growth:
+            from .growth_wrinkling import wrinkling_strain as growth_wrinkling_strain
+
+            return growth_wrinkling_strain(self.substrate, L)
+        return wrinkling_strain(self.substrate, L)
+
+    def critical_wrinkling(self):
+        """The film's lowest wrinkling threshold over all periods
+        (:func:`outer.substrate.critical_wrinkling` or
+        :func:`outer.growth_wrinkling.critical_wrinkling`)."""
+        if self.growth:
+            from .growth_wrinkling import critical_wrinkling as growth_critical
+
+            return growth_critical(self.substrate)
+        from .substrate import critical_wrinkling
+
+        return critical_wrinkling(self.substrate)
 
     @property
     def slab(self) -> Slab:
@@ -111,7 +156,7 @@ class Problem:
         """A short phrase naming the layer and where its sulci are."""
         s = self.substrate
         if s is not None:
-            return s.describe()
+            return ("grown " if self.growth else "") + s.describe()
         return f"{self.support} slab, sulci on {'one face' if self.faces == 'one' else 'both faces'}"
 
     def to_json(self) -> dict:
@@ -135,6 +180,10 @@ class Problem:
         longest stable period (:func:`outer.thresholds.longest_stable_period`), a film where no
         harmonic of the period has wrinkled (:func:`outer.substrate.stable_periods`)."""
         s = self.substrate
+        if s is not None and self.growth:
+            from .growth_wrinkling import stable_periods as growth_stable_periods
+
+            return growth_stable_periods(s, eps, L_min, L_max)
         if s is not None:
             return stable_periods(s, eps, L_min, L_max)
         hi = min(L_max, longest_stable_period(self.slab, eps))
@@ -148,12 +197,12 @@ class Problem:
         if s is None:
             check_flat_stable(self.slab, eps, L)
             return
-        eps_w = wrinkling_strain(s, L)
+        eps_w = self.wrinkling_strain(L)
         if eps_w == eps_w and eps_w <= eps:
-            windows = stable_periods(s, eps, *L_range)
+            windows = self.stable_windows(eps, *L_range)
             where = ", ".join(f"{a:.4g} < L < {b:.4g}" for a, b in windows) or "none"
             raise ParameterError(
-                f"the flat bilayer ({s.describe()}) of period L = {L:g} wrinkles at eps = "
+                f"the flat {'grown film' if self.growth else 'bilayer'} ({s.describe()}) of period L = {L:g} wrinkles at eps = "
                 f"{eps_w:.6f}, below eps_c = {eps:.6f}, so creases cannot set in from the flat "
                 f"state; valid: periods for which it is still flat at eps_c (in "
                 f"{L_range[0]:g} <= L <= {L_range[1]:g}: {where})", parameter="L")
@@ -167,7 +216,12 @@ class Problem:
         if s is None:
             return buckling_strain(self.slab, L, n_max=n_harmonics)
         ks = 2 * np.pi * np.arange(1, n_harmonics + 1) / L
-        e = wrinkling_curve(s, ks)
+        if self.growth:
+            from .growth_wrinkling import wrinkling_curve as growth_wrinkling_curve
+
+            e = growth_wrinkling_curve(s, ks)
+        else:
+            e = wrinkling_curve(s, ks)
         if not np.any(np.isfinite(e)):
             return None
         n = int(np.nanargmin(e))

@@ -336,8 +336,14 @@ def stable_periods(substrate: Substrate, eps: float, L_min: float, L_max: float)
     L_min, L_max = check_period(L_min, name="L_min"), check_period(L_max, name="L_max")
     if not L_min < L_max:
         raise ParameterError(f"empty period range L_min = {L_min:g} >= L_max = {L_max:g}")
+    return windows_from_band(unstable_band(substrate, eps, k_min=2 * np.pi / L_max), L_min, L_max)
+
+
+def windows_from_band(band, L_min: float, L_max: float) -> list:
+    """The period windows in ``[L_min, L_max]`` none of whose harmonics ``2 pi n / L`` lies
+    in an interval ``(k1, k2)`` of ``band`` (the unstable wavenumbers)."""
     bad = []
-    for k1, k2 in unstable_band(substrate, eps, k_min=2 * np.pi / L_max):
+    for k1, k2 in band:
         for n in range(1, int(math.ceil(L_max * k2 / (2 * np.pi))) + 1):
             bad.append((2 * np.pi * n / k2, 2 * np.pi * n / k1))
     windows, lo = [], L_min

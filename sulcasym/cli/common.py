@@ -15,7 +15,7 @@ import re
 import sys
 
 from outer.errors import ParameterError
-from outer.problem import FACES, SUPPORT_NAMES, Problem
+from outer.problem import FACES, LOADINGS, SUPPORT_NAMES, Problem
 from outer.substrate import Substrate
 from outer.validate import (D_MAX, D_MIN, L_MAX, L_MIN, R_MAX, R_MIN, check_dipole, check_int,
                             check_modulus_ratio, check_period, check_real, check_strain,
@@ -45,7 +45,7 @@ OPTIONS = {"L": "--L", "Ls": "--L", "L_min": "--L-min", "L_max": "--L-max", "L_r
            "constants": "--constants", "out": "--out", "points": "--points", "ratios": "--ratios",
            "higher_order": "--higher-order", "quick": "--quick", "workers": "--workers",
            "scheduler": "--scheduler", "spec": "--spec", "stability_every": "--stability-every",
-           "store": "--store", "dry_run": "--dry-run", "dashboard": "--dashboard", "next_order": "--next-order"}
+           "store": "--store", "dry_run": "--dry-run", "loading": "--loading", "dashboard": "--dashboard", "next_order": "--next-order"}
 
 
 class CliUsageError(Exception):
@@ -153,6 +153,22 @@ def add_problem(parser: argparse.ArgumentParser, faces: bool = True) -> None:
     parser.add_argument("--substrate-depth", type=substrate_depth, default=None, metavar="D",
                         help=f"with --support substrate: depth of the substrate on a rigid base, "
                              f"{D_MIN:g} <= D <= {D_MAX:g} film thicknesses (default: a half-space)")
+    add_loading(parser)
+
+
+def add_loading(parser: argparse.ArgumentParser) -> None:
+    """``--loading``: compression (the layer and its substrate compressed together) or growth
+    (a film grown on an unstressed substrate)."""
+    parser.add_argument("--loading", default="compression", choices=LOADINGS,
+                        help="compression: the layer (and its substrate) compressed together; "
+                             "growth (with --support substrate): the film grows in-plane by g on "
+                             "an unstressed substrate, its strain eps = 1 - 1/g (lengths by the "
+                             "grown film's thickness)")
+
+
+def growth_json(problem, eps_c: float) -> dict:
+    """The growth ratio at the crease threshold, for a grown film (empty otherwise)."""
+    return {"g_c": 1.0 / (1.0 - eps_c)} if problem.growth else {}
 
 
 def problem_from_args(args) -> Problem:
@@ -164,7 +180,7 @@ def problem_from_args(args) -> Problem:
             given = "--substrate-modulus" if R is not None else "--substrate-depth"
             raise ParameterError(f"{given} needs --support substrate (got --support {args.support})",
                                  parameter="substrate_modulus" if R is not None else "substrate_depth")
-        return Problem(args.support, faces)
+        return Problem(args.support, faces, getattr(args, "loading", "compression"))
     if R is None:
         raise ParameterError(f"--support substrate needs --substrate-modulus R, the modulus ratio "
                              f"mu_substrate / mu_film ({R_MIN:g} <= R <= {R_MAX:g})",
@@ -172,7 +188,7 @@ def problem_from_args(args) -> Problem:
     if faces != "one":
         raise ParameterError("--support substrate has creases on the film's top face only: "
                              "--faces one", parameter="faces")
-    return Problem(Substrate(R, D))
+    return Problem(Substrate(R, D), "one", getattr(args, "loading", "compression"))
 
 
 def add_constants(parser: argparse.ArgumentParser) -> None:

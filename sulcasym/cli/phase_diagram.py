@@ -6,7 +6,7 @@ import argparse
 
 from outer.validate import D_MAX, D_MIN, R_MAX, R_MIN, check_output_file
 
-from .common import add_constants, constants_from, emit_json, modulus_ratio, substrate_depth
+from .common import add_constants, add_loading, constants_from, emit_json, modulus_ratio, substrate_depth
 
 __all__ = ["add_args", "run"]
 
@@ -24,6 +24,7 @@ def add_args(parser: argparse.ArgumentParser) -> None:
                              "(default: 25 from 0.05 to 20, log-spaced)")
     parser.add_argument("--out", default=None, metavar="FILE",
                         help="write the figure (.png, .pdf, .svg; its folder must exist)")
+    add_loading(parser)
     add_constants(parser)
     parser.add_argument("--json", action="store_true", help="print JSON")
 
@@ -39,7 +40,7 @@ def run(args) -> int:
         check_output_file(args.out, "out", suffixes={"png", "pdf", "svg"})
     c = constants_from(args)
     ratios = DEFAULT_RATIOS if args.ratios is None else args.ratios
-    d = phase_diagram(ratios, args.substrate_depth, c)
+    d = phase_diagram(ratios, args.substrate_depth, c, args.loading)
     if args.out:
         from ..plotting.phase import plot_phase_diagram  # matplotlib only when plotting
 
@@ -52,7 +53,9 @@ def run(args) -> int:
              f"a layer of depth D = {d.depth:g} on a rigid base")
     first = (f"Wrinkles come first for R < R* = {d.R_star:.6f}." if d.R_star is not None
              else d.R_star_note)
-    print(f"Film on {where}; eps_c = {c.eps_c:.6f}, a = {c.a:.6f}. {first}")
+    grown = "Film grown on an unstressed" if d.loading == "growth" else "Film on"
+    g = f" (growth ratio g_c = {1 / (1 - c.eps_c):.6f})" if d.loading == "growth" else ""
+    print(f"{grown} {where}; eps_c = {c.eps_c:.6f}{g}, a = {c.a:.6f}. {first}")
     print(f"{'R':>9} {'first':>8} {'strain':>9} {'alpha':>9} {'L*':>8}  nature")
     for r in d.rows:
         note = {"pole": " (alpha pole at L*)", "range": " (L* at range edge)",

@@ -14,6 +14,7 @@ import argparse
 import sys
 import time
 
+from outer.errors import ParameterError
 from outer.validate import (L_R_MAX, SIM_L_MAX, SIM_L_MIN, check_bending_length, check_int,
                             check_output_dir, check_simulation_period)
 
@@ -72,6 +73,9 @@ def run(args) -> int:
     from ..theory import alpha
 
     problem = problem_from_args(args)
+    if problem.growth:
+        raise ParameterError("--loading growth: the nonlinear FE of a grown film is not implemented "
+                             "(the theory commands take it)", parameter="loading")
     spec = simulation_spec(problem, args.L, quick=args.quick, stability_every=args.stability_every,
                            l_r=args.l_r)
     constants = constants_from(args)

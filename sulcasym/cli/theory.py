@@ -12,7 +12,7 @@ from outer.problem import L_RANGE
 from outer.validate import check_output_file
 
 from .common import (EXIT_NO_SELECTION, PERIOD_RANGE, add_constants, add_problem, cli_words,
-                     constants_from, count, emit_error, emit_json, next_order_json, period,
+                     constants_from, count, emit_error, emit_json, growth_json, next_order_json, period,
                      problem_from_args)
 
 __all__ = ["Alpha", "Wavelength", "Plot"]
@@ -69,7 +69,10 @@ class Alpha:
             raise ParameterError("--higher-order is computed for the slabs (sliding, bonded, free), "
                                  "not for --support substrate", "higher_order")
         c = constants_from(args)
-        results = alpha_curve(args.L, problem.support, problem.faces, c)
+        if args.next_order and problem.growth:
+            raise ParameterError("--next-order is computed for --loading compression (the grown "
+                                 "film's kappa is not implemented)", parameter="next_order")
+        results = alpha_curve(args.L, problem.support, problem.faces, c, problem.loading)
         rows = [{"L": r.pattern.L, "alpha": r.alpha, "reduced_energy": r.reduced_energy,
                  "nature": r.nature} for r in results]
         if args.json:
@@ -88,14 +91,16 @@ class Alpha:
 
                 extra = {"degree3_log_slope": degree3_log_slope(c.a, c.eps_c),
                          "degree4_log_coefficient": degree4_log_coefficient(c.b, c.eps_c)}
-            emit_json({**_constants_json(c), **extra, **problem.to_json(), "results": rows}, args)
+            emit_json({**_constants_json(c), **growth_json(problem, c.eps_c), **extra, **problem.to_json(),
+                       "results": rows}, args)
         elif args.csv:
             w = csv.DictWriter(sys.stdout, fieldnames=["L", "alpha", "reduced_energy", "nature"])
             w.writeheader()
             for row in rows:
                 w.writerow({k: v if isinstance(v, str) else repr(v) for k, v in row.items()})
         else:
-            print(f"{problem.describe()}; eps_c = {c.eps_c:.6f}, a = {c.a:.6f}")
+            g = f" (growth ratio g_c = {1 / (1 - c.eps_c):.6f})" if problem.growth else ""
+            print(f"{problem.describe()}; eps_c = {c.eps_c:.6f}{g}, a = {c.a:.6f}")
             print(f"{'L':>10} {'alpha':>14} {'reduced_energy':>16}  nature")
             for r in results:
                 print(f"{r.pattern.L:10.5g} {r.alpha:14.6g} {r.reduced_energy:16.6g}  {r.nature}")
@@ -123,19 +128,21 @@ class Wavelength:
         problem = problem_from_args(args)
         c = constants_from(args)
         try:
-            w = select_wavelength(problem.support, problem.faces, c, L_range=(args.L_min, args.L_max))
+            w = select_wavelength(problem.support, problem.faces, c, L_range=(args.L_min, args.L_max),
+                                  loading=problem.loading)
         except NoSelection as none:  # an edge is not a selection: exit 3, said so
             return emit_error(Wavelength.NAME, cli_words(str(none), "L_range"), "L_range", args.json,
                               status=EXIT_NO_SELECTION, args=args,
                               extra={**problem.to_json(), **_constants_json(c), **none.to_json()})
         data = {**problem.to_json(), "selected": True, "L": w.L, "L_eulerian": w.L_eulerian,
                 "alpha": w.alpha, "reduced_energy": w.reduced_energy, "nature": w.nature,
-                **_constants_json(c), "search_range": list(w.search_range),
+                **_constants_json(c), **growth_json(problem, c.eps_c), "search_range": list(w.search_range),
                 "stable_windows": [list(x) for x in w.windows]}
         if args.json:
             emit_json(data, args)
             return 0
-        print(f"A {problem.describe()} creases at eps_c = {c.eps_c:.4f} with period L = {w.L:.4f} "
+        g = f" (growth ratio g_c = {1 / (1 - c.eps_c):.4f})" if problem.growth else ""
+        print(f"A {problem.describe()} creases at eps_c = {c.eps_c:.4f}{g} with period L = {w.L:.4f} "
               f"thicknesses (Eulerian {w.L_eulerian:.4f}); the onset is {w.nature}: h^2 = "
               f"{w.alpha:.4f} (eps - eps_c), reduced energy {w.reduced_energy:.4f} (a = {c.a:.4f}).")
         return 0

@@ -22,7 +22,7 @@ def run(args) -> int:
     from ..theory.thresholds import N_HARMONICS, linear_thresholds
 
     problem = problem_from_args(args)
-    t = linear_thresholds(args.L, problem.support, N_HARMONICS)
+    t = linear_thresholds(args.L, problem.support, N_HARMONICS, problem.loading)
     if args.json:
         emit_json(t.to_json(), args)
         return 0

@@ -46,25 +46,32 @@ def plot_phase_diagram(diagram):
         ax.axvspan(R.min() / 1.1, Rs, color="tab:orange", alpha=0.08, lw=0)
         ax.axvspan(Rs, R.max() * 1.1, color="tab:blue", alpha=0.06, lw=0)
         ax.axvline(Rs, color="0.3", lw=0.8, ls=":")
+    growth = getattr(diagram, "loading", "compression") == "growth"
+    tr = (lambda e: 1.0 / (1.0 - np.asarray(e, dtype=float))) if growth else (lambda e: np.asarray(e, dtype=float))
+    sym = "g" if growth else r"\epsilon"
     ew = np.array([r.eps_wrinkle for r in rows])
-    ax1.plot(R, ew, "-", color="tab:orange", lw=1.5, label=r"wrinkling, min$_L\,\epsilon_w$")
-    ax1.axhline(c.eps_c, color="tab:blue", lw=1.5, label=rf"creasing, $\epsilon_c$ = {c.eps_c:.4f}")
-    ax1.axhline(eb, color="0.5", lw=0.8, ls="--", label=rf"Biot, $\epsilon_B$ = {eb:.4f}")
-    Rf = np.append(R, Rs)  # R* itself: where the two strains cross
+    ax1.plot(R, tr(ew), "-", color="tab:orange", lw=1.5, label=rf"wrinkling, min$_L\,{sym}_w$")
+    ax1.axhline(tr(c.eps_c), color="tab:blue", lw=1.5, label=rf"creasing, ${sym}_c$ = {float(tr(c.eps_c)):.4f}")
+    ax1.axhline(tr(eb), color="0.5", lw=0.8, ls="--", label=rf"Biot, ${sym}_B$ = {float(tr(eb)):.4f}")
+    Rf, first = R, np.minimum(ew, c.eps_c)
+    if Rs is not None:  # R* itself: where the two thresholds cross
+        Rf, first = np.append(R, Rs), np.append(first, c.eps_c)
     order = np.argsort(Rf)
-    first = np.append(np.minimum(ew, c.eps_c), c.eps_c)[order]
-    ax1.plot(Rf[order], first, color="k", lw=2.5, alpha=0.25, label="first instability")
-    ax1.set_ylabel("nominal strain")
-    ax1.set_ylim(0.0, 0.5)
-    ax1.text(Rs * 1.05, 0.03, f"R* = {Rs:.4f}", fontsize=8)
-    ax1.text(R.min() * 1.1, 0.455, "wrinkles first", fontsize=8, color="tab:orange",
+    ax1.plot(Rf[order], tr(first[order]), color="k", lw=2.5, alpha=0.25, label="first instability")
+    ax1.set_ylabel("growth ratio g of the film" if growth else "nominal strain")
+    lo_y, hi_y = float(tr(0.0)), float(tr(0.5))
+    ax1.set_ylim(lo_y, hi_y)
+    if Rs is not None:
+        ax1.text(Rs * 1.05, lo_y + 0.06 * (hi_y - lo_y), f"R* = {Rs:.4f}", fontsize=8)
+    ax1.text(R.min() * 1.1, lo_y + 0.91 * (hi_y - lo_y), "wrinkles first", fontsize=8, color="tab:orange",
              va="top")
-    ax1.text(R.max() / 1.1, 0.455, "creases first", fontsize=8, color="tab:blue", va="top",
-             ha="right")
+    ax1.text(R.max() / 1.1, lo_y + 0.91 * (hi_y - lo_y), "creases first", fontsize=8, color="tab:blue",
+             va="top", ha="right")
     ax1.legend(frameon=False, fontsize=7, loc="lower right")
     depth = "half-space substrate" if diagram.depth is None else (
         f"substrate of depth D = {diagram.depth:g} on a rigid base")
-    ax1.set_title(f"Film on a {depth}; a = {c.a:.4f}", fontsize=9)
+    ax1.set_title(f"{'Film grown on an unstressed' if growth else 'Film on a'} {depth}; a = {c.a:.4f}",
+                  fontsize=9)
 
     top = diagram.L_range[1]
     edge = np.array([r.window[1] for r in rows])

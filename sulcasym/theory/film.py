@@ -31,9 +31,9 @@ import math
 
 import numpy as np
 
-from outer.layer import moment_per_amplitude, regular_surface_strains
-from outer.problem import L_RANGE
-from outer.substrate import Substrate, stable_periods
+from outer.layer import moment_per_amplitude
+from outer.problem import L_RANGE, Problem
+from outer.substrate import Substrate
 
 from ..constants import InnerConstants, load_cached_constants
 
@@ -43,16 +43,17 @@ __all__ = ["film_curve", "alpha_poles", "window_grid", "EDGE_MARGIN"]
 EDGE_MARGIN = 1e-6
 
 
-def film_curve(Ls, substrate: Substrate,
-               constants: InnerConstants | None = None) -> tuple[np.ndarray, np.ndarray]:
+def film_curve(Ls, substrate: Substrate, constants: InnerConstants | None = None,
+               loading: str = "compression") -> tuple[np.ndarray, np.ndarray]:
     """``(alpha, Delta E~)`` at every period in ``Ls``, one batched modal solve (no checks).
 
     The caller makes sure the flat bilayer is stable at ``eps_c`` for these periods
-    (:func:`outer.substrate.stable_periods`); :func:`sulcasym.theory.alpha` checks it.
+    (:meth:`outer.problem.Problem.stable_windows`); :func:`sulcasym.theory.alpha` checks it.
+    ``loading='growth'``: the film grown on an unstressed substrate (:mod:`outer.growth`).
     """
     c = load_cached_constants() if constants is None else constants
     Ls = np.atleast_1d(np.asarray(Ls, dtype=float))
-    M = regular_surface_strains(substrate.slab, c.eps_c, Ls)
+    M = Problem(substrate, "one", loading).regular_surface_strains(c.eps_c, Ls)
     alpha = 1.0 / (c.a * M)
     return alpha, moment_per_amplitude(c.eps_c) * c.a * alpha / (2.0 * Ls)
 
@@ -71,7 +72,7 @@ def window_grid(a: float, b: float, lo: float, hi: float, n_grid: int) -> np.nda
 
 def alpha_poles(substrate: Substrate, constants: InnerConstants | None = None,
                 L_range: tuple[float, float] | None = None, n_grid: int = 80,
-                windows: list | None = None) -> list[float]:
+                windows: list | None = None, loading: str = "compression") -> list[float]:
     """Periods in the stable windows of ``L_range`` where ``alpha`` changes sign.
 
     There the regular surface strain ``M`` of the row of dipoles vanishes, ``1/alpha = a M``
@@ -84,14 +85,14 @@ def alpha_poles(substrate: Substrate, constants: InnerConstants | None = None,
 
     c = load_cached_constants() if constants is None else constants
     lo, hi = L_RANGE if L_range is None else L_range
-    slab = substrate.slab
+    problem = Problem(substrate, "one", loading)
     poles = []
     if windows is None:
-        windows = stable_periods(substrate, c.eps_c, lo, hi)
+        windows = problem.stable_windows(c.eps_c, lo, hi)
     for a, b in windows:
         grid = window_grid(a, b, lo, hi, n_grid)
-        M = regular_surface_strains(slab, c.eps_c, grid)
+        M = problem.regular_surface_strains(c.eps_c, grid)
         for j in np.nonzero(np.sign(M[1:]) != np.sign(M[:-1]))[0]:
-            poles.append(brentq(lambda L: regular_surface_strains(slab, c.eps_c, [L])[0],
+            poles.append(brentq(lambda L: problem.regular_surface_strains(c.eps_c, [L])[0],
                                 grid[j], grid[j + 1], xtol=1e-12, rtol=1e-12, maxiter=100))
     return poles

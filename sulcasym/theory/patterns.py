@@ -26,7 +26,7 @@ from outer.errors import ParameterError
 from outer.pattern import Pattern
 from outer.problem import L_RANGE, Problem
 from outer.substrate import Substrate
-from outer.layer import moment_per_amplitude, regular_surface_strains
+from outer.layer import moment_per_amplitude
 from outer.thresholds import check_flat_stable_periods
 from outer.thresholds import longest_stable_period as _longest_stable_period
 from outer.validate import check_period, check_periods, check_strain
@@ -56,6 +56,10 @@ class PatternResult:
         from .next_order import next_order
 
         p = self.pattern
+        if p.loading != "compression":
+            raise ParameterError(f"the next order is computed for loading = 'compression', not "
+                                 f"{p.loading!r} (the grown film's kappa needs its regular fields "
+                                 "beyond the surface strain)", parameter="loading")
         return next_order(p.L, p.support, p.faces, self.constants, alpha=self.alpha)
 
     @property
@@ -85,7 +89,7 @@ def constants_or_cache(constants: InnerConstants | None) -> InnerConstants:
 
 
 def alpha(L: float, support: str | Substrate = "sliding", faces: str = "one",
-          constants: InnerConstants | None = None) -> PatternResult:
+          constants: InnerConstants | None = None, loading: str = "compression") -> PatternResult:
     """``alpha(L)`` of a periodic pattern of equal sulci, and its reduced energy.
 
     Parameters
@@ -99,6 +103,9 @@ def alpha(L: float, support: str | Substrate = "sliding", faces: str = "one",
         ``'one'`` or ``'both'`` (``'free'`` only).
     constants
         The inner constants; default the package's computed cache.
+    loading
+        ``'compression'``, or ``'growth'`` for a film grown on an unstressed substrate
+        (``eps_c`` is then the film's strain, ``g_c = 1 / (1 - eps_c)``).
 
     Returns
     -------
@@ -111,7 +118,9 @@ def alpha(L: float, support: str | Substrate = "sliding", faces: str = "one",
         this period (the message names the stable periods of a film).
     """
     c = constants_or_cache(constants)
-    pattern = Pattern(support=support, L=check_period(L), faces=faces)
+    pattern = Pattern(support=support, L=check_period(L), faces=faces, loading=loading)
+    if pattern.loading == "growth":  # one sulcus a period, from the grown film's response
+        return alpha_curve([pattern.L], support, faces, c, loading)[0]
     pattern.problem.check_flat_stable(pattern.L, c.eps_c)
     system = bifurcation_system(pattern.sources(), pattern.slab, c, pattern.L)
     per = system.depths_squared_per_delta()
@@ -122,18 +131,18 @@ def alpha(L: float, support: str | Substrate = "sliding", faces: str = "one",
 
 
 def reduced_energy(L: float, support: str | Substrate = "sliding", faces: str = "one",
-                   constants: InnerConstants | None = None) -> float:
+                   constants: InnerConstants | None = None, loading: str = "compression") -> float:
     """``Delta E~(L) = lim E / (L delta**2)`` of the pattern (see :mod:`sulcasym.theory.energy`)."""
-    return alpha(L, support, faces, constants).reduced_energy
+    return alpha(L, support, faces, constants, loading).reduced_energy
 
 
 def alpha_curve(Ls, support: str | Substrate = "sliding", faces: str = "one",
-                constants: InnerConstants | None = None) -> list[PatternResult]:
+                constants: InnerConstants | None = None, loading: str = "compression") -> list[PatternResult]:
     """:func:`alpha` for each period in ``Ls`` (a sequence of numbers, not a string;
     constants loaded once)."""
     Ls = check_periods(Ls)
     c = constants_or_cache(constants)
-    patterns = [Pattern(support=support, L=L, faces=faces) for L in Ls]
+    patterns = [Pattern(support=support, L=L, faces=faces, loading=loading) for L in Ls]
     problem = patterns[0].problem
     if problem.faces != "one":  # two sulci a period: the bifurcation system of each
         return [alpha(L, support, faces, c) for L in Ls]
@@ -145,7 +154,7 @@ def alpha_curve(Ls, support: str | Substrate = "sliding", faces: str = "one",
     else:
         for L in Ls:
             problem.check_flat_stable(L, c.eps_c)
-    M = regular_surface_strains(problem.slab, c.eps_c, Ls)
+    M = problem.regular_surface_strains(c.eps_c, Ls)
     a = 1.0 / (c.a * M)
     E = moment_per_amplitude(c.eps_c) * c.a * a / (2.0 * np.asarray(Ls))
     return [PatternResult(p, float(x), (float(x),), float(e), c) for p, x, e in zip(patterns, a, E)]

@@ -42,10 +42,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from outer.errors import ParameterError, SulcasymError
-from outer.substrate import Substrate, critical_modulus_ratio, critical_wrinkling, stable_periods
+from outer.substrate import Substrate, critical_modulus_ratio
 from outer.validate import check_modulus_ratio, check_sequence, check_substrate_depth
 
-from outer.problem import L_RANGE
+from outer.problem import L_RANGE, Problem
 
 from ..constants import InnerConstants
 from .film import alpha_poles
@@ -112,6 +112,7 @@ class PhaseDiagram:
     L_range: tuple
     refused: tuple = ()
     R_star_note: str | None = None
+    loading: str = "compression"
 
     def to_json(self) -> dict:
         """The diagram as a JSON-ready dict (keys ``R_star`` and ``rows`` among them; a refused
@@ -119,7 +120,13 @@ class PhaseDiagram:
         c = self.constants
         rows = [r.to_json() for r in self.rows] + [{"R": R, "status": "refused", "reason": why}
                                                    for R, why in self.refused]
-        out = {"substrate_depth": self.depth, "R_star": self.R_star, "eps_c": c.eps_c,
+        if self.loading == "growth":  # the film's strains with their growth ratios
+            for r in rows:
+                if r["status"] == "computed":
+                    r["growth_ratio"] = 1.0 / (1.0 - r["strain"])
+                    r["growth_ratio_wrinkle"] = 1.0 / (1.0 - r["eps_wrinkle"])
+        out = {"loading": self.loading, "substrate_depth": self.depth, "R_star": self.R_star, "eps_c": c.eps_c,
+               "g_c": 1.0 / (1.0 - c.eps_c),
                "a": c.a, "constants_source": c.source, "L_range": list(self.L_range),
                "rows": sorted(rows, key=lambda r: r["R"])}
         notes = {}
@@ -133,25 +140,26 @@ class PhaseDiagram:
 
 
 def phase_row(R: float, depth: float | None = None,
-              constants: InnerConstants | None = None) -> PhaseRow:
+              constants: InnerConstants | None = None, loading: str = "compression") -> PhaseRow:
     """The :class:`PhaseRow` of one modulus ratio (about 0.2 s)."""
     c = constants_or_cache(constants)
     s = Substrate(R, depth)
-    w = critical_wrinkling(s)
+    problem = Problem(s, "one", loading)
+    w = problem.critical_wrinkling()
     first = "crease" if c.eps_c < w.eps else "wrinkle"
     lo, hi = L_RANGE
-    windows = stable_periods(s, c.eps_c, lo, hi)
+    windows = problem.stable_windows(c.eps_c, lo, hi)
     if not windows:
-        raise ParameterError(f"the flat bilayer ({s.describe()}) has wrinkled at eps_c for "
-                             f"every period in {lo:g} <= L <= {hi:g}")
-    poles = alpha_poles(s, c, windows=windows)
+        raise ParameterError(f"the flat {problem.describe()} has wrinkled at eps_c for "
+                             f"every period in {lo:g} <= L <= {hi:g}", parameter="ratios")
+    poles = alpha_poles(s, c, windows=windows, loading=loading)
     if poles:
         L_star = float(poles[0])
         alpha = energy = None
         nature, selection = "indeterminate", "pole"
     else:
         try:
-            sel = select_wavelength(s, "one", c, windows=windows)
+            sel = select_wavelength(s, "one", c, windows=windows, loading=loading)
             L_star, alpha, energy, selection = sel.L, sel.alpha, sel.reduced_energy, "interior"
         except NoSelection as edge:
             L_star, alpha, energy = edge.L, edge.alpha, edge.reduced_energy
@@ -164,8 +172,11 @@ def phase_row(R: float, depth: float | None = None,
 
 
 def phase_diagram(ratios=DEFAULT_RATIOS, depth: float | None = None,
-                  constants: InnerConstants | None = None) -> PhaseDiagram:
-    """Rows for every ratio in ``ratios`` and ``R*`` (bracketed by the rows where possible)."""
+                  constants: InnerConstants | None = None, loading: str = "compression") -> PhaseDiagram:
+    """Rows for every ratio in ``ratios`` and ``R*`` (bracketed by the rows where possible);
+    ``loading='growth'``: the film grown on an unstressed substrate (strains are the film's,
+    ``g = 1 / (1 - eps)``)."""
+    Problem(Substrate(1.0), "one", loading)  # validates the loading
     c = constants_or_cache(constants)
     ratios = sorted(check_sequence(ratios, "ratios", check_modulus_ratio, what="modulus ratios"))
     if depth is not None:
@@ -173,14 +184,19 @@ def phase_diagram(ratios=DEFAULT_RATIOS, depth: float | None = None,
     rows, refused = [], []
     for R in ratios:
         try:
-            rows.append(phase_row(R, depth, c))
+            rows.append(phase_row(R, depth, c, loading))
         except SulcasymError as exc:  # this ratio only: the others stand
             refused.append((R, str(exc)))
     try:
-        R_star, note = critical_modulus_ratio(c.eps_c, depth, bracket=_bracket(rows, c.eps_c)), None
+        if loading == "growth":
+            from outer.growth_wrinkling import critical_modulus_ratio as growth_R_star
+
+            R_star, note = growth_R_star(c.eps_c, depth), None
+        else:
+            R_star, note = critical_modulus_ratio(c.eps_c, depth, bracket=_bracket(rows, c.eps_c)), None
     except SulcasymError as exc:
         R_star, note = None, f"R* not found: {exc}"
-    return PhaseDiagram(depth, R_star, tuple(rows), c, L_RANGE, tuple(refused), note)
+    return PhaseDiagram(depth, R_star, tuple(rows), c, L_RANGE, tuple(refused), note, loading)
 
 
 def _bracket(rows, eps_c):

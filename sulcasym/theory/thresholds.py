@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 from outer.biot import eps_biot
 from outer.problem import Problem
-from outer.substrate import Substrate, critical_wrinkling
+from outer.substrate import Substrate
 from outer.thresholds import Threshold
 from outer.validate import check_int, check_period
 
@@ -61,6 +61,12 @@ class LinearThresholds:
         lowest = {"eps": self.lowest_eps, "L": self.lowest_L, "note": self.lowest_note}
         if self.lowest_L is None:
             lowest["notes"] = {"L": self.lowest_note}
+        if self.problem.growth:  # the film's strains with their growth ratios g = 1 / (1 - eps)
+            p["growth_ratio"] = {"buckling": None if t is None else 1.0 / (1.0 - t.eps),
+                                 "lowest_over_periods": 1.0 / (1.0 - self.lowest_eps),
+                                 "biot": 1.0 / (1.0 - self.eps_biot)}
+            if t is None:
+                p["growth_ratio"]["notes"] = {"buckling": "no linear instability below eps_B"}
         out = {**p, "L": self.L, "eps_biot": self.eps_biot,
                "buckling_strain": None if t is None else t.eps,
                "buckling_mode": None if t is None else {"k": t.k, "family": t.family},
@@ -72,7 +78,7 @@ class LinearThresholds:
 
 
 def linear_thresholds(L: float, support: str | Substrate = "sliding",
-                      harmonics: int = N_HARMONICS) -> LinearThresholds:
+                      harmonics: int = N_HARMONICS, loading: str = "compression") -> LinearThresholds:
     """The linear thresholds of the flat layer of period ``L`` (see the module).
 
     Parameters
@@ -83,15 +89,18 @@ def linear_thresholds(L: float, support: str | Substrate = "sliding",
         A slab support or a :class:`~outer.substrate.Substrate`.
     harmonics
         Harmonics searched, ``1 <= harmonics <= 1000``.
+    loading
+        ``'compression'`` or ``'growth'`` (a film grown on an unstressed substrate; every
+        strain is then the film's, with its growth ratio ``g = 1 / (1 - eps)`` in the JSON).
     """
-    problem = Problem(support)
+    problem = Problem(support, "one", loading)
     L = check_period(L)
     harmonics = check_int(harmonics, "harmonics", lo=1, hi=1000, reason="harmonics of the period searched")
     eb = eps_biot()
     t = problem.buckling(L, harmonics)
     s = problem.substrate
     if s is not None:
-        w = critical_wrinkling(s)
+        w = problem.critical_wrinkling()
         low = (w.eps, None, "Biot's, at vanishing wavelength") if w.at_biot else (
             w.eps, w.L, "the film's lowest wrinkling strain")
     elif problem.support == "free":

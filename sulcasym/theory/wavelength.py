@@ -105,7 +105,7 @@ def energy_curve(problem: Problem, Ls, constants: InnerConstants) -> tuple[np.nd
     (the caller's check): one batched solve for a film, :func:`alpha_curve` for a slab (batched
     too, with its stability check, for one sulcus a period)."""
     if problem.substrate is not None:
-        return film_curve(Ls, problem.substrate, constants)
+        return film_curve(Ls, problem.substrate, constants, problem.loading)
     rs = alpha_curve([float(L) for L in Ls], problem.support, problem.faces, constants)
     return np.array([r.alpha for r in rs]), np.array([r.reduced_energy for r in rs])
 
@@ -147,7 +147,8 @@ def _windows(problem: Problem, eps_c: float, lo: float, hi: float) -> list:
 def select_wavelength(support: str | Substrate = "sliding", faces: str = "one",
                       constants: InnerConstants | None = None,
                       L_range: tuple[float, float] | None = None,
-                      n_grid: int = 80, windows: list | None = None) -> WavelengthResult:
+                      n_grid: int = 80, windows: list | None = None,
+                      loading: str = "compression") -> WavelengthResult:
     """The period minimising ``Delta E~(L)`` over the stable periods of ``L_range``.
 
     Parameters
@@ -164,6 +165,8 @@ def select_wavelength(support: str | Substrate = "sliding", faces: str = "one",
     windows
         The stable windows of the range at ``eps_c``, if already computed
         (:meth:`outer.problem.Problem.stable_windows`).
+    loading
+        ``'compression'`` or ``'growth'`` (a film grown on an unstressed substrate).
 
     Returns
     -------
@@ -177,7 +180,7 @@ def select_wavelength(support: str | Substrate = "sliding", faces: str = "one",
         For invalid input, if no period of the range is flat at ``eps_c``, or if ``alpha``
         changes sign in a window (a pole: no period is selected at this order).
     """
-    problem = Problem(support, faces)
+    problem = Problem(support, faces, loading)
     n_grid = check_int(n_grid, "n_grid", lo=3, hi=1000,
                        reason="at least one interior point to refine; the cost is one alpha per point")
     c = constants_or_cache(constants)
