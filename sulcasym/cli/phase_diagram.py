@@ -49,18 +49,21 @@ def run(args) -> int:
     if args.json:
         emit_json(d.to_json(), args)
         return 0
-    where = ("a half-space" if d.depth is None else
-             f"a layer of depth D = {d.depth:g} on a rigid base")
+    where = ("half-space" if d.depth is None else
+             f"layer of depth D = {d.depth:g} on a rigid base")
     first = (f"Wrinkles come first for R < R* = {d.R_star:.6f}." if d.R_star is not None
              else d.R_star_note)
-    grown = "Film grown on an unstressed" if d.loading == "growth" else "Film on"
+    grown = "Film grown on an unstressed" if d.loading == "growth" else "Film on a"
     g = f" (growth ratio g_c = {1 / (1 - c.eps_c):.6f})" if d.loading == "growth" else ""
     print(f"{grown} {where}; eps_c = {c.eps_c:.6f}{g}, a = {c.a:.6f}. {first}")
-    print(f"{'R':>9} {'first':>8} {'strain':>9} {'alpha':>9} {'L*':>8}  nature")
+    growth = d.loading == "growth"
+    print(f"{'R':>9} {'first':>8} {'strain':>9}" + (f" {'g':>7}" if growth else "")
+          + f" {'alpha':>9} {'L*':>8}  nature")
     for r in d.rows:
         note = {"pole": " (alpha pole at L*)", "range": " (L* at range edge)",
                 "stability": " (L* at stability edge)"}.get(r.selection, "")
-        print(f"{r.R:9.4g} {r.first_instability:>8} {r.strain:9.5f} {_fmt(r.alpha, '9.4f')} "
+        g = f" {1 / (1 - r.strain):7.4f}" if growth else ""
+        print(f"{r.R:9.4g} {r.first_instability:>8} {r.strain:9.5f}{g} {_fmt(r.alpha, '9.4f')} "
               f"{r.L_star:8.4f}  {r.nature}{note}")
     for R, why in d.refused:
         print(f"{R:9.4g}  refused: {why}")
