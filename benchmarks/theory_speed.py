@@ -2,7 +2,7 @@
 
 Usage::
 
-    python benchmarks/theory_speed.py OTHER_TREE [--runs 5]
+    python benchmarks/theory_speed.py OTHER_TREE [--runs 5] [--out docs/data/theory_speed.json]
 
 Each command runs as a whole process (``python -m sulcasym ...``, start-up included) with the
 package of this checkout and with the one in ``OTHER_TREE`` (a checkout or ``git worktree`` of
@@ -58,9 +58,11 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("other", type=Path, help="the other tree (a checkout of another commit)")
     ap.add_argument("--runs", type=int, default=5)
+    ap.add_argument("--out", type=Path, default=None, help="also write the table as JSON (with provenance)")
     opts = ap.parse_args(argv)
     other = opts.other.resolve()
     print(f"{'command':34s} {'this (s)':>9s} {'other (s)':>9s} {'ratio':>7s}")
+    rows = []
     for name, args in COMMANDS.items():
         _once(HERE, args), _once(other, args)  # warm-up: the file cache, the .pyc files
         a, b = [], []
@@ -68,8 +70,23 @@ def main(argv=None) -> int:
             a.append(_once(HERE, args))
             b.append(_once(other, args))
         ratios = [x / y for x, y in zip(a, b)]
+        rows.append({"command": name, "this_s": statistics.median(a), "other_s": statistics.median(b),
+                     "ratio": statistics.median(ratios), "this_range": [min(a), max(a)]})
         print(f"{name:34s} {statistics.median(a):9.3f} {statistics.median(b):9.3f} "
               f"{statistics.median(ratios):7.3f}")
+    if opts.out:
+        import json
+        import platform
+
+        import sulcasym
+
+        opts.out.write_text(json.dumps({
+            "rows": rows, "runs": opts.runs, "cores": os.cpu_count(),
+            "python": platform.python_version(),
+            "provenance": {"command": f"python benchmarks/theory_speed.py OTHER_TREE --runs {opts.runs} "
+                                      f"--out {opts.out.name}", "version": sulcasym.__version__,
+                           "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+                           "other_tree": "the commit before the theory-speed changes"}}, indent=1) + "\n")
     return 0
 
 

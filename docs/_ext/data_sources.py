@@ -410,3 +410,48 @@ def bad_inputs(opts) -> Table:
     header, rows = markdown_tables(BAD_INPUTS.read_text())[0]
     keep = [i for i, h in enumerate(header) if h != "wall s"]
     return Table([header[i] for i in keep], [[r[i] for i in keep if i < len(r)] for r in rows], [BAD_INPUTS])
+
+
+FUZZ_CLI = DATA / "fuzz_cli.json"
+
+
+def _fuzz() -> dict:
+    return json.loads(FUZZ_CLI.read_text())
+
+
+@builder("fuzz-outcomes")
+def fuzz_outcomes(opts) -> Table:
+    """Examples of ``python benchmarks/fuzz_cli.py`` by command and exit status."""
+    d = _fuzz()
+    statuses = sorted({s for c in d["outcomes"].values() for s in c}, key=int)
+    rows = [[f"`{c}`", *[str(n.get(s, 0)) for s in statuses], str(sum(n.values()))]
+            for c, n in sorted(d["outcomes"].items())]
+    total = [str(sum(int(n.get(s, 0)) for n in d["outcomes"].values())) for s in statuses]
+    rows.append(["all", *total, str(d["examples"])])
+    return Table(["command", *[f"exit {s}" for s in statuses], "examples"], rows, [FUZZ_CLI],
+                 f"{d['examples']} generated argument vectors, every property held "
+                 f"(`{d['provenance']['command']}`, sulcasym {d['provenance']['version']})")
+
+
+@builder("fuzz-regressions")
+def fuzz_regressions(opts) -> Table:
+    """The regression cases kept in ``tests/cli/test_fuzz.py``, with what went wrong."""
+    d = _fuzz()
+    rows = [[f"`sulcasym {' '.join(a if a else repr(a) for a in r['argv'])}`", str(r["status"]), r["reason"]]
+            for r in d["regressions"]]
+    return Table(["command line", "exit now", "what the fuzzer found"], rows, [FUZZ_CLI])
+
+
+THEORY_SPEED = DATA / "theory_speed.json"
+
+
+@builder("theory-speed")
+def theory_speed(opts) -> Table:
+    """``python benchmarks/theory_speed.py OTHER --out docs/data/theory_speed.json``: the
+    median wall time of each theory command, this tree and the one before, and the median of
+    the pair-by-pair ratios."""
+    d = json.loads(THEORY_SPEED.read_text())
+    rows = [[f"`{r['command']}`", f"{r['this_s']:.2f}", f"{r['other_s']:.2f}", f"{r['ratio']:.2f}"]
+            for r in d["rows"]]
+    return Table(["command", "wall s", "before, wall s", "ratio"], rows, [THEORY_SPEED],
+                 f"medians of {d['runs']} interleaved pairs ({d['provenance']['command']})")
