@@ -171,6 +171,11 @@ def growth_json(problem, eps_c: float) -> dict:
     return {"g_c": 1.0 / (1.0 - eps_c)} if problem.growth else {}
 
 
+def growth_text(growth: bool, eps_c: float, digits: int = 6) -> str:
+    """`` (growth ratio g_c = ...)`` after ``eps_c`` in a grown film's text output."""
+    return f" (growth ratio g_c = {1 / (1 - eps_c):.{digits}f})" if growth else ""
+
+
 def problem_from_args(args) -> Problem:
     """The :class:`~outer.problem.Problem` of the parsed options (validated once, here)."""
     R, D = args.substrate_modulus, args.substrate_depth

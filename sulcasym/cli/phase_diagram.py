@@ -6,7 +6,8 @@ import argparse
 
 from outer.validate import D_MAX, D_MIN, R_MAX, R_MIN, check_output_file
 
-from .common import add_constants, add_loading, constants_from, emit_json, modulus_ratio, substrate_depth
+from .common import (add_constants, add_loading, constants_from, emit_json, growth_text, modulus_ratio,
+                     substrate_depth)
 
 __all__ = ["add_args", "run"]
 
@@ -54,8 +55,8 @@ def run(args) -> int:
     first = (f"Wrinkles come first for R < R* = {d.R_star:.6f}." if d.R_star is not None
              else d.R_star_note)
     grown = "Film grown on an unstressed" if d.loading == "growth" else "Film on a"
-    g = f" (growth ratio g_c = {1 / (1 - c.eps_c):.6f})" if d.loading == "growth" else ""
-    print(f"{grown} {where}; eps_c = {c.eps_c:.6f}{g}, a = {c.a:.6f}. {first}")
+    print(f"{grown} {where}; eps_c = {c.eps_c:.6f}{growth_text(d.loading == 'growth', c.eps_c)}, "
+          f"a = {c.a:.6f}. {first}")
     growth = d.loading == "growth"
     print(f"{'R':>9} {'first':>8} {'strain':>9}" + (f" {'g':>7}" if growth else "")
           + f" {'alpha':>9} {'L*':>8}  nature")

@@ -12,7 +12,7 @@ from outer.problem import L_RANGE
 from outer.validate import check_output_file
 
 from .common import (EXIT_NO_SELECTION, PERIOD_RANGE, add_constants, add_problem, cli_words,
-                     constants_from, count, emit_error, emit_json, growth_json, next_order_json, period,
+                     constants_from, count, emit_error, emit_json, growth_json, growth_text, next_order_json, period,
                      problem_from_args)
 
 __all__ = ["Alpha", "Wavelength", "Plot"]
@@ -99,8 +99,8 @@ class Alpha:
             for row in rows:
                 w.writerow({k: v if isinstance(v, str) else repr(v) for k, v in row.items()})
         else:
-            g = f" (growth ratio g_c = {1 / (1 - c.eps_c):.6f})" if problem.growth else ""
-            print(f"{problem.describe()}; eps_c = {c.eps_c:.6f}{g}, a = {c.a:.6f}")
+            print(f"{problem.describe()}; eps_c = {c.eps_c:.6f}{growth_text(problem.growth, c.eps_c)}, "
+                  f"a = {c.a:.6f}")
             print(f"{'L':>10} {'alpha':>14} {'reduced_energy':>16}  nature")
             for r in results:
                 print(f"{r.pattern.L:10.5g} {r.alpha:14.6g} {r.reduced_energy:16.6g}  {r.nature}")
@@ -141,7 +141,7 @@ class Wavelength:
         if args.json:
             emit_json(data, args)
             return 0
-        g = f" (growth ratio g_c = {1 / (1 - c.eps_c):.4f})" if problem.growth else ""
+        g = growth_text(problem.growth, c.eps_c, 4)
         print(f"A {problem.describe()} creases at eps_c = {c.eps_c:.4f}{g} with period L = {w.L:.4f} "
               f"thicknesses (Eulerian {w.L_eulerian:.4f}); the onset is {w.nature}: h^2 = "
               f"{w.alpha:.4f} (eps - eps_c), reduced energy {w.reduced_energy:.4f} (a = {c.a:.4f}).")
