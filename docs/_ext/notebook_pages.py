@@ -22,7 +22,7 @@ from pathlib import Path
 import jupytext
 import nbformat
 
-NOTEBOOKS = ["fig1_sliding_slab", "fig2_unsupported_slab"]
+NOTEBOOKS = ["fig1_sliding_slab", "fig2_unsupported_slab", "growing_cortex"]
 
 NOTE = (
     "This page is the notebook `notebooks/{name}.py`, executed when the documentation is built, "
@@ -31,6 +31,12 @@ NOTE = (
     "`python notebooks/{name}.py` runs it at full resolution and writes the figures to "
     "`{out}/`; `jupytext --to notebook notebooks/{name}.py` opens it as a notebook."
 )
+#: The note of a notebook whose quick mode is not about meshes.
+NOTES = {"growing_cortex": (
+    "This page is the notebook `notebooks/{name}.py`, executed when the documentation is built, "
+    "in its quick mode (`QUICK = True`: 12 modulus ratios instead of 30). "
+    "`python notebooks/{name}.py` runs the 30 and writes the figure to `{out}/`; "
+    "`jupytext --to notebook notebooks/{name}.py` opens it as a notebook.")}
 
 
 #: The checks of ``tests/repository/test_notebooks.py``, run as a hidden last cell (keep the two
@@ -49,6 +55,15 @@ CHECKS = {
         "    assert _rec['alpha_fe'] < 0 and _rec['alpha_theory'] < 0, _faces\n"
         "assert abs(buckled.points[0].eps - buckled.eps_buckling) < 1e-3\n"
         "assert buckled.points[-1].eps < buckled.points[0].eps - 1e-3\n"),
+    # the grown cortex: the figure is drawn; each diagram's rows crease first exactly above its
+    # R* and wrinkle first below it; the minimal wrinkling growth ratio rises with R
+    "growing_cortex": (
+        "assert (OUT / 'growing_cortex.png').stat().st_size > 10_000\n"
+        "for _d in diagrams.values():\n"
+        "    for _r in _d.rows:\n"
+        "        assert (_r.first_instability == 'crease') == (_r.R > _d.R_star), _r.R\n"
+        "    _e = [_r.eps_wrinkle for _r in _d.rows]\n"
+        "    assert all(b >= a - 1e-12 for a, b in zip(_e, _e[1:]))\n"),
 }
 
 
@@ -64,8 +79,8 @@ def notebook_for_docs(script: Path, root: Path) -> nbformat.NotebookNode:
     """The notebook of ``script`` with the note and the hidden quick-mode cell after its title."""
     nb = jupytext.read(script, fmt="py:percent")
     name = script.stem
-    out = name.split("_")[0] + "_output"
-    note = nbformat.v4.new_markdown_cell(NOTE.format(name=name, out=out))
+    out = (name if name in NOTES else name.split("_")[0]) + "_output"
+    note = nbformat.v4.new_markdown_cell(NOTES.get(name, NOTE).format(name=name, out=out))
     setup = nbformat.v4.new_code_cell(_hidden_setup(root))
     setup.metadata["tags"] = ["remove-cell"]
     nb.cells[1:1] = [note, setup]

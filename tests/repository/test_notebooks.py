@@ -54,3 +54,17 @@ def test_fig2_notebook(tmp_path):
     b = ns["buckled"]
     assert abs(b.points[0].eps - b.eps_buckling) < 1e-3
     assert b.points[-1].eps < b.points[0].eps - 1e-3
+
+
+@pytest.mark.slow  # ~7 s; executed and checked by the docs build (once per CI run)
+def test_growing_cortex_notebook(tmp_path):
+    # reason: the grown cortex's diagram must be consistent with its own R*: rows crease first
+    # exactly above it and wrinkle first below it, and the minimal wrinkling strain rises with
+    # R (to round-off, 1e-12); the figure is drawn
+    ns = _run("growing_cortex.py", tmp_path)
+    assert (tmp_path / "growing_cortex.png").stat().st_size > 10_000
+    for d in ns["diagrams"].values():
+        for r in d.rows:
+            assert (r.first_instability == "crease") == (r.R > d.R_star), r.R
+        e = [r.eps_wrinkle for r in d.rows]
+        assert all(b >= a - 1e-12 for a, b in zip(e, e[1:]))
