@@ -136,7 +136,11 @@ def load(path=None) -> dict:
     try:
         text = p.read_text()
     except (OSError, UnicodeDecodeError) as exc:
-        raise SulcasymError(f"inner-constant cache {p} cannot be read: {exc}") from None
+        if path is None:
+            raise SulcasymError(f"inner-constant cache {p} cannot be read: {exc}") from None
+        raise ParameterError(f"inner-constant cache {p} cannot be read ({type(exc).__name__}: "
+                             f"{exc}); give a JSON file written by `sulcasym inner --recompute "
+                             "--out FILE`", parameter="constants") from None
     try:
         data = json.loads(text, object_pairs_hook=_no_duplicates(p))
     except json.JSONDecodeError as exc:

@@ -161,7 +161,7 @@ def add_loading(parser: argparse.ArgumentParser) -> None:
     (a film grown on an unstressed substrate)."""
     parser.add_argument("--loading", default="compression", choices=LOADINGS,
                         help="compression: the layer (and its substrate) compressed together; "
-                             "growth (with --support substrate): the film grows in-plane by g on "
+                             "growth (a film on a substrate): the film grows in-plane by g on "
                              "an unstressed substrate, its strain eps = 1 - 1/g (lengths by the "
                              "grown film's thickness)")
 

@@ -31,7 +31,7 @@ def add_args(parser: argparse.ArgumentParser) -> None:
 
 
 def _fmt(v, spec):
-    return "-" if v is None else format(v, spec)
+    return format("-", f">{spec.split('.')[0]}") if v is None else format(v, spec)
 
 
 def run(args) -> int:
@@ -58,14 +58,16 @@ def run(args) -> int:
     print(f"{grown} {where}; eps_c = {c.eps_c:.6f}{growth_text(d.loading == 'growth', c.eps_c)}, "
           f"a = {c.a:.6f}. {first}")
     growth = d.loading == "growth"
+    print("L_w: the period that wrinkles first; alpha, L*, nature: the creases at eps_c (where wrinkles "
+          "come first, those of cells short enough to stay flat to eps_c)")
     print(f"{'R':>9} {'first':>8} {'strain':>9}" + (f" {'g':>7}" if growth else "")
-          + f" {'alpha':>9} {'L*':>8}  nature")
+          + f" {'L_w':>8} {'alpha':>9} {'L*':>8}  nature")
     for r in d.rows:
         note = {"pole": " (alpha pole at L*)", "range": " (L* at range edge)",
                 "stability": " (L* at stability edge)"}.get(r.selection, "")
         g = f" {1 / (1 - r.strain):7.4f}" if growth else ""
-        print(f"{r.R:9.4g} {r.first_instability:>8} {r.strain:9.5f}{g} {_fmt(r.alpha, '9.4f')} "
-              f"{r.L_star:8.4f}  {r.nature}{note}")
+        print(f"{r.R:9.4g} {r.first_instability:>8} {r.strain:9.5f}{g} {_fmt(r.L_wrinkle, '8.4f')} "
+              f"{_fmt(r.alpha, '9.4f')} {r.L_star:8.4f}  {r.nature}{note}")
     for R, why in d.refused:
         print(f"{R:9.4g}  refused: {why}")
     if args.out:

@@ -225,7 +225,7 @@ def run(args) -> int:
     if args.json:
         emit_json(summary, args)
     else:
-        print(f"{report.tasks} tasks: {report.ran} ran, {report.cached} cached, {report.failed} failed "
+        print(f"{report.tasks} task{'s' if report.tasks != 1 else ''}: {report.ran} ran, {report.cached} cached, {report.failed} failed "
               f"({summary['seconds']:.1f} s)\ntable: {csv}")
         for e in report.entries:
             if e["status"] == "failed":

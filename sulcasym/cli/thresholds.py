@@ -27,15 +27,19 @@ def run(args) -> int:
         emit_json(t.to_json(), args)
         return 0
     what = problem.describe().split(",")[0]
-    print(f"Biot's surface instability of the half-space: eps_B = {t.eps_biot:.10f}")
+
+    def g(eps):  # a grown film's strain with its growth ratio
+        return f" (g = {1 / (1 - eps):.8f})" if problem.growth else ""
+
+    print(f"Biot's surface instability of the half-space: eps_B = {t.eps_biot:.10f}{g(t.eps_biot)}")
     b = t.buckling
     if b is None:
         print(f"{what}, L = {args.L:g}: no linear instability below eps_B (harmonics k = 2 pi n "
               f"/ L, n <= {N_HARMONICS})")
     else:
         kind = "wrinkles" if b.family == "wrinkling" else f"{b.family} buckling"
-        print(f"{what}, L = {args.L:g}: {kind} at eps = {b.eps:.10f} (k = {b.k:.6g})")
-    where = (f"eps = {t.lowest_eps:.10f} at L = {t.lowest_L:.6g}" if t.lowest_L is not None
-             else f"eps = {t.lowest_eps:.10g}")
+        print(f"{what}, L = {args.L:g}: {kind} at eps = {b.eps:.10f}{g(b.eps)} (k = {b.k:.6g})")
+    where = (f"eps = {t.lowest_eps:.10f}{g(t.lowest_eps)} at L = {t.lowest_L:.6g}" if t.lowest_L is not None
+             else f"eps = {t.lowest_eps:.10g}{g(t.lowest_eps)}")
     print(f"lowest over all periods: {where} ({t.lowest_note})")
     return 0

@@ -178,6 +178,9 @@ def local_client(n_workers: int | None = None, dashboard: str | None = None):
         raise ParameterError(f"workers = {n} must be >= 1", parameter="workers")
     dashboard = check_dashboard(dashboard)
     with dask.config.set(_QUIET_CLUSTER | {"distributed.nanny.pre-spawn-environ": SINGLE_THREAD_ENV}):
-        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=dashboard,
-                               scheduler_port=0, env=SINGLE_THREAD_ENV, silence_logs=logging.ERROR)
+        # without a dashboard the scheduler's own HTTP server (health, metrics) still listens:
+        # on a free port, not on 8787, and with no dashboard routes
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=dashboard or ":0",
+                               scheduler_port=0, env=SINGLE_THREAD_ENV, silence_logs=logging.ERROR,
+                               scheduler_kwargs={"dashboard": dashboard is not None})
     return Client(cluster, set_as_default=False)

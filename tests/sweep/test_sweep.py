@@ -221,6 +221,6 @@ def test_a_sweep_run_is_silent_on_stderr_without_v(tmp_path, monkeypatch, capfd)
     assert main(argv + ["--out", str(tmp_path / "a")]) == 0
     out, err = capfd.readouterr()
     assert err == "", err
-    assert "1 tasks: 1 ran" in out
+    assert "1 task: 1 ran" in out
     assert main(argv + ["--out", str(tmp_path / "b"), "-v"]) == 0
     assert "INFO sulcasym" in capfd.readouterr().err
