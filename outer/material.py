@@ -53,8 +53,11 @@ __all__ = ["Material", "NeoHookean", "Gent", "check_material", "lockup_stretch",
            "lockup_strain", "nominal_stress", "homogeneous_pressure", "homogeneous_stress",
            "incremental_moduli", "derive_incremental_moduli"]
 
-JM_REASON = ("Gent's locking parameter J_m = I1 - 3 at lock-up, a real > 0; math.inf is the "
-             "neo-Hookean solid")
+JM_REASON = ("Gent's locking parameter J_m = I1 - 3 at lock-up: below 1e-2 the compression locks "
+             "before 5% strain, above 1e8 the law is the neo-Hookean one to 4e-9 in Biot's strain; "
+             "math.inf is the neo-Hookean solid")
+#: The finite locking parameters accepted (see :data:`JM_REASON`).
+JM_MIN, JM_MAX = 1e-2, 1e8
 
 
 def lockup_stretch(Jm: float) -> float:
@@ -157,6 +160,9 @@ class Gent(Material):
     def __post_init__(self):
         object.__setattr__(self, "Jm", check_real(self.Jm, "Jm", lo=0.0, lo_open=True,
                                                   reason=JM_REASON, allow_inf=True))
+        if math.isfinite(self.Jm) and not JM_MIN <= self.Jm <= JM_MAX:
+            raise ParameterError(f"Jm = {self.Jm!r} is outside the valid range {JM_MIN:g} <= Jm <= "
+                                 f"{JM_MAX:g} (or inf) ({JM_REASON})", parameter="Jm")
         if self.Jm < 0:  # -inf passes allow_inf
             raise ParameterError(f"Jm = {self.Jm!r} is outside the valid range 0 < Jm "
                                  f"({JM_REASON})", parameter="Jm")

@@ -17,8 +17,9 @@ Every public function and command takes the same description, validated once, he
   in-plane by ``g`` on a substrate that does not grow and is unstressed until the film pushes on
   it, the film's strain ``eps = 1 - 1/g`` (:mod:`outer.growth`). Lengths are then by the grown
   film's thickness and ``L`` is the grown film's reference period.
-- ``material``: ``'neo-hookean'`` (incompressible, shear modulus 1). A strain-stiffening law
-  is the next value of this field.
+- ``material``: ``'neo-hookean'`` (incompressible, shear modulus 1), or a law of
+  :mod:`outer.material` (:class:`~outer.material.Gent`, strain-stiffening: so far Biot's strain
+  of its half-space, :mod:`outer.material_biot`, through :func:`sulcasym.linear_thresholds`).
 
 Examples
 --------
@@ -68,13 +69,13 @@ class Problem:
         ``'compression'`` or ``'growth'`` (``'growth'`` needs a
         :class:`~outer.substrate.Substrate`).
     material
-        ``'neo-hookean'``.
+        ``'neo-hookean'`` or an :class:`outer.material.Material` (``Gent(Jm)``).
     """
 
     support: str | Substrate = "sliding"
     faces: str = "one"
     loading: str = "compression"
-    material: str = "neo-hookean"
+    material: object = "neo-hookean"
 
     def __post_init__(self):
         if not isinstance(self.support, Substrate):
@@ -90,7 +91,10 @@ class Problem:
                 f"loading = 'growth' is a film growing on a substrate: give a substrate "
                 f"(support = 'substrate' with its modulus ratio), got support = {self.support_name!r}",
                 parameter="loading")
-        object.__setattr__(self, "material", check_choice(self.material, "material", MATERIALS))
+        from .material import Material
+
+        if not isinstance(self.material, Material):
+            object.__setattr__(self, "material", check_choice(self.material, "material", MATERIALS))
 
     @property
     def support_name(self) -> str:
@@ -101,6 +105,13 @@ class Problem:
     def substrate(self) -> Substrate | None:
         """The substrate of a film, ``None`` for a slab."""
         return self.support if isinstance(self.support, Substrate) else None
+
+    @property
+    def neo_hookean(self) -> bool:
+        """``True`` for the neo-Hookean solid (the string, ``NeoHookean()`` or ``Gent(inf)``)."""
+        import math
+
+        return isinstance(self.material, str) or math.isinf(self.material.Jm)
 
     @property
     def growth(self) -> bool:
@@ -166,7 +177,10 @@ class Problem:
         out = {"support": self.support_name, "faces": self.faces,
                "substrate_modulus": None if s is None else s.modulus,
                "substrate_depth": None if s is None else s.depth,
-               "loading": self.loading, "material": self.material}
+               "loading": self.loading,
+               "material": self.material if isinstance(self.material, str) else self.material.name.lower()}
+        if not self.neo_hookean:
+            out["jm"] = self.material.Jm
         if s is None:
             out["notes"] = {"substrate_modulus": "a slab: no substrate",
                             "substrate_depth": "a slab: no substrate"}

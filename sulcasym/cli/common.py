@@ -45,7 +45,7 @@ OPTIONS = {"L": "--L", "Ls": "--L", "L_min": "--L-min", "L_max": "--L-max", "L_r
            "constants": "--constants", "out": "--out", "points": "--points", "ratios": "--ratios",
            "higher_order": "--higher-order", "quick": "--quick", "workers": "--workers",
            "scheduler": "--scheduler", "spec": "--spec", "stability_every": "--stability-every",
-           "store": "--store", "dry_run": "--dry-run", "loading": "--loading", "dashboard": "--dashboard", "next_order": "--next-order"}
+           "store": "--store", "dry_run": "--dry-run", "loading": "--loading", "material": "--material", "Jm": "--jm", "jm": "--jm", "dashboard": "--dashboard", "next_order": "--next-order"}
 
 
 class CliUsageError(Exception):
@@ -86,10 +86,11 @@ class Parser(argparse.ArgumentParser):
     def __init__(self, *a, **kw):
         kw.setdefault("formatter_class", _DefaultsFormatter)
         super().__init__(*a, **kw)
-        # `--a -1e-9`, `--a -inf`: a negative number in any float notation is a value, not a
-        # flag (argparse's own pattern knows only -1 and -1.5)
+        # `--a -1e-9`, `--a -inf`, `--L -1:2:1`: a negative number in any float notation (or a
+        # range starting with one) is a value, not a flag (argparse's own pattern knows only -1
+        # and -1.5)
         self._negative_number_matcher = re.compile(
-            r"^-(\d+\.?\d*|\d*\.\d+)([eE][-+]?\d+)?$|^-(inf|infinity|nan)$", re.IGNORECASE)
+            r"^-(\d+\.?\d*|\d*\.\d+)([eE][-+]?\d+)?(:\S*)?$|^-(inf|infinity|nan)(:\S*)?$", re.IGNORECASE)
 
     def add_argument(self, *names, **kw):
         if names and names[0].startswith("-") and "action" not in kw:
@@ -154,6 +155,14 @@ def add_problem(parser: argparse.ArgumentParser, faces: bool = True) -> None:
                         help=f"with --support substrate: depth of the substrate on a rigid base, "
                              f"{D_MIN:g} <= D <= {D_MAX:g} film thicknesses (default: a half-space)")
     add_loading(parser)
+    parser.add_argument("--material", default="neo-hookean", choices=("neo-hookean", "gent"),
+                        help="the layer's material: neo-hookean, or gent (strain-stiffening, "
+                             "with --jm; so far thresholds only: Biot's strain of its half-space)")
+    parser.add_argument("--jm", type=checked_type(lambda v: check_real(
+        v, "Jm", lo=1e-2, hi=1e8, reason="the Gent locking parameter, I1 - 3 at lock-up; above 1e8 "
+                                         "the law is neo-Hookean to 4e-9"), "real"),
+                        default=None, metavar="JM", help="with --material gent: its locking parameter "
+                                                         "0.01 <= Jm <= 1e8 (I1 - 3 at lock-up)")
 
 
 def add_loading(parser: argparse.ArgumentParser) -> None:
@@ -176,8 +185,30 @@ def growth_text(growth: bool, eps_c: float, digits: int = 6) -> str:
     return f" (growth ratio g_c = {1 / (1 - eps_c):.{digits}f})" if growth else ""
 
 
-def problem_from_args(args) -> Problem:
-    """The :class:`~outer.problem.Problem` of the parsed options (validated once, here)."""
+def material_from_args(args, stiffening: bool):
+    """``'neo-hookean'`` or the :class:`outer.material.Gent` of ``--material gent --jm JM``; a
+    command that does not take a strain-stiffening material yet (``stiffening=False``) refuses it."""
+    name, jm = getattr(args, "material", "neo-hookean"), getattr(args, "jm", None)
+    if name != "gent":
+        if jm is not None:
+            raise ParameterError("--jm needs --material gent", parameter="jm")
+        return "neo-hookean"
+    if jm is None:
+        raise ParameterError("--material gent needs --jm JM, its locking parameter (Jm > 0)",
+                             parameter="jm")
+    if not stiffening:
+        raise ParameterError("--material gent is computed by `sulcasym thresholds` only so far (Biot's "
+                             "strain of the Gent half-space); the creases of a Gent solid are not yet",
+                             parameter="material")
+    from outer.material import Gent
+
+    return Gent(jm)
+
+
+def problem_from_args(args, stiffening: bool = False) -> Problem:
+    """The :class:`~outer.problem.Problem` of the parsed options (validated once, here);
+    ``stiffening``: the command takes a strain-stiffening material (``--material gent``)."""
+    material = material_from_args(args, stiffening)
     R, D = args.substrate_modulus, args.substrate_depth
     faces = getattr(args, "faces", "one")
     if args.support != "substrate":
@@ -185,7 +216,7 @@ def problem_from_args(args) -> Problem:
             given = "--substrate-modulus" if R is not None else "--substrate-depth"
             raise ParameterError(f"{given} needs --support substrate (got --support {args.support})",
                                  parameter="substrate_modulus" if R is not None else "substrate_depth")
-        return Problem(args.support, faces, getattr(args, "loading", "compression"))
+        return Problem(args.support, faces, getattr(args, "loading", "compression"), material)
     if R is None:
         raise ParameterError(f"--support substrate needs --substrate-modulus R, the modulus ratio "
                              f"mu_substrate / mu_film ({R_MIN:g} <= R <= {R_MAX:g})",
@@ -193,7 +224,7 @@ def problem_from_args(args) -> Problem:
     if faces != "one":
         raise ParameterError("--support substrate has creases on the film's top face only: "
                              "--faces one", parameter="faces")
-    return Problem(Substrate(R, D), "one", getattr(args, "loading", "compression"))
+    return Problem(Substrate(R, D), "one", getattr(args, "loading", "compression"), material)
 
 
 def add_constants(parser: argparse.ArgumentParser) -> None:

@@ -21,10 +21,21 @@ def add_args(parser: argparse.ArgumentParser) -> None:
 def run(args) -> int:
     from ..theory.thresholds import N_HARMONICS, linear_thresholds
 
-    problem = problem_from_args(args)
-    t = linear_thresholds(args.L, problem.support, N_HARMONICS, problem.loading)
+    problem = problem_from_args(args, stiffening=True)
+    t = linear_thresholds(args.L, problem.support, N_HARMONICS, problem.loading, problem.material)
     if args.json:
         emit_json(t.to_json(), args)
+        return 0
+    if not problem.neo_hookean:
+        what = f"Gent solid, Jm = {problem.material.Jm:g}"
+        if t.eps_biot is None:
+            print(f"{what}: no surface instability below lock-up ({t.reason})")
+        else:
+            again = (f"; stable again from eps = {t.eps_restable:.10f}" if t.eps_restable is not None
+                     else "; unstable up to lock-up")
+            print(f"{what}: Biot's surface instability of the half-space at eps_B = {t.eps_biot:.10f}{again}")
+        print(f"lock-up of the compression at eps = {t.eps_lockup:.10f}; the slab's own thresholds "
+              "(L = {:g}) are not computed for a Gent solid yet".format(args.L))
         return 0
     what = problem.describe().split(",")[0]
 

@@ -20,12 +20,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from outer.biot import eps_biot
+from outer.errors import ParameterError
 from outer.problem import Problem
 from outer.substrate import Substrate
 from outer.thresholds import Threshold
 from outer.validate import check_int, check_period
 
-__all__ = ["LinearThresholds", "linear_thresholds", "N_HARMONICS"]
+__all__ = ["LinearThresholds", "linear_thresholds", "StiffeningThresholds", "gent_thresholds",
+           "N_HARMONICS"]
 
 #: Harmonics of the period searched by default.
 N_HARMONICS = 8
@@ -78,7 +80,8 @@ class LinearThresholds:
 
 
 def linear_thresholds(L: float, support: str | Substrate = "sliding",
-                      harmonics: int = N_HARMONICS, loading: str = "compression") -> LinearThresholds:
+                      harmonics: int = N_HARMONICS, loading: str = "compression",
+                      material="neo-hookean") -> LinearThresholds:
     """The linear thresholds of the flat layer of period ``L`` (see the module).
 
     Parameters
@@ -92,8 +95,15 @@ def linear_thresholds(L: float, support: str | Substrate = "sliding",
     loading
         ``'compression'`` or ``'growth'`` (a film grown on an unstressed substrate; every
         strain is then the film's, with its growth ratio ``g = 1 / (1 - eps)`` in the JSON).
+    material
+        ``'neo-hookean'`` or a law of :mod:`outer.material`; for a strain-stiffening law
+        (``Gent(Jm)``, finite ``Jm``) the result is Biot's strain of its half-space, its
+        restabilisation and the lock-up strain (:func:`gent_thresholds`): the slab's own
+        thresholds for such a law are not computed yet.
     """
-    problem = Problem(support, "one", loading)
+    problem = Problem(support, "one", loading, material)
+    if not problem.neo_hookean:
+        return gent_thresholds(L, problem)
     L = check_period(L)
     harmonics = check_int(harmonics, "harmonics", lo=1, hi=1000, reason="harmonics of the period searched")
     eb = eps_biot()
@@ -108,3 +118,43 @@ def linear_thresholds(L: float, support: str | Substrate = "sliding",
     else:
         low = (eb, None, "Biot's, at vanishing wavelength: a supported slab has no lower threshold")
     return LinearThresholds(problem, L, eb, t, harmonics, *low)
+
+
+@dataclass(frozen=True)
+class StiffeningThresholds:
+    """Biot's strain of a strain-stiffening half-space (``None`` if it stays stable up to
+    lock-up), the strain at which it is stable again, and the lock-up strain of the loading
+    (:func:`outer.material_biot.surface_instability`)."""
+
+    problem: Problem
+    L: float
+    eps_biot: float | None
+    eps_restable: float | None
+    eps_lockup: float
+    reason: str
+
+    def to_json(self) -> dict:
+        """The thresholds as JSON fields (``null`` values with their reasons in ``notes``)."""
+        p = self.problem.to_json()
+        notes = dict(p.pop("notes", {}))
+        notes["buckling_strain"] = ("the slab's own thresholds are not computed for a "
+                                    "strain-stiffening material yet: only the half-space's")
+        if self.eps_biot is None:
+            notes["eps_biot"] = self.reason
+        if self.eps_restable is None:
+            notes["eps_restable"] = ("the surface is not unstable below lock-up" if self.eps_biot is None
+                                     else "the surface stays unstable up to lock-up")
+        return {**p, "L": self.L, "eps_biot": self.eps_biot, "eps_restable": self.eps_restable,
+                "eps_lockup": self.eps_lockup, "buckling_strain": None, "notes": notes}
+
+
+def gent_thresholds(L: float, problem: Problem) -> StiffeningThresholds:
+    """The half-space thresholds of a strain-stiffening slab (see :class:`StiffeningThresholds`);
+    a film on a substrate of such a material is refused (not computed yet)."""
+    from outer.material_biot import surface_instability
+
+    if problem.substrate is not None:
+        raise ParameterError("a film of a strain-stiffening material is not computed yet (for the "
+                             "slab supports: Biot's strain of the half-space)", parameter="material")
+    s = surface_instability(problem.material)
+    return StiffeningThresholds(problem, check_period(L), s.eps_B, s.eps_R, s.eps_lock, s.reason)

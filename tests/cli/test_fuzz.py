@@ -287,6 +287,10 @@ REGRESSIONS = [
     (["sweep", "--support", "sliding", "bonded", "free", "--faces", "one", "both", "--L", "0.5:16:0.01",
       "--resolution", "quick", "full", "--out", "{d}/o", "--dry-run"], 2,
      "the number of tasks of a grid was not bounded (18612 here; at most 10^4, counted before expansion)"),
+    (["sweep", "--support", "sliding", "--L", "0.5:2:0.5", "-1:2:1", "--out", "{d}/o", "--dry-run"], 2,
+     "a range starting with a negative number was taken for an unknown option (long profile)"),
+    (["thresholds", "--support", "free", "--L", "2", "--material", "gent", "--jm", "1e300"], 2,
+     "an extreme --jm (1e300, 1e-300) ended in an IndexError in the strain grid (now 0.01 <= Jm <= 1e8)"),
     (["wavelength", "--support", "free", "--json"], 2,
      "the pole refusal named no option (now --L-min/--L-max); every null in its JSON has a note"),
 ]
