@@ -9,7 +9,9 @@ of log error vs log h) and the wall time. It then prints the unstable-mode count
 discrete tangent of the flat state (Q2/P1disc on the cell mesh; square elements and Taylor-Hood
 P2/P1 for contrast).
 
-Expected runtime: about 20 s on one core. Run: ``python validation/linear_fe_crosscheck.py``.
+Expected runtime: about 20 s on one core. Run: ``python validation/linear_fe_crosscheck.py
+[--json docs/data/linear_fe_crosscheck.json]`` (the JSON: each case's meshes, errors and rates,
+with provenance; docs/validation.md's table is built from it).
 """
 
 from __future__ import annotations
@@ -34,7 +36,16 @@ def _rate(h, e) -> float:
     return float(np.polyfit(np.log(h), np.log(e), 1)[0])
 
 
-def main() -> int:
+def main(argv=None) -> int:
+    import argparse
+    import json
+
+    from provenance import command, repo_path
+
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--json", default=None, metavar="FILE", help="also write the cases as JSON")
+    opts = ap.parse_args(argv)
+    record = []
     for bottom, eps, L in CASES:
         ref = regular_surface_strain(Slab(bottom=bottom), eps, L)
         print(f"\n{bottom} bottom, eps = {eps}, L = {L}: spectral u11_reg = {ref:+.12f}")
@@ -50,6 +61,19 @@ def main() -> int:
             print(f"  {n:3d} {r.n_dofs:7d} {r.h:7.4f}  {r.u11:+.12f}  {e[-1]:.2e}  "
                   f"{r.u11_point:+.8f}  {ep[-1]:.2e}  {dt:5.2f} s")
         print(f"  observed rates: extracted {_rate(h, e):.2f}, point value {_rate(h, ep):.2f}")
+        record.append({"support": bottom, "eps": eps, "L": L, "spectral": ref, "levels": list(LEVELS),
+                       "h": h, "rel_error": e, "rel_error_point": ep,
+                       "rate": _rate(h, e), "rate_point": _rate(h, ep)})
+    if opts.json:
+        import datetime as dt
+
+        import sulcasym
+
+        with open(opts.json, "w") as f:
+            json.dump({"cases": record, "provenance": {
+                "command": command(__file__, ["--json", repo_path(opts.json)]),
+                "version": sulcasym.__version__,
+                "date": dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds")}}, f, indent=1)
     print("\nunstable modes of the flat-state tangent, eps =", PATH)
     for label, spec in (("Q2/P1disc aspect 4, n = 48", CellSpec(2.0, "sliding", 48)),
                         ("Q2/P1disc aspect 4, n = 96", CellSpec(2.0, "sliding", 96)),

@@ -455,3 +455,19 @@ def theory_speed(opts) -> Table:
             for r in d["rows"]]
     return Table(["command", "wall s", "before, wall s", "ratio"], rows, [THEORY_SPEED],
                  f"medians of {d['runs']} interleaved pairs ({d['provenance']['command']})")
+
+
+LINEAR_CROSSCHECK = DATA / "linear_fe_crosscheck.json"
+
+
+@builder("linear-crosscheck")
+def linear_crosscheck(opts) -> Table:
+    """``python validation/linear_fe_crosscheck.py --json docs/data/linear_fe_crosscheck.json``:
+    the regular surface strain of a unit dipole, spectral against linear FE, per case."""
+    d = json.loads(LINEAR_CROSSCHECK.read_text())
+    rows = [[c["support"], f"{c['eps']:g}", f"{c['L']:g}", f"{c['spectral']:+.10f}",
+             f"{c['levels'][0]}-{c['levels'][-1]}", f"{c['rel_error'][-1]:.1e}", f"{c['rate']:.2f}",
+             f"{c['rel_error_point'][-1]:.1e}", f"{c['rate_point']:.2f}"] for c in d["cases"]]
+    return Table(["support", "eps", "L", "spectral u11_reg", "elements across", "FE rel. error (finest)",
+                  "rate", "point value rel. error", "rate"], rows, [LINEAR_CROSSCHECK],
+                 f"`{d['provenance']['command']}`")
