@@ -471,3 +471,29 @@ def linear_crosscheck(opts) -> Table:
     return Table(["support", "eps", "L", "spectral u11_reg", "elements across", "FE rel. error (finest)",
                   "rate", "point value rel. error", "rate"], rows, [LINEAR_CROSSCHECK],
                  f"`{d['provenance']['command']}`")
+
+
+SLAB_MESHES = DATA / "slab_L2_meshes"
+
+
+@builder("slab-meshes")
+def slab_meshes(opts) -> Table:
+    """The sliding slab at ``L = 2`` on four meshes: the records of ``python
+    validation/slab_alpha.py --support sliding --L 2 [--quick] [--n-seg N] [--r-min R] --out
+    docs/data/slab_L2_meshes/NAME`` (one folder per mesh, in the order of ``opts['cases']``)."""
+    names = (opts.get("cases") or "n8 n12 quick ring").split()
+    files, rows = [], []
+    for name in names:
+        f = next((SLAB_MESHES / name).glob("*.json"))
+        files.append(f)
+        r = json.loads(f.read_text())
+        m = r["mesh"]
+        label = f"{'--quick' if r['quick'] else 'full'}, n_seg = {m['n_seg']}, r_min = {m['r_min']:g}"
+        th = r["alpha_theory"]
+        rows.append([label, f"{r['n_dofs']:,}", f"{r['smallest_element']:.1e}",
+                     f"{r['alpha_fe']:.3f} ({100 * (r['alpha_fe'] / th - 1):+.1f}%)",
+                     f"{r['alpha_fe_energy']:.3f} ({100 * (r['alpha_fe_energy'] / th - 1):+.1f}%)",
+                     f"{th:.3f}", f"{r['eps_c_fe']:.6f} / {r['eps_c_fe_energy']:.6f}",
+                     f"{r['reduced_energy_fe']:.3f} / {r['reduced_energy_theory']:.3f}"])
+    return Table(["mesh", "dofs", "smallest element", "`alpha_fe` (direct)", "`alpha_fe_energy`", "theory",
+                  "`eps_c_fe`: direct / energy route", "`Delta E~` FE / theory"], rows, files)
