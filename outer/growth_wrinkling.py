@@ -43,6 +43,7 @@ import numpy as np
 from .biot import eps_biot
 from .errors import ConvergenceError, ParameterError
 from .growth import mode_determinant
+from .minimize import minimize_bounded
 from .substrate import Substrate, windows_from_band
 from .validate import (check_instance, check_int, check_modulus_ratio, check_period, check_real,
                        check_sequence, check_strain, check_substrate_depth)
@@ -238,8 +239,6 @@ def critical_wrinkling(substrate: Substrate) -> GrowthWrinkling:
     (``xatol = 1e-9``) refines it. Raises :class:`ConvergenceError` if the minimum lies on the
     edge of the range.
     """
-    from scipy.optimize import minimize_scalar  # lazy import
-
     s = check_instance(substrate, "substrate", Substrate)
     ks = np.geomspace(K_MIN, K_MAX, N_K)
     e = wrinkling_curve(s, ks)
@@ -254,14 +253,9 @@ def critical_wrinkling(substrate: Substrate) -> GrowthWrinkling:
         v = wrinkling_curve(s, [math.exp(x)])[0]
         return v if np.isfinite(v) else _eps_b()
 
-    res = minimize_scalar(f, bounds=(math.log(ks[i - 1]), math.log(ks[i + 1])), method="bounded",
-                          options={"xatol": 1e-9, "maxiter": 200})
-    if not res.success:
-        raise ConvergenceError(f"growth wrinkling minimum of the {s.describe()}: {res.message}",
-                               history=[float(res.fun)])
-    k = math.exp(float(res.x))
-    return GrowthWrinkling(s, float(res.fun), k, 2 * np.pi / k, False,
-                           (float(e[i]), float(res.fun)))
+    x, fx, _ = minimize_bounded(f, math.log(ks[i - 1]), math.log(ks[i + 1]), xatol=1e-9, maxiter=200)
+    k = math.exp(x)
+    return GrowthWrinkling(s, float(fx), k, 2 * np.pi / k, False, (float(e[i]), float(fx)))
 
 
 def critical_modulus_ratio(eps: float, depth: float | None = None,

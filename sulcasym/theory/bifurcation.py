@@ -35,7 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from outer.errors import ParameterError
-from outer.layer import Source, interaction_matrix
+from outer.layer import Source, interaction_matrix, moment_per_amplitude
 from outer.modes import Slab
 
 from ..constants import InnerConstants
@@ -89,3 +89,14 @@ def bifurcation_system(sources, slab: Slab, constants: InnerConstants,
     sources = tuple(Source(s.x1, s.face, "dipole", 1.0) for s in sources)
     M = interaction_matrix(sources, slab, constants.eps_c, L, component="u11")
     return BifurcationSystem(sources, M, constants, L)
+
+
+def one_sulcus_curve(problem, Ls, constants: InnerConstants) -> tuple[np.ndarray, np.ndarray]:
+    """``(alpha, Delta E~)`` of one sulcus a period at every period of ``Ls``, in one batched
+    modal solve: ``alpha = 1 / (a M)``, ``M`` the regular surface strain of the row of dipoles
+    (:meth:`outer.problem.Problem.regular_surface_strains`), ``Delta E~ = m a alpha / (2 L)``
+    (``m`` the moment per amplitude). No stability check: the caller's."""
+    Ls = np.atleast_1d(np.asarray(Ls, dtype=float))
+    M = problem.regular_surface_strains(constants.eps_c, Ls)
+    alpha = 1.0 / (constants.a * M)
+    return alpha, moment_per_amplitude(constants.eps_c) * constants.a * alpha / (2.0 * Ls)

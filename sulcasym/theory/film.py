@@ -31,11 +31,11 @@ import math
 
 import numpy as np
 
-from outer.layer import moment_per_amplitude
 from outer.problem import L_RANGE, Problem
 from outer.substrate import Substrate
 
 from ..constants import InnerConstants, load_cached_constants
+from .bifurcation import one_sulcus_curve
 
 __all__ = ["film_curve", "alpha_poles", "window_grid", "EDGE_MARGIN"]
 
@@ -52,10 +52,7 @@ def film_curve(Ls, substrate: Substrate, constants: InnerConstants | None = None
     ``loading='growth'``: the film grown on an unstressed substrate (:mod:`outer.growth`).
     """
     c = load_cached_constants() if constants is None else constants
-    Ls = np.atleast_1d(np.asarray(Ls, dtype=float))
-    M = Problem(substrate, "one", loading).regular_surface_strains(c.eps_c, Ls)
-    alpha = 1.0 / (c.a * M)
-    return alpha, moment_per_amplitude(c.eps_c) * c.a * alpha / (2.0 * Ls)
+    return one_sulcus_curve(Problem(substrate, "one", loading), Ls, c)
 
 
 def window_grid(a: float, b: float, lo: float, hi: float, n_grid: int) -> np.ndarray:

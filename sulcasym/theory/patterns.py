@@ -26,13 +26,12 @@ from outer.errors import ParameterError
 from outer.pattern import Pattern
 from outer.problem import L_RANGE, Problem
 from outer.substrate import Substrate
-from outer.layer import moment_per_amplitude
 from outer.thresholds import check_flat_stable_periods
 from outer.thresholds import longest_stable_period as _longest_stable_period
 from outer.validate import check_period, check_periods, check_strain
 
 from ..constants import InnerConstants, load_cached_constants
-from .bifurcation import bifurcation_system
+from .bifurcation import bifurcation_system, one_sulcus_curve
 from .energy import reduced_energy_of
 
 __all__ = ["L_RANGE", "PatternResult", "alpha", "reduced_energy", "alpha_curve",
@@ -75,7 +74,12 @@ class PatternResult:
     @property
     def nature(self) -> str:
         """``'supercritical'`` (``alpha > 0``) or ``'subcritical'``."""
-        return "supercritical" if self.alpha > 0 else "subcritical"
+        return nature_of(self.alpha)
+
+
+def nature_of(alpha: float) -> str:
+    """``'supercritical'`` (``alpha > 0``: ``h**2`` grows continuously) or ``'subcritical'``."""
+    return "supercritical" if alpha > 0 else "subcritical"
 
 
 def constants_or_cache(constants: InnerConstants | None) -> InnerConstants:
@@ -117,10 +121,11 @@ def alpha(L: float, support: str | Substrate = "sliding", faces: str = "one",
         For an invalid pattern, or a flat layer already linearly unstable at ``eps_c`` for
         this period (the message names the stable periods of a film).
     """
-    c = constants_or_cache(constants)
-    pattern = Pattern(support=support, L=check_period(L), faces=faces, loading=loading)
-    if pattern.loading == "growth":  # one sulcus a period, from the grown film's response
-        return alpha_curve([pattern.L], support, faces, c, loading)[0]
+    return alpha_curve([check_period(L)], support, faces, constants, loading)[0]
+
+
+def _two_sulci(pattern: Pattern, c: InnerConstants) -> PatternResult:
+    """:func:`alpha` of a pattern with a sulcus on each face: its bifurcation system."""
     pattern.problem.check_flat_stable(pattern.L, c.eps_c)
     system = bifurcation_system(pattern.sources(), pattern.slab, c, pattern.L)
     per = system.depths_squared_per_delta()
@@ -145,18 +150,15 @@ def alpha_curve(Ls, support: str | Substrate = "sliding", faces: str = "one",
     patterns = [Pattern(support=support, L=L, faces=faces, loading=loading) for L in Ls]
     problem = patterns[0].problem
     if problem.faces != "one":  # two sulci a period: the bifurcation system of each
-        return [alpha(L, support, faces, c) for L in Ls]
-    # one sulcus a period: alpha = 1 / (a M), M the regular surface strain of the row of
-    # dipoles, for all periods in one batched modal solve (the value of alpha() to the last
-    # bit for the slabs, to round-off for a film; tests/theory/test_theory.py)
+        return [_two_sulci(p, c) for p in patterns]
+    # one sulcus a period: alpha = 1 / (a M) for all periods in one batched modal solve (the
+    # bifurcation system's value to the last bit for the slabs; tests/theory/test_theory.py)
     if problem.substrate is None:
         check_flat_stable_periods(problem.slab, c.eps_c, Ls)
     else:
         for L in Ls:
             problem.check_flat_stable(L, c.eps_c)
-    M = problem.regular_surface_strains(c.eps_c, Ls)
-    a = 1.0 / (c.a * M)
-    E = moment_per_amplitude(c.eps_c) * c.a * a / (2.0 * np.asarray(Ls))
+    a, E = one_sulcus_curve(problem, Ls, c)
     return [PatternResult(p, float(x), (float(x),), float(e), c) for p, x, e in zip(patterns, a, E)]
 
 

@@ -49,7 +49,7 @@ from outer.problem import L_RANGE, Problem
 
 from ..constants import InnerConstants
 from .film import alpha_poles
-from .patterns import constants_or_cache
+from .patterns import constants_or_cache, nature_of
 from .wavelength import NoSelection, select_wavelength
 
 __all__ = ["PhaseRow", "PhaseDiagram", "phase_row", "phase_diagram", "DEFAULT_RATIOS"]
@@ -164,7 +164,7 @@ def phase_row(R: float, depth: float | None = None,
         except NoSelection as edge:
             L_star, alpha, energy = edge.L, edge.alpha, edge.reduced_energy
             selection = "stability" if edge.edge == "stability" else "range"
-        nature = "supercritical" if alpha > 0 else "subcritical"
+        nature = nature_of(alpha)
     window = next((a, b) for a, b in windows if a <= L_star <= b)
     return PhaseRow(float(s.modulus), first, float(min(c.eps_c, w.eps)), float(w.eps),
                     None if w.at_biot else float(w.L), alpha, L_star, energy, nature,

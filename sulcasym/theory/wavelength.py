@@ -37,7 +37,7 @@ from outer.validate import check_int, check_period, check_sequence
 from ..constants import InnerConstants
 from .energy import refuse_sign_change
 from .film import film_curve, window_grid
-from .patterns import alpha_curve, constants_or_cache
+from .patterns import alpha_curve, constants_or_cache, nature_of
 
 __all__ = ["WavelengthResult", "NoSelection", "select_wavelength", "energy_curve"]
 
@@ -70,7 +70,7 @@ class WavelengthResult:
     @property
     def nature(self) -> str:
         """``'supercritical'`` (``alpha > 0``) or ``'subcritical'``."""
-        return "supercritical" if self.alpha > 0 else "subcritical"
+        return nature_of(self.alpha)
 
 
 class NoSelection(SulcasymError):
