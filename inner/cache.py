@@ -1,11 +1,13 @@
 """The inner-constant cache, its one owner: ``inner/data/inner_constants.json``.
 
 :func:`recompute` runs :func:`inner.sulcus.inner_constants.compute_inner_constants` (``quick``: two coarse
-meshes, about a minute; full: three meshes, several minutes on 2 cores) and writes the JSON;
+meshes, about a minute and a half; full: three meshes and the far-field discs, six to ten minutes) and writes the JSON;
 :func:`load` reads a cache file and validates it against :data:`SCHEMA`. Keys: ``eps_c``,
-``eps_c_energy``, ``a``, ``b``, ``tip_pressure_log_coefficient``, ``uncertainty`` (same keys),
+``eps_c_energy``, ``a``, ``b``, ``tip_pressure_log_coefficient``, ``kappa3`` and ``lambda4``
+(the crease's constants of the ``h**4`` and ``h**5`` terms, :mod:`inner.sulcus.higher_order_constants`;
+a file without them is valid and leaves those terms unknown), ``uncertainty`` (same keys),
 ``provenance`` (versions, date, settings, timings, solver), ``convergence`` (the per-mesh
-table). Scaling: strains nominal; ``a``, ``b`` normalised by the tip depth.
+table), ``far_field_response`` (the degree-3 and degree-4 runs behind ``kappa3``, ``lambda4``). Scaling: strains nominal; ``a``, ``b`` normalised by the tip depth.
 
 Integrity: :func:`write` is atomic (a temporary file in the same folder, flushed and
 ``fsync``-ed, then ``os.replace``), so a reader sees the old file or the new one, never a
@@ -69,6 +71,9 @@ SCHEMA = {
     "b": (False, _optional_real(-100.0, 100.0, "a quadrupole strength of order one")),
     "eps_c_energy": (False, lambda v, n: float("nan") if v is None else check_strain(v, n)),
     "tip_pressure_log_coefficient": (False, _optional_real(-100.0, 100.0, "the local solution has -3/2")),
+    "kappa3": (False, _optional_real(-100.0, 100.0, "the h^4 term's crease constant, of order one")),
+    "lambda4": (False, _optional_real(-1000.0, 1000.0, "the h^5 term's crease constant, of order ten")),
+    "far_field_response": (False, _object),
     "uncertainty": (False, check_estimates),
     "provenance": (False, _object),
     "convergence": (False, _table),
@@ -261,7 +266,9 @@ def recompute(quick: bool = False, path=None) -> dict:
             "frictionless active-set contact of the surface with the mirror, damped pseudo-time "
             "nucleation, tip-depth controlled bordered Newton; eps_c from h^2-linear fit of the "
             "branch (value) and from the zero of the excess energy (eps_c_energy); a, b from "
-            "reciprocity integrals against the degree +1/+2 half-space solutions"
+            "reciprocity integrals against the degree +1/+2 half-space solutions; kappa3, lambda4 from the "
+            "odd threshold shift in degree-3 (arc clamped) and degree-4 (arc transparent to the dipole) far "
+            "fields in the unit disc, the disc's own terms removed"
         ),
         "settings": data.pop("settings"),
         "solver": {"linear": "PARDISO (pypardiso) with symmetric scaling, residual check, SuperLU fallback",

@@ -21,7 +21,8 @@ __all__ = ["InnerConstants", "load_cached_constants"]
 
 @dataclass(frozen=True)
 class InnerConstants:
-    """``eps_c`` (critical strain), ``a`` (dipole), ``b`` (quadrupole) and their provenance.
+    """``eps_c`` (critical strain), ``a`` (dipole), ``b`` (quadrupole), ``kappa3``, ``lambda4``
+    (the higher terms' crease constants) and their provenance.
 
     Parameters
     ----------
@@ -31,8 +32,12 @@ class InnerConstants:
         Dipole strength of the scale-free sulcus, ``-10 <= a <= -0.1`` (negative: a sulcus
         relieves the compression; see :mod:`outer.validate`).
     b
-        Quadrupole strength (not used at the order of the theory implemented here; NaN:
-        unknown), ``|b| <= 100`` if given.
+        Quadrupole strength (the ``h**3`` term; NaN: unknown), ``|b| <= 100`` if given.
+    kappa3, lambda4
+        The crease's constants of the ``h**4`` and ``h**5`` terms
+        (:meth:`sulcasym.theory.next_order.NextOrderResult.quartic_term`, ``quintic_term``;
+        :mod:`inner.sulcus.higher_order_constants`); NaN: unknown. ``|kappa3| <= 100``,
+        ``|lambda4| <= 1000`` if given.
     source
         Where the numbers came from (a file path, or ``'user'``).
     uncertainty
@@ -44,12 +49,18 @@ class InnerConstants:
     b: float = float("nan")
     source: str = "user"
     uncertainty: dict = field(default_factory=dict, compare=False)
+    kappa3: float = float("nan")
+    lambda4: float = float("nan")
 
     def __post_init__(self):
         object.__setattr__(self, "eps_c", check_strain(self.eps_c, "InnerConstants.eps_c"))
         object.__setattr__(self, "a", check_dipole(self.a, "InnerConstants.a"))
         object.__setattr__(self, "b", check_real(self.b, "InnerConstants.b", lo=-100.0, hi=100.0,
                                                  allow_nan=True, reason="of order one"))
+        object.__setattr__(self, "kappa3", check_real(self.kappa3, "InnerConstants.kappa3", lo=-100.0, hi=100.0,
+                                                      allow_nan=True, reason="of order one"))
+        object.__setattr__(self, "lambda4", check_real(self.lambda4, "InnerConstants.lambda4", lo=-1000.0,
+                                                       hi=1000.0, allow_nan=True, reason="of order ten"))
         object.__setattr__(self, "source", check_text(self.source, "InnerConstants.source"))
         object.__setattr__(self, "uncertainty",
                            check_estimates(self.uncertainty, "InnerConstants.uncertainty"))
@@ -69,4 +80,5 @@ def load_cached_constants(path=None) -> InnerConstants:
     p = cache.default_path() if path is None else path
     b = data.get("b", math.nan)
     return InnerConstants(eps_c=data["eps_c"], a=data["a"], b=b, source=str(p),
-                          uncertainty=dict(data.get("uncertainty", {})))
+                          uncertainty=dict(data.get("uncertainty", {})),
+                          kappa3=data.get("kappa3", math.nan), lambda4=data.get("lambda4", math.nan))

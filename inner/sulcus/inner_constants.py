@@ -1,5 +1,6 @@
-"""Compute the inner constants ``eps_c``, ``a``, ``b`` and the tip-pressure coefficient ``c``
-with error estimates from a sequence of meshes.
+"""Compute the inner constants ``eps_c``, ``a``, ``b``, the tip-pressure coefficient ``c`` and
+the constants of the ``h**4``, ``h**5`` terms, ``kappa_3`` and ``lambda4``, with error estimates
+from a sequence of meshes.
 
 Scaling: computational unit = domain radius (``R = 1``); tip depths ``h`` are fractions of it,
 so ``R/h`` is the domain size in inner units; multipoles and ``c`` are in inner units.
@@ -24,7 +25,9 @@ Procedure (all bounded, all logged):
    ``b``: reciprocity on annuli ``[rho, 4 rho]`` in the domains ``R/h >= 500``, corrected
    for the post-processing leak of the dipole and extrapolated in ``rho``
    (:mod:`inner.sulcus.quadrupole`; the fixed-annulus values are kept as ``b_fixed_annuli``);
-   ``c``: fit of the element pressures against ``ln |Y|`` near the tip.
+   ``c``: fit of the element pressures against ``ln |Y|`` near the tip;
+6. ``kappa_3``, ``lambda4``: the crease in a degree-3 and a degree-4 far field, with the values
+   of steps 3 and 5 (:mod:`inner.sulcus.higher_order_constants`, its own error estimate).
 
 Error estimates: the finest mesh gives the value; its uncertainty is the largest of (i) the
 change from the next-coarser mesh, (ii) the spread over fit choices and the change from the
@@ -49,6 +52,7 @@ from .domain_correction import corrected_dipole, dirichlet_image_coefficients, e
 from .multipole import dipole_from_energy_slope, fit_multipoles, reciprocity_coefficients, tip_pressure_log_coefficient
 from .quadrupole import extrapolate_quadrupole, quadrupole_by_annulus
 from .domain import SulcusDomain
+from .higher_order_constants import FULL_HIGHER, QUICK_HIGHER, HigherOrderSettings, compute_higher_order_constants
 
 __all__ = ["ComputeSettings", "QUICK", "FULL", "compute_inner_constants"]
 
@@ -71,6 +75,7 @@ class ComputeSettings:
     tip_range: tuple = (1e-3, 1e-1)
     eps_nucleation: float = 0.36
     nucleation_mesh: tuple = (4, 1.5, 1e-3)
+    higher_order: HigherOrderSettings = FULL_HIGHER  # kappa_3, lambda4 (inner.sulcus.higher_order_constants)
 
 
 FULL = ComputeSettings()
@@ -80,6 +85,7 @@ QUICK = ComputeSettings(
     h_min_fit=0.01,
     multipole_depths=(0.02, 0.01),
     quadrupole_depths=(0.002,),
+    higher_order=QUICK_HIGHER,
 )
 
 
@@ -270,13 +276,18 @@ def compute_inner_constants(settings: ComputeSettings = FULL) -> dict:
             abs(fine["tip_pressure_log_coefficient"] - fine["tip_pressure_log_coefficient_lower_half"]),
             abs(fine["tip_pressure_log_coefficient"] - fine["tip_pressure_log_coefficient_upper_half"]))),
     }
+    higher = compute_higher_order_constants(fine["eps_c_branch"], fine["a"], fine["b"], settings.higher_order)
+    unc.update(higher["uncertainty"])
     return {
         "eps_c": fine["eps_c_branch"],
         "eps_c_energy": fine["eps_c_energy"],
         "a": fine["a"],
         "b": fine["b"],
         "tip_pressure_log_coefficient": fine["tip_pressure_log_coefficient"],
+        "kappa3": higher["kappa3"],
+        "lambda4": higher["lambda4"],
         "uncertainty": unc,
+        "far_field_response": higher["table"],
         "convergence": rows,
         "settings": asdict(settings),
         "seconds": time.time() - t0,
