@@ -36,12 +36,13 @@ extensions = [
     "numpydoc",
     "sphinxarg.ext",
     "data_tables",
+    "data_figures",
     "api_pages",
     "notebook_pages",
     "command_output",
 ]
 
-exclude_patterns = ["_build", "data", "figures", "_ext", "**.ipynb_checkpoints", "notebooks/*.py"]
+exclude_patterns = ["_build", "_generated", "data", "figures", "_ext", "**.ipynb_checkpoints", "notebooks/*.py"]
 source_suffix = {".rst": "restructuredtext", ".md": "myst-nb", ".ipynb": "myst-nb"}
 root_doc = "index"
 

@@ -26,7 +26,7 @@ import warnings
 from outer.errors import ParameterError, SulcasymError, convergence_chain
 
 from .. import __version__
-from . import inner, phase_diagram, simulate, sweep, theory, thresholds
+from . import depth, inner, phase_diagram, simulate, sweep, theory, thresholds
 from .common import CliUsageError, Parser, cli_words, emit_error
 
 __all__ = ["main", "build_parser", "COMMANDS"]
@@ -36,7 +36,7 @@ log = logging.getLogger("sulcasym.cli")
 # The command modules import the library inside their run(): `sulcasym --help` and a usage
 # error cost the parser, not the theory (sympy, scipy.sparse) or the FE.
 # the subcommands, in the order of the help text; a new one is one more entry here
-COMMANDS = [thresholds, theory.Alpha, theory.Wavelength, theory.Plot, inner, simulate,
+COMMANDS = [thresholds, theory.Alpha, theory.Wavelength, depth.Depth, theory.Plot, inner, simulate,
             phase_diagram, sweep]
 
 VERBOSE_HELP = "log progress to stderr (also accepted after the subcommand)"

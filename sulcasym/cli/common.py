@@ -45,7 +45,7 @@ OPTIONS = {"L": "--L", "Ls": "--L", "L_min": "--L-min", "L_max": "--L-max", "L_r
            "constants": "--constants", "out": "--out", "points": "--points", "ratios": "--ratios",
            "higher_order": "--higher-order", "quick": "--quick", "workers": "--workers",
            "scheduler": "--scheduler", "spec": "--spec", "stability_every": "--stability-every",
-           "store": "--store", "dry_run": "--dry-run", "loading": "--loading", "material": "--material", "Jm": "--jm", "jm": "--jm", "dashboard": "--dashboard", "next_order": "--next-order"}
+           "store": "--store", "dry_run": "--dry-run", "loading": "--loading", "material": "--material", "Jm": "--jm", "jm": "--jm", "dashboard": "--dashboard", "next_order": "--next-order", "eps": "--eps", "h": "--h"}
 
 
 class CliUsageError(Exception):

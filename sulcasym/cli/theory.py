@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import math
 import sys
 
 from outer.errors import ParameterError
@@ -18,6 +19,11 @@ from .common import (EXIT_NO_SELECTION, PERIOD_RANGE, add_constants, add_problem
 __all__ = ["Alpha", "Wavelength", "Plot"]
 
 PLOT_FORMATS = {"png", "pdf", "svg"}
+#: The law the keys of ``alpha --json --higher-order`` make (docs/next_order.md; the energy route).
+HIGHER_ORDER_LAW = ("eps_0 - eps_c = h_in^2/(2 alpha) + b quadrupole_strain h_in^3 + [cubic_energy_coefficient + "
+                    "(degree3_amplitude/2)(kappa3 + degree3_log_slope ln(1/h))] h^4 + (lambda4 - "
+                    "degree4_log_coefficient ln(1/h)) degree4_amplitude h^5, h_in = h + a surface_shift h_in^2; "
+                    "the branch: eps - eps_c = F + h_in F'(h)/(2 h_in'(h)) with F the right-hand side; for h <= h_max")
 
 
 def _constants_json(c) -> dict:
@@ -52,9 +58,10 @@ class Alpha:
                                  "kappa_energy_route, the depth gauge and the quadrupole terms; "
                                  "about 10 ms a period)")
         parser.add_argument("--higher-order", action="store_true",
-                            help="with --json, slabs only: the next order and the h^4 and h^5 terms' computed parts "
-                                 "per L (cubic_energy_coefficient, degree4_amplitude; about 0.4 s per "
-                                 "L) and their derived log coefficients")
+                            help="with --json, slabs only: the complete law beyond the cubic: the next order and "
+                                 "the h^4 and h^5 terms per L (cubic_energy_coefficient, degree4_amplitude, "
+                                 "surface_shift, quadrupole_strain, h_max; about 0.4 s per L), the derived "
+                                 "log coefficients and the cached kappa3, lambda4 with their uncertainties")
 
     @staticmethod
     def run(args) -> int:
@@ -83,14 +90,24 @@ class Alpha:
                 if args.higher_order:
                     from ..theory.next_order import with_cubic
 
+                    from ..theory.depth import depth_limit
+
                     n = with_cubic(r.next_order, c)
                     row.update({"cubic_energy_coefficient": n.cubic_energy_coefficient,
-                                "degree4_amplitude": n.degree4_amplitude})
+                                "degree4_amplitude": n.degree4_amplitude, "surface_shift": n.surface_shift,
+                                "quadrupole_strain": n.quadrupole_strain, "h_max": depth_limit(r.pattern.L)})
             if args.higher_order:
                 from inner.sulcus.far_field_response import degree3_log_slope, degree4_log_coefficient
 
+                u = c.uncertainty
                 extra = {"degree3_log_slope": degree3_log_slope(c.a, c.eps_c),
-                         "degree4_log_coefficient": degree4_log_coefficient(c.b, c.eps_c)}
+                         "degree4_log_coefficient": degree4_log_coefficient(c.b, c.eps_c),
+                         "kappa3": c.kappa3, "lambda4": c.lambda4,
+                         "uncertainty": {k: u.get(k) for k in ("eps_c", "a", "b", "kappa3", "lambda4")},
+                         "law": HIGHER_ORDER_LAW}
+                if not all(map(math.isfinite, (c.kappa3, c.lambda4))):
+                    extra["notes"] = {"kappa3": f"the inner constants ({c.source}) have no kappa3/lambda4: "
+                                                "recompute them (sulcasym inner --recompute)"}
             emit_json({**_constants_json(c), **growth_json(problem, c.eps_c), **extra, **problem.to_json(),
                        "results": rows}, args)
         elif args.csv:

@@ -61,6 +61,27 @@ class PatternResult:
                                  "beyond the surface strain)", parameter="loading")
         return next_order(p.L, p.support, p.faces, self.constants, alpha=self.alpha)
 
+    @functools.cached_property
+    def crease_law(self):
+        """The law with every computed term (:class:`sulcasym.theory.depth.CreaseLaw`, computed on
+        first use, a fraction of a second): slabs only; needs the cached ``kappa3``, ``lambda4``."""
+        from .depth import crease_law
+
+        if self.pattern.problem.substrate is not None:
+            raise ParameterError("the law beyond the cubic is computed for the slabs (sliding, bonded, free), "
+                                 "not for a film on a substrate", parameter="support")
+        return crease_law(self.next_order, self.constants)
+
+    def depth(self, eps: float):
+        """The crease depth at the strain ``eps``, with its error estimate, and for a subcritical
+        pattern its fold and jump (:meth:`sulcasym.theory.depth.CreaseLaw.depth`)."""
+        return self.crease_law.depth(eps)
+
+    def strain(self, h: float):
+        """The strain at the crease depth ``h``, with its error estimate
+        (:meth:`sulcasym.theory.depth.CreaseLaw.strain`)."""
+        return self.crease_law.strain(h)
+
     @property
     def problem(self) -> Problem:
         """The problem description (support, faces, loading, material)."""

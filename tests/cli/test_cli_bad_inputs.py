@@ -54,6 +54,11 @@ ROWS = [
     (["thresholds", S, "glued", "--L", "1"], "support"),
     (["thresholds", S, "free", S, "bonded", "--L", "1"], "support"),
     (["alpha", S, "sliding", "--L", "1e12"], "L"),
+    (["depth", S, "sliding", "--L", "2", "--eps", "nan"], "eps"),
+    (["depth", S, "sliding", "--L", "2", "--h", "-1"], "h"),
+    (["depth", S, "sliding", "--L", "0", "--h", "0.01"], "L"),
+    (["depth", S, "sliding", "--L", "2", "--eps", "0.353"], "constants"),  # no kappa3 in the file
+    (["depth", S, "substrate", "--substrate-modulus", "2", "--L", "2", "--h", "0.01"], "support"),
     (["alpha", S, "sliding", "--L", "1e-160"], "L"),
     (["alpha", S, "sliding", "--L", "inf"], "L"),
     (["alpha", S, "sliding", "--L", "abc"], "L"),

@@ -54,7 +54,8 @@ RANGES = ["0.5:2:0.5", "2:1:0.5", "1:2:0", "1:2:-1", "1:2", "1:2:3:4", ":", "1:n
 VALID = {"L": ["2", "1.5", "3", "0.8"], "L_min": ["0.5", "1"], "L_max": ["3", "5", "2.5"],
          "substrate_modulus": ["0.5", "2", "5"], "substrate_depth": ["3", "10"], "points": ["5", "20"],
          "ratios": ["0.5", "2", "8"], "eps_c": ["0.35"], "a": ["-1.0", "-1.2"], "l_r": ["0", "0.001"],
-         "stability_every": ["0", "3"], "workers": ["1", "2"], "resolution": ["quick"]}
+         "stability_every": ["0", "3"], "workers": ["1", "2"], "resolution": ["quick"],
+         "eps": ["0.3527", "0.353"], "h": ["0.01", "0.03"]}
 WORDS = ["sliding", "bonded", "free", "substrate", "one", "both", "alpha", "energy", "quick",
          "full", "SLIDING", "x", "", "1"]
 

@@ -4,11 +4,13 @@ The literature values (eps_c ~ 0.354, Hong, Zhao & Suo 2009 / the paper's 35.3%;
 b = 1.21 from the paper) appear here only as test targets with stated tolerances.
 """
 
+import json
 import math
 
 import pytest
 
 from inner import cache
+from outer.errors import ParameterError
 
 
 @pytest.fixture(scope="module")
@@ -51,7 +53,7 @@ def test_quick_recompute_agrees_with_cache(tmp_path, data):
     # the sum of both stated uncertainties (it takes about a minute on 2 cores)
     q = cache.recompute(quick=True, path=tmp_path / "quick.json")
     assert q["provenance"]["seconds"] < 180
-    for key in ("eps_c", "a", "b", "tip_pressure_log_coefficient"):
+    for key in ("eps_c", "a", "b", "tip_pressure_log_coefficient", "kappa3", "lambda4"):
         tol = q["uncertainty"][key] + data["uncertainty"][key]
         assert abs(q[key] - data[key]) <= tol, (key, q[key], data[key], tol)
 
@@ -68,3 +70,14 @@ def test_dipole_from_energy_slope_matches_reciprocity(data):
     h = row["branch"][i]["h"]
     a_ann = [m["a"] for m in row["multipoles"] if m["h"] == h and m["annulus"][0] >= 8]
     assert all(abs(a_k - x) < 0.01 * abs(x) for x in a_ann), (a_k, a_ann)
+
+
+@pytest.mark.parametrize("field,value", [("kappa3", 1e3), ("lambda4", "8.5"), ("kappa3", True)])
+def test_cache_refuses_a_bad_higher_order_constant(tmp_path, data, field, value):
+    # reason: kappa3 and lambda4 are schema fields like the others: out of range, a string or a
+    # bool is refused, naming the file and the field
+    bad = dict(data, **{field: value})
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(bad))
+    with pytest.raises(ParameterError, match=field):
+        cache.load(path)

@@ -1,0 +1,97 @@
+"""The depth law (sulcasym.theory.depth): the branch from the energy route, the inversion, the
+fold and jump of a subcritical pattern, the range and the refusals."""
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from outer.errors import ParameterError
+from sulcasym.constants import load_cached_constants
+from sulcasym.theory import alpha
+
+CASES = [("sliding", 2.0, "one"), ("bonded", 2.0, "one"), ("free", 1.0, "both"), ("free", 2.4, "one")]
+
+
+@pytest.fixture(scope="module")
+def constants():
+    return load_cached_constants()
+
+
+@pytest.mark.parametrize("support,L,faces", CASES)
+def test_depth_inverts_strain(constants, support, L, faces):
+    # reason: depth() bisects the branch 80 times from a 4000-point grid; strain(h) then depth
+    # of that strain must return h to 1e-9 relative (the bisection's floor is far below)
+    r = alpha(L, support, faces, constants)
+    for h in (0.004, 0.02, 0.045):
+        d = r.depth(r.strain(h).eps)
+        cands = [d.h] + ([d.barrier_h] if math.isfinite(d.barrier_h) else [])
+        assert min(abs(x - h) for x in cands) <= 1e-9 * h, (support, L, faces, h, cands)
+
+
+@pytest.mark.parametrize("support,L,faces", CASES)
+def test_two_term_branch_is_the_resummed_next_order(constants, support, L, faces):
+    # reason: the branch rule eps - eps_c = F + h_in F'(h) / (2 h_in'(h)) applied to the two
+    # terms of the energy route must give NextOrderResult.branch_strain(resummed=True),
+    # h_in**2/alpha + (5/2) b Mq h_in**3, derived independently; centred differences with step
+    # 1e-5 h leave a relative error ~1e-10, so 1e-8 of the leading term
+    law = alpha(L, support, faces, constants).crease_law
+    h = np.array([0.003, 0.01, 0.03, 0.05])
+    two = law._branch_of(lambda y: law._terms(y)["leading"] + law._terms(y)["quadrupole"], h)
+    ref = law.next_order.branch_strain(h, 0.0, resummed=True)
+    assert np.allclose(two, ref, rtol=0, atol=1e-8 * np.max(h**2 / abs(law.alpha))), (two, ref)
+
+
+def test_subcritical_fold_and_jump(constants):
+    # reason: the fold is the least strain of the branch (its slope vanishes there, to the grid's
+    # resolution: 4000 points in log h, a step of 0.3%), the jump a root of eps = eps_c; both
+    # lie beyond h = 0.05 for the unsupported slab at L = 2.4 and are flagged so
+    law = alpha(2.4, "free", "one", constants).crease_law
+    f, j = law.fold(), law.jump()
+    assert f is not None and j is not None and f.h < j.h
+    d = 0.003 * f.h
+    slope = (law.branch_strain(np.array([f.h + d])) - law.branch_strain(np.array([f.h - d])))[0] / (2 * d)
+    scale = abs(law.branch_strain(np.array([f.h]))[0] - constants.eps_c) / f.h
+    assert abs(slope) < 0.02 * scale, (slope, scale)
+    assert abs(law.branch_strain(np.array([j.h]))[0] - constants.eps_c) < 1e-12
+    assert not f.within_range and not j.within_range
+    assert alpha(2.0, "sliding", "one", constants).crease_law.fold() is None
+
+
+def test_error_estimate_grows_with_depth(constants):
+    # reason: every part of the estimate is a power h**3 .. h**5 of the depth (or the constants'
+    # spread times such a power), so relative to the leading term it must grow with h
+    law = alpha(2.0, "sliding", "one", constants).crease_law
+    h = np.array([0.005, 0.01, 0.02, 0.04])
+    tr, co = law.errors(h)
+    rel = (tr + co) / (h**2 / law.alpha)
+    assert np.all(np.diff(rel) > 0), rel
+
+
+def test_refusals_name_the_parameter(constants):
+    # reason: beyond the range, below eps_c on a supercritical branch, and constants without
+    # kappa3 are refused with ParameterError naming what to change
+    r = alpha(2.0, "sliding", "one", constants)
+    with pytest.raises(ParameterError, match=r"h <= 0.05") as e:
+        r.strain(0.06)
+    assert e.value.parameter == "h"
+    with pytest.raises(ParameterError, match=r"eps_c") as e:
+        r.depth(constants.eps_c - 1e-4)
+    assert e.value.parameter == "eps"
+    with pytest.raises(ParameterError, match=r"beyond the law's range") as e:
+        r.depth(0.4)
+    assert e.value.parameter == "eps"
+    bare = replace(constants, kappa3=float("nan"))
+    with pytest.raises(ParameterError, match=r"kappa3") as e:
+        _ = alpha(2.0, "sliding", "one", bare).crease_law
+    assert e.value.parameter == "constants"
+    with pytest.raises(ParameterError, match=r"slabs"):
+        _ = alpha(2.0, support=__import__("outer.substrate", fromlist=["Substrate"]).Substrate(2.0),
+                  constants=constants).crease_law
+
+
+def test_narrow_cells_have_a_shorter_range(constants):
+    # reason: the range is min(0.05, L/12) (the FE comparison fails at L = 0.5, where h/L = 0.1)
+    law = alpha(0.5, "sliding", "one", constants).crease_law
+    assert law.h_max == pytest.approx(0.5 / 12, rel=1e-12)
