@@ -132,7 +132,8 @@ constant in that referral, measured with the inner solver in discs whose own ter
 with it transparent to the dipole, about 2.39 at zero amplitude,
 ``validation/inner_degree3_response.py``); the FE's branch
 pairs are consistent with it once an ``h**5`` term is allowed (median 2.09 over 23 pairs; 1.63
-over ``h <= 0.05`` without it; ``validation/degree3_residuals.py``). It is an argument here, not a cached constant.
+over ``h <= 0.05`` without it; ``validation/degree3_residuals.py``). The package caches it with ``lambda4``
+(:mod:`inner.sulcus.higher_order_constants`, ``InnerConstants.kappa3``); :mod:`sulcasym.theory.depth` uses both.
 
 **The degree-4 field: an ``h**5`` term** (docs/next_order.md, "The degree-4 field"). The
 degree-4 part of the dipoles' regular field, ``S_4 h**2 F_4`` (:attr:`NextOrderResult.degree4_amplitude`,
