@@ -201,20 +201,30 @@ def pressure_at(dom: Domain, z: np.ndarray, pts: np.ndarray) -> np.ndarray:
     return pe[:, 0] + pe[:, 1] * (pts[0] - cent[0]) / hk + pe[:, 2] * (pts[1] - cent[1]) / hk
 
 
-def transfer(state: State, src: Domain, dst: Domain, centroids, gap_tol) -> tuple[np.ndarray, np.ndarray]:
+def transfer(state: State, src: Domain, dst: Domain, centroids, gap_tol,
+             scaling=None) -> tuple[np.ndarray, np.ndarray]:
     """Interpolate a state to another mesh of the same problem (module notes).
 
     ``centroids`` are the points of ``dst``'s elements where the source pressure is read, and
     ``gap_tol`` the gap (array over the contact nodes, or scalar) below which a contact node
-    starts active. Returns ``(z, active)`` on ``dst``.
+    starts active. ``scaling(X)``, if given, returns ``(P, f)``: the points of ``src`` where
+    the points ``X`` of ``dst`` read the state and the factor of the displacement perturbation
+    there (a crease scaled about its tip: ``P = X / rho``, ``f = rho``). Returns ``(z,
+    active)`` on ``dst``.
     """
     eps = state.eps
     ws = src.space.u_of(state.z - src.reference_field(eps))
     X = dst.space.node_x
-    wd = src.interpolate(ws, X)
+    if scaling is None:
+        wd = src.interpolate(ws, X)
+        pc = pressure_at(src, state.z, centroids)
+    else:
+        P, f = scaling(X)
+        wd = f * src.interpolate(ws, P)
+        pc = pressure_at(src, state.z, scaling(np.asarray(centroids))[0])
     z = dst.reference_field(eps)
     z[: dst.space.n_u] += wd.T.ravel()
-    z[dst.space.p_dofs[:, 0]] = pressure_at(src, state.z, centroids)
+    z[dst.space.p_dofs[:, 0]] = pc
     cs = dst.contact
     gap = cs.gap(X[0][cs.nodes] + z[2 * cs.nodes], eps)
     return z, gap < gap_tol

@@ -69,14 +69,32 @@ class SlabBranchPoint(BranchPoint):
     newton_floor: bool = False  # the solve was accepted at the residual's floor (inner.core.newton)
 
 
-def transfer(state: CellState, src: SlabCell, dst: SlabCell) -> CellState:
+def transfer(state: CellState, src: SlabCell, dst: SlabCell, depth: float | None = None) -> CellState:
     """Interpolate a state to another cell mesh (:func:`inner.core.continuation.transfer`): the
     pressure is read at the element centroids, and a contact node starts active if its gap is
-    below ``1e-9``."""
+    below ``1e-9``. With ``depth``, the crease is scaled to that tip depth as it is
+    transferred (:func:`crease_scaling`)."""
     s = dst.space
     xc = np.einsum("ieq,eq->ie", s.xq, s.dx) / s.elem_area
-    z, active = transfer_state(state, src, dst, centroids=xc, gap_tol=1e-9)
+    scaling = None if depth is None else crease_scaling(dst, float(depth) / src.h(state))
+    z, active = transfer_state(state, src, dst, centroids=xc, gap_tol=1e-9, scaling=scaling)
     return CellState(z, state.eps, active)
+
+
+def crease_scaling(cell: SlabCell, rho: float):
+    """The scaling of :func:`inner.core.continuation.transfer` that makes the crease(s) of a
+    state ``rho`` times deeper: ``X -> C + (X - C) / rho`` about the nearer crease point ``C``
+    (the top one; for ``faces='both'`` also the bottom one, whose sulcus is the top one's
+    image), the perturbation times ``rho``; source points outside the cell read its nearest
+    point."""
+    corners = [np.array([0.0, 0.0])] + ([np.array([cell.w, -1.0])] if cell.faces == "both" else [])
+    lo, hi = cell.fe_mesh.p.min(axis=1)[:, None], cell.fe_mesh.p.max(axis=1)[:, None]
+
+    def scaling(X):
+        d = np.stack([np.hypot(X[0] - c[0], X[1] - c[1]) for c in corners])
+        C = np.stack(corners, axis=1)[:, np.argmin(d, axis=0)]
+        return np.clip(C + (X - C) / rho, lo, hi), rho
+    return scaling
 
 
 def branch_point(cell: SlabCell, st: CellState, seconds: float = 0.0, stability: bool = False) -> SlabBranchPoint:
@@ -94,17 +112,21 @@ def branch_point(cell: SlabCell, st: CellState, seconds: float = 0.0, stability:
 
 
 def trace_depths(cell: SlabCell, st: CellState, depths, stab_every: int = 0, progress=None,
-                 max_halvings: int = 5, strict: bool = True, stop=None):
-    """Tip-depth continuation through ``depths`` from the converged state ``st``.
+                 max_halvings: int = 5, strict: bool = True, stop=None, prev: CellState | None = None,
+                 predictor=None):
+    """Tip-depth continuation through ``depths`` from the converged state ``st`` (and
+    ``prev``, a converged state at another depth, if there is one).
 
-    Secant predictor, step halving on failure: at most ``max_halvings`` failures between two
-    consecutive entries of ``depths`` (the count is reset only when an entry of ``depths`` is
-    reached, so an approach to a limit point cannot go on forever); then raise, or with
-    ``strict=False`` stop and report. ``stop(point, state)`` returning True ends the trace
-    after that point. Returns ``(points, states)``.
+    ``predictor(st, prev, h)`` gives the first guess at depth ``h`` (``prev`` may be None) or
+    None; then, and by default, the secant of the last two states (without ``prev``: the
+    perturbation scaled by the depth ratio). A crease's branch uses the self-similar predictor
+    (:class:`inner.slab.similarity.SimilarityPredictor`). Step halving on failure: at most
+    ``max_halvings`` failures between two consecutive entries of ``depths`` (the count is reset
+    only when an entry of ``depths`` is reached, so an approach to a limit point cannot go on
+    forever); then raise, or with ``strict=False`` stop and report. ``stop(point, state)``
+    returning True ends the trace after that point. Returns ``(points, states)``.
     """
     out_p, out_s = [], []
-    prev = None
     targets = list(depths)
     n_grid = len(targets)
     opt = NewtonOptions(max_iter=25)
@@ -114,7 +136,12 @@ def trace_depths(cell: SlabCell, st: CellState, depths, stab_every: int = 0, pro
         t0 = time.perf_counter()
         guess = st
         hc = cell.h(st)
-        if prev is not None and abs(hc - cell.h(prev)) > 0:
+        if prev is not None and abs(hc - cell.h(prev)) == 0:
+            prev = None
+        predicted = predictor(st, prev, h) if predictor is not None else None
+        if predicted is not None:
+            guess = predicted
+        elif prev is not None:
             t = (h - hc) / (hc - cell.h(prev))
             guess = CellState(st.z + t * (st.z - prev.z), st.eps + t * (st.eps - prev.eps), st.active)
         elif hc > 0:  # no secant yet: scale the perturbation (pinning the tip alone inverts tiny elements)

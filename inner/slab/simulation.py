@@ -25,8 +25,9 @@ from outer.validate import (check_bending_length, check_callable, check_flag, ch
                             check_tip_depth, check_tip_element)
 
 from .cell import CellState, SlabCell
-from .branch import AlphaFit, fit_alpha, fit_alpha_energy, nucleate, trace_depths, transfer
+from .branch import AlphaFit, branch_point, fit_alpha, fit_alpha_energy, nucleate, trace_depths, transfer
 from .mesh import SlabMeshSpec
+from .similarity import SimilarityPredictor
 from ..core.newton import NewtonOptions
 
 __all__ = ["SimulationSpec", "SimulationResult", "simulate"]
@@ -151,11 +152,16 @@ class SimulationSpec:
         """Tip depths ``q**-k`` commensurate with the fine mesh (``q`` its ring ratio), from
         half the fit range's lower end to ``h_max``: the mesh seen from the tip is then the
         same at every point, so the discretisation error of the crease is a constant offset
-        of ``eps`` rather than noise in ``h`` (see :mod:`inner.slab.mesh`)."""
+        of ``eps`` rather than noise in ``h`` (see :mod:`inner.slab.mesh`). Beyond 1.5 times
+        the fit range's upper end (the deep part of the bifurcation diagram, which no fit
+        uses) every other depth from the deepest: steps of ``q**2``."""
         q = self.fine_mesh().ratio
         k_hi = int(np.floor(np.log(2.0 / self.fit_range[0]) / np.log(q)))
         k_lo = int(np.ceil(np.log(1.0 / self.h_max) / np.log(q)))
-        return q ** -np.arange(k_lo, k_hi + 1, dtype=float)
+        k = np.arange(k_lo, k_hi + 1)
+        k_deep = int(np.ceil(np.log(1.0 / (1.5 * self.fit_range[1])) / np.log(q)))  # first q**-k <= 1.5 h_hi
+        k = k[(k >= k_deep) | ((k - k_lo) % 2 == 0)]
+        return q ** -k.astype(float)
 
 
 @dataclass
@@ -232,13 +238,22 @@ def simulate(spec: SimulationSpec, progress=None, on_point=None) -> SimulationRe
         f"smallest element {fine.space.elem_h.min():.2e})")
     grid = spec.depth_grid()
     i0 = int(np.argmin(np.abs(np.log(grid / h0))))
-    st = _switch_on_bending(spec, transfer(st, coarse, fine), h0, fine, say)
-    down_p, down_s = trace_depths(fine, st, grid[i0:], spec.stability_every, say,
-                                  stop=lambda p, st: tap(p) and False)
-    start = next(st for p, st in zip(down_p, down_s) if abs(p.h - grid[i0]) < 1e-12 * grid[i0])
+    # the transferred crease converged directly at the nearest grid depth (the continuation's
+    # steps are then powers of the ring ratio from the start: inner.slab.similarity)
+    t0 = time.perf_counter()
+    start = _switch_on_bending(spec, transfer(st, coarse, fine, depth=float(grid[i0])), float(grid[i0]), fine, say)
+    first = branch_point(fine, start, time.perf_counter() - t0, spec.stability_every > 0)
+    say(f"h={first.h:.5f} eps={first.eps:.6f} dE={first.energy_excess:.3e} its={first.iterations}")
+    tap(first)
+    predictor = SimilarityPredictor(fine)
+    down_p, down_s = trace_depths(fine, start, grid[i0 + 1:], spec.stability_every, say,
+                                  stop=lambda p, st: tap(p) and False, predictor=predictor)
+    down_p, down_s = [first] + down_p, [start] + down_s
     eps_max = eps_biot()  # beyond Biot's strain the flat reference itself is unstable
+    below = next((st for p, st in zip(down_p, down_s) if p.h < grid[i0] * (1 - 1e-12)), None)
     up_p, up_s = trace_depths(fine, start, grid[:i0][::-1], spec.stability_every, say, strict=False,
-                              stop=lambda p, st: tap(p) or p.eps >= eps_max)
+                              stop=lambda p, st: tap(p) or p.eps >= eps_max, prev=below,
+                              predictor=predictor)
     pts = down_p[::-1] + up_p
     sts = down_s[::-1] + up_s
     on_grid = [p for p in pts if np.min(np.abs(np.log(grid / p.h))) < 1e-9]
