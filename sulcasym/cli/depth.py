@@ -39,7 +39,7 @@ class Depth:
         which.add_argument("--eps", type=checked_type(lambda v: check_strain(v, "eps"), "real"), default=None,
                            help="the applied nominal strain, 0 < eps < eps_B: give the crease depth there")
         which.add_argument("--h", type=checked_type(lambda v: _positive_depth(v), "real"), default=None,
-                           help="the crease-tip depth in slab thicknesses, 0 < h <= 0.05 (min(0.05, L/12)): "
+                           help="the crease-tip depth in slab thicknesses, 0 < h <= 0.05 (min(0.05, L/18)): "
                                 "give the strain there")
         add_constants(parser)
         parser.add_argument("--json", action="store_true", help="print JSON")

@@ -24,8 +24,11 @@ and ``(5/2) b Mq``). :meth:`CreaseLaw.strain` evaluates it; :meth:`CreaseLaw.dep
 
 **Error estimate** (in the strain, then divided by ``|d eps/dh|`` for the depth): the size of
 the last term kept (the ``h**5`` term, ``|(1 + 5/2) (lambda4 - l4 ln(1/h)) S_4 h**5|`` on the
-branch; where ``S_4`` nearly vanishes, narrow cells, the ``h**4`` term times ``h/l``, ``l =
-min(L/2, 1)`` the length of the regular field's Taylor series, if that is larger) and of the
+branch; where ``S_4`` nearly vanishes, narrow cells, the ``h**4`` term's size times ``h/l``, ``l =
+min(L/2, 1)`` the length of the regular field's Taylor series, if that is larger; the size is
+that of its parts, ``(|S_3/2| (|kappa_3| + |c1| ln(1/h)) + |C_J|) h**4``, not of their sum, which
+passes through zero near ``h/L = 0.06`` in narrow cells while the finite elements' residual does
+not) and of the
 largest term left out, the outer problem's strain dependence (``|A'| h**2 / 2`` of ``eps_0 -
 eps_c``, ``|A'| h**2`` of the branch's; large for the unsupported slab near its flexural
 mode, ``|A'| ~ 90 - 190`` at ``L = 2.4``, :meth:`~sulcasym.theory.next_order.NextOrderResult.energy_zero_strain`), plus the spread of the constants: ``b``, ``kappa_3`` and ``lambda4`` moved by their
@@ -37,9 +40,11 @@ threshold against the same ``eps_c`` leaves it out.
 
 **Range.** The finite elements of the whole cell (docs/next_order.md, "Beyond the cubic", "Out
 of sample") bear the law out to about 4% of ``h**2/|alpha|`` for ``h <= 0.05`` in every support
-and face case at ``L >= 1`` and to 8.4% at sliding ``L = 0.6``; it fails at ``L = 0.5`` (12%),
-where ``h/L`` reaches 0.1 at ``h = 0.05``. :func:`depth_limit` is ``min(0.05, L/12)``. Strains and
-depths beyond it are refused, naming it.
+and face case at ``L >= 1``. In narrow cells the bottom is out of reach and the law's residual is
+a function of ``h/L`` alone (docs/next_order.md, "Narrow cells and the film near the pole"):
+sliding ``L = 0.5``, 0.6, 0.75 and 1 collapse onto one curve, which reaches 4% of
+``h**2/|alpha|`` at ``h/L = 0.056`` and grows as ``(h/L)**2`` beyond. :func:`depth_limit` is
+``min(0.05, L/18)``. Strains and depths beyond it are refused, naming it.
 
 **Subcritical patterns** (``alpha < 0``): the branch falls below ``eps_c`` and turns at the fold
 ``(h_f, eps_f)`` (:meth:`CreaseLaw.fold`, the least strain a crease exists at); for ``eps_f < eps
@@ -61,18 +66,21 @@ from outer.validate import check_real, check_strain
 from ..constants import InnerConstants
 from .next_order import NextOrderResult
 
-__all__ = ["H_MAX", "depth_limit", "CreaseLaw", "StrainResult", "DepthResult", "Turning", "crease_law",
+__all__ = ["H_MAX", "H_OVER_L_MAX", "depth_limit", "CreaseLaw", "StrainResult", "DepthResult", "Turning", "crease_law",
            "EnergyRouteCheck", "energy_route_check", "record_check"]
 
 #: The depth up to which the finite elements bear out the law with every computed term (module notes).
 H_MAX = 0.05
+#: The largest ``h/L`` of the law's range in narrow cells, where its residual is a function of ``h/L``
+#: (module notes, "Range"; ``validation/narrow_cell_range.py``).
+H_OVER_L_MAX = 1.0 / 18.0
 #: The deepest state searched for a fold or a jump (reported beyond the range, never used in it).
 H_SEARCH = 0.3
 
 
 def depth_limit(L: float) -> float:
-    """``min(0.05, L/12)``: the law's range in depth for the period ``L`` (module notes)."""
-    return min(H_MAX, L / 12.0)
+    """``min(0.05, L/18)``: the law's range in depth for the period ``L`` (module notes)."""
+    return min(H_MAX, H_OVER_L_MAX * L)
 
 
 @dataclass(frozen=True)
@@ -166,6 +174,14 @@ class CreaseLaw:
         return {"leading": x**2 / (2.0 * n.alpha), "quadrupole": b * n.quadrupole_strain * x**3,
                 "h4": n.quartic_term(h, kappa3, self.c1), "h5": n.quintic_term(h, lambda4, l4)}
 
+    def _quartic_size(self, h) -> np.ndarray:
+        """The ``h**4`` term's size from its parts, ``(|S_3/2| (|kappa_3| + |c1| ln(1/h)) + |C_J|)
+        h**4``: the scale of the next term in narrow cells (module notes, "Error estimate")."""
+        n, c = self.next_order, self.constants
+        h = np.asarray(h, dtype=float)
+        return (0.5 * abs(n.degree3_amplitude) * (abs(c.kappa3) + abs(self.c1) * np.log(1.0 / h))
+                + abs(n.cubic_energy_coefficient)) * h**4
+
     def _F(self, h, **k) -> np.ndarray:
         return sum(self._terms(h, **k).values())
 
@@ -192,8 +208,7 @@ class CreaseLaw:
         c, u = self.constants, self.constants.uncertainty
         op = (lambda f: self._branch_of(f, h)) if route == "branch" else (lambda f: f(h))
         ell = min(0.5 * self.next_order.pattern.L, 1.0)
-        trunc = np.maximum(np.abs(op(lambda y: self._terms(y)["h5"])),
-                           np.abs(op(lambda y: self._terms(y)["h4"])) * h / ell)
+        trunc = np.maximum(np.abs(op(lambda y: self._terms(y)["h5"])), np.abs(op(self._quartic_size)) * h / ell)
         # the outer problem's strain dependence, not kept: delta (1 - A' h**2 / 2) on the energy
         # route, delta (1 - A' h**2) on the branch (NextOrderResult.energy_zero_strain)
         share = 1.0 if route == "branch" else 0.5

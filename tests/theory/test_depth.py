@@ -10,6 +10,7 @@ import pytest
 from outer.errors import ParameterError
 from sulcasym.constants import load_cached_constants
 from sulcasym.theory import alpha
+from sulcasym.theory.depth import depth_limit
 
 CASES = [("sliding", 2.0, "one"), ("bonded", 2.0, "one"), ("free", 1.0, "both"), ("free", 2.4, "one")]
 
@@ -92,6 +93,26 @@ def test_refusals_name_the_parameter(constants):
 
 
 def test_narrow_cells_have_a_shorter_range(constants):
-    # reason: the range is min(0.05, L/12) (the FE comparison fails at L = 0.5, where h/L = 0.1)
+    # reason: the range is min(0.05, L/18): in narrow cells the FE residual is a function of h/L
+    # and reaches 4% of h^2/|alpha| at h/L = 0.056 (docs/data/next_order/narrow_cells.md); the
+    # switch to h <= 0.05 is at L = 0.9 (exact arithmetic, 1e-12)
     law = alpha(0.5, "sliding", "one", constants).crease_law
-    assert law.h_max == pytest.approx(0.5 / 12, rel=1e-12)
+    assert law.h_max == pytest.approx(0.5 / 18, rel=1e-12)
+    assert depth_limit(0.9) == pytest.approx(0.05, rel=1e-12) and depth_limit(1.0) == 0.05
+    with pytest.raises(ParameterError, match=r"h <= 0.0277778 at L = 0.5"):
+        law.strain(0.03)
+
+
+def test_narrow_cell_estimate_is_not_cancelled(constants):
+    # reason: at L = 0.5 the h^4 term's parts cancel (its sum changes sign between h = 0.03 and
+    # 0.04, h/L = 0.06 .. 0.08), the finite elements' residual does not; the estimate uses the
+    # parts' size, so it is at least h/l (l = L/2) times the largest part at every depth
+    # (1e-9: the same arithmetic)
+    law = alpha(0.5, "sliding", "one", constants).crease_law
+    n, c = law.next_order, constants
+    h = np.geomspace(0.005, 0.05, 40)
+    quartic = n.quartic_term(h, c.kappa3, law.c1)
+    assert quartic[0] > 0 > quartic[-1]
+    tr, _ = law.errors(h, route="energy")
+    largest_part = max(abs(n.cubic_energy_coefficient), 0.5 * abs(n.degree3_amplitude) * abs(c.kappa3)) * h**4
+    assert np.all(tr >= largest_part * h / (0.5 * n.pattern.L) * (1 - 1e-9))
