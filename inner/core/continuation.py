@@ -22,7 +22,9 @@ centroids; the contact set starts from the gaps.
 *Energy slope* (envelope theorem): with all constraints held, ``dPi/d eps = R(z) . d`` where
 ``d`` moves the prescribed values with ``eps`` (Dirichlet dofs and active contact dofs on
 moving planes); at equilibrium only those rows of ``R`` are nonzero, so no extra solve is
-needed. The flat state's slope is subtracted to give ``d(Delta E)/d eps``.
+needed. Where ``eps`` enters the energy itself (a reference that moves with it,
+:class:`inner.core.neohooke.MovingReference`) its partial derivative at fixed ``z`` is added.
+The flat state's slope is subtracted to give ``d(Delta E)/d eps``.
 """
 
 from __future__ import annotations
@@ -249,4 +251,6 @@ def energy_strain_derivative(dom: Domain, state: State) -> float:
     zr = dom.reference_field(state.eps)
     dr = np.zeros(dom.space.n)
     dr[dd] = d[dd]
-    return float(dom.model.residual(state.z) @ d - dom.model.residual(zr) @ dr)
+    m, e = dom.model, state.eps  # the equations' own dependence on eps (a moving reference), if any
+    return float(m.residual(state.z, e) @ d + m.strain_energy(state.z, e)
+                 - m.residual(zr, e) @ dr - m.strain_energy(zr, e))

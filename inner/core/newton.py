@@ -262,9 +262,9 @@ class _Equations:
             z[self.depth_dof] = self.depth_value
         return z
 
-    def residual(self, z: np.ndarray) -> np.ndarray:
-        """``R(z) - f``, plus ``eta L (u - u_prev)`` when damped."""
-        r = self.model.residual(z) - self.load
+    def residual(self, z: np.ndarray, eps: float) -> np.ndarray:
+        """``R(z; eps) - f``, plus ``eta L (u - u_prev)`` when damped."""
+        r = self.model.residual(z, eps) - self.load
         if self.damped:
             r = r + self.eta * (self.laplacian @ (z - self.z_prev))
         return r
@@ -314,9 +314,9 @@ class _Equations:
             d[self.depth_dof] = 0.0
         return d
 
-    def tangent(self, z: np.ndarray):
+    def tangent(self, z: np.ndarray, eps: float):
         """The tangent of :meth:`residual` (the damping added to the same sparsity pattern)."""
-        K = self.model.tangent(z)
+        K = self.model.tangent(z, eps)
         if self.damped:  # same fixed pattern: add data (a sparse sum would drop explicit zeros)
             K.data += self.eta * self.laplacian.data
         return K
@@ -331,7 +331,10 @@ class _Equations:
             return dz, 0.0
         j = self.depth_dof
         d = self.direction(eps, active)
-        Kd = K @ d
+        Kd = K @ d  # dR/d eps along d, plus the equations' own dependence on eps (if any)
+        explicit = self.model.strain_residual(z, eps)
+        if explicit is not None:
+            Kd = Kd + explicit
         Kdf = Kd.copy()
         Kdf[fixed] = 0.0
         ab = solver.solve(np.column_stack([-rf, -Kdf]))
@@ -374,7 +377,7 @@ def _update_active(eq: _Equations, s: _Iterate, r: np.ndarray, watch: FloorWatch
             raise ConvergenceError("contact active set does not settle", history)
         s.active = new_active
         s.z = eq.enforce(s.z, s.eps, s.active)
-        r = eq.residual(s.z)
+        r = eq.residual(s.z, s.eps)
         s.inc = np.inf
         watch.reset()
     return r
@@ -417,7 +420,7 @@ def _newton_step(eq: _Equations, s: _Iterate, solver: LinearSolver, r: np.ndarra
     unchanged since the last factorisation, the previous tangent and factors are reused; the
     error, ``|dz| |z_k - z_(k-1)|``, is far below the tolerances (docs/performance.md, R2)."""
     if not (chord and np.isfinite(s.inc) and s.K is not None):
-        s.K = eq.tangent(s.z)
+        s.K = eq.tangent(s.z, s.eps)
         solver.factorize(eq.model.pattern.constrain(s.K, fixed))
     return eq.step(s.K, solver, r, rf, fixed, s.z, s.eps, s.active)
 
@@ -435,7 +438,7 @@ def _line_search(eq: _Equations, s: _Iterate, dz: np.ndarray, deps: float, fixed
         zt = eq.enforce(z + alpha * dz, et, active)
 
         def merit_of():
-            last_trial["r"] = eq.residual(zt)
+            last_trial["r"] = eq.residual(zt, et)
             return eq.measure(last_trial["r"], fixed, zt, et)[2]
         return zt, et, eq.model.min_det(zt), merit_of
 
@@ -451,9 +454,9 @@ def _result(eq: _Equations, s: _Iterate, iterations: int, history: list, r: np.n
     """The :class:`NewtonResult` of the accepted state ``s`` with residual ``r``: the energy
     with the load's potential, the contact forces from the undamped equations."""
     gap = eq.gap(s.z, s.eps)
-    energy = eq.model.energy(s.z) - (float(np.dot(eq.load, s.z)) if eq.cons.load is not None else 0.0)
+    energy = eq.model.energy(s.z, s.eps) - (float(np.dot(eq.load, s.z)) if eq.cons.load is not None else 0.0)
     if eq.damped:  # the reactions of the undamped equations
-        r = eq.model.residual(s.z) - eq.load
+        r = eq.model.residual(s.z, s.eps) - eq.load
     return NewtonResult(z=s.z, eps=float(s.eps), active=s.active, iterations=iterations, history=history,
                         energy=energy, max_penetration=float(max(0.0, -gap.min())) if gap.size else 0.0,
                         contact_force=np.where(s.active, eq.contact.sign * r[eq.cdofs], 0.0), floor=floor)
@@ -497,7 +500,7 @@ def newton(model: NeoHookeMixed, cons: Constraints, z0: np.ndarray, eps: float,
     s = _Iterate(z=eq.enforce(np.array(z0, dtype=float), eps, active), eps=eps, active=active)
     history, watch, floor = [], FloorWatch(options), False
     for it in range(options.max_iter + 1):
-        r = _update_active(eq, s, s.r if s.r is not None else eq.residual(s.z), watch, options, history)
+        r = _update_active(eq, s, s.r if s.r is not None else eq.residual(s.z, s.eps), watch, options, history)
         fixed = eq.fixed(s.active)
         rf, res, merit = eq.measure(r, fixed, s.z, s.eps)
         _record(history, it, res, s, label)

@@ -89,6 +89,7 @@ def crease_scaling(cell: SlabCell, rho: float):
     point."""
     corners = [np.array([0.0, 0.0])] + ([np.array([cell.w, -1.0])] if cell.faces == "both" else [])
     lo, hi = cell.fe_mesh.p.min(axis=1)[:, None], cell.fe_mesh.p.max(axis=1)[:, None]
+    lo, hi = lo + 1e-12 * (hi - lo), hi - 1e-12 * (hi - lo)  # strictly inside: the finder needs it
 
     def scaling(X):
         d = np.stack([np.hypot(X[0] - c[0], X[1] - c[1]) for c in corners])

@@ -40,7 +40,7 @@ from outer.pattern import Pattern
 from .bending import SurfaceBending
 from ..core.continuation import (State, energy_strain_derivative, face_pressure_load, homogeneous_constraints,
                                  homogeneous_direction, homogeneous_field)
-from ..core.neohooke import NeoHookeMixed
+from ..core.neohooke import MovingReference, NeoHookeMixed
 from ..core.newton import Constraints, ContactSet, NewtonOptions, newton
 from .mesh import SlabMeshSpec, slab_cell_mesh
 
@@ -70,6 +70,17 @@ class SlabCell:
     l_r
         Surface bending regularisation length (:mod:`inner.slab.bending`) on the traction-free faces
         (the top, and the bottom of a free slab); 0 for none (the mesh alone regularises).
+    substrate
+        ``(R, D)``: the slab is a film bonded to a substrate layer of modulus ratio ``R`` and
+        depth ``D`` on a rigid base (``support='bonded'``, ``faces='one'``).
+    growth
+        With a substrate: ``None`` (film and substrate compressed together by ``eps``), or the
+        film strain ``eps_D`` at which the substrate's depth is ``D``: the film grows by ``g =
+        1/(1 - eps)`` on an unstressed substrate (:mod:`outer.growth`). Lengths are then by the
+        grown film's thickness and the cell is meshed in the grown film's frame, where the
+        substrate's stress-free state is ``Y = A(eps) X`` (a moving reference,
+        :class:`inner.core.neohooke.MovingReference`, with the base pressure ``p = R``): its
+        depth ``D (1 - eps_D) / (1 - eps)`` equals ``D`` at ``eps_D``.
     """
 
     support: str
@@ -78,6 +89,7 @@ class SlabCell:
     contact_reach: float = 0.5
     l_r: float = 0.0
     substrate: tuple | None = None  # (R, D): the slab is a film on a substrate, bonded base
+    growth: float | None = None  # eps_D: the film grows on an unstressed substrate (see above)
     space: MixedSpace = field(init=False, repr=False)
 
     def __post_init__(self):
@@ -85,14 +97,19 @@ class SlabCell:
         self.L = float(self.mesh.L)
         self.w = 0.5 * self.L
         self.fe_mesh = slab_cell_mesh(self.mesh)
-        modulus = None
+        modulus = reference = None
+        if self.growth is not None and self.substrate is None:
+            raise ParameterError("growth needs a substrate: a film grows on a substrate")
         if self.substrate is not None:  # film on a substrate layer (outer.substrate_fe)
             from outer.substrate_fe import element_modulus, with_substrate
 
             if self.support != "bonded" or self.faces != "one":
                 raise ParameterError("a substrate needs support='bonded' (its base) and faces='one'")
-            self.fe_mesh = with_substrate(self.fe_mesh, self.substrate[1])
+            depth = self.substrate[1] * (1.0 if self.growth is None else 1.0 - self.growth)
+            self.fe_mesh = with_substrate(self.fe_mesh, depth)
             modulus = element_modulus(self.fe_mesh, self.substrate[0])
+            if self.growth is not None:
+                reference = MovingReference(self.fe_mesh.p[1, self.fe_mesh.t].mean(axis=0) < -1.0)
         self.space = s = MixedSpace(self.fe_mesh)
         X = s.node_x
         nodes = {k: s.boundary_nodes(k) for k in ("mirror0", "mirror1", "top", "bottom")}
@@ -104,7 +121,7 @@ class SlabCell:
             free = ["top"] + (["bottom"] if self.support == "free" else [])
             faces = tuple(nodes[k][np.argsort(X[0, nodes[k]])] for k in free)
             bending = SurfaceBending(self.l_r, faces, X, s.n)
-        self.model = NeoHookeMixed(s, bending, modulus)
+        self.model = NeoHookeMixed(s, bending, modulus, reference)
         self.solver = LinearSolver(matching=True)  # measured faster here (outer.fe.linear)
         self.laplacian = self.model.laplacian()
         tip = np.flatnonzero((np.abs(X[0]) < 1e-14) & (np.abs(X[1]) < 1e-14))
@@ -141,15 +158,22 @@ class SlabCell:
         return self.space.n
 
     def reference_field(self, eps: float) -> np.ndarray:
-        """The homogeneous state ``x_r = A X``, ``p = lam**-2``."""
+        """The homogeneous state ``x_r = A X``, ``p = lam**-2`` (times each material's modulus;
+        a grown film's substrate is unstressed there: ``p = R``)."""
         z = homogeneous_field(self.space, eps)
-        z[self.space.p_dofs[:, 0]] *= self.model.mu  # each material its own base pressure
+        p0 = self.space.p_dofs[:, 0]
+        z[p0] *= self.model.mu  # each material its own base pressure
+        if self.model.reference is not None:
+            z[p0[self.model.reference.elements]] = self.model.mu[self.model.reference.elements]
         return z
 
     def direction(self, eps: float) -> np.ndarray:
         """``d z_r / d eps``."""
         d = homogeneous_direction(self.space, eps)
-        d[self.space.p_dofs[:, 0]] *= self.model.mu
+        p0 = self.space.p_dofs[:, 0]
+        d[p0] *= self.model.mu
+        if self.model.reference is not None:
+            d[p0[self.model.reference.elements]] = 0.0
         return d
 
     def constraints(self, load: np.ndarray | None = None) -> Constraints:
@@ -193,7 +217,7 @@ class SlabCell:
     def energy_density_excess(self, state: CellState) -> np.ndarray:
         """``W(F_s) - W(F_r)`` at the quadrature points (the constraint term vanishes weakly)."""
         m = self.model
-        return m.energy_density(state.z) - m.energy_density(self.reference_field(state.eps))
+        return m.energy_density(state.z, state.eps) - m.energy_density(self.reference_field(state.eps), state.eps)
 
     def energy_excess(self, state: CellState) -> float:
         """``Delta E = Pi[z_s] - Pi[z_r]`` per cell (pointwise bulk difference, no cancellation,
@@ -264,4 +288,4 @@ class SlabCell:
 
         s = self.space
         fixed = np.concatenate([self.dirichlet, 2 * self.contact.nodes[state.active]])
-        return count_unstable_modes(self.model.tangent(state.z), s.p_dofs.ravel(), fixed)
+        return count_unstable_modes(self.model.tangent(state.z, state.eps), s.p_dofs.ravel(), fixed)

@@ -19,7 +19,7 @@ import numpy as np
 from outer.biot import eps_biot
 from outer.errors import ConvergenceError, ParameterError
 from outer.pattern import Pattern
-from outer.validate import (check_bending_length, check_callable, check_flag, check_instance, check_int,
+from outer.validate import (check_bending_length, check_callable, check_choice, check_flag, check_instance, check_int,
                             check_modulus_ratio, check_real, check_segments, check_sequence,
                             check_simulation_period, check_strain, check_substrate_depth,
                             check_tip_depth, check_tip_element)
@@ -67,6 +67,17 @@ class SimulationSpec:
     l_r
         Surface bending regularisation length (:mod:`inner.slab.bending`; 0: none, the mesh alone
         regularises the fold).
+    substrate
+        ``(R, D)``: a film on a substrate layer on a rigid base (``support='bonded'``,
+        ``faces='one'``).
+    loading
+        ``'compression'`` or, with a substrate, ``'growth'``: the film grows by ``g = 1/(1 -
+        eps)`` on an unstressed substrate (:class:`inner.slab.cell.SlabCell`); ``eps`` is then
+        the film's strain and lengths are by the grown film's thickness.
+    depth_strain
+        ``'growth'`` only (and needed there): the film strain at which the substrate's depth
+        is ``D`` (the cell is meshed in the grown film's frame, in which the unstressed
+        substrate's depth is ``D (1 - depth_strain) / (1 - eps)``).
     """
 
     support: str = "sliding"
@@ -83,6 +94,8 @@ class SimulationSpec:
     stability_every: int = 0
     l_r: float = 0.0
     substrate: tuple | None = None  # (R, D): a film on a substrate (support 'bonded', faces 'one')
+    loading: str = "compression"
+    depth_strain: float | None = None
 
     def __post_init__(self):
         pattern = Pattern(self.support, self.L, self.faces)  # the support, faces and period rules
@@ -120,6 +133,24 @@ class SimulationSpec:
                                      f"{self.support!r}, {self.faces!r}", parameter="substrate")
             R, D = check_sequence(self.substrate, "substrate", length=2, what="numbers (R, D)")
             set_("substrate", (check_modulus_ratio(R), check_substrate_depth(D)))
+        set_("loading", check_choice(self.loading, "loading", ("compression", "growth")))
+        if self.loading == "growth":
+            if self.substrate is None:
+                raise ParameterError("loading = 'growth' is a film growing on a substrate: give substrate "
+                                     "= (R, D)", parameter="loading")
+            if self.depth_strain is None:
+                raise ParameterError("loading = 'growth' needs depth_strain, the film strain at which the "
+                                     "substrate's depth is D", parameter="depth_strain")
+            set_("depth_strain", check_strain(self.depth_strain, "depth_strain"))
+        elif self.depth_strain is not None:
+            raise ParameterError("depth_strain is for loading = 'growth' only", parameter="depth_strain")
+
+    @property
+    def cell_options(self) -> dict:
+        """The :class:`inner.slab.cell.SlabCell` arguments of the problem beyond support, mesh
+        and faces."""
+        return {"substrate": self.substrate,
+                "growth": self.depth_strain if self.loading == "growth" else None}
 
     @property
     def pattern(self) -> Pattern:
@@ -207,12 +238,12 @@ def _switch_on_bending(spec: SimulationSpec, st: CellState, h0: float, fine: Sla
     opt = NewtonOptions(max_iter=40)
     if spec.l_r == 0:
         return fine.solve(st, depth=h0, options=opt)
-    st = SlabCell(spec.support, spec.fine_mesh(), spec.faces, substrate=spec.substrate).solve(
+    st = SlabCell(spec.support, spec.fine_mesh(), spec.faces, **spec.cell_options).solve(
         st, depth=h0, options=opt)
     n = max(0, int(np.floor(np.log2(spec.l_r / (3 * fine.space.elem_h.min())))))
     for l_r in spec.l_r * 2.0 ** -np.arange(n, 0, -1):
         st = _settle(SlabCell(spec.support, spec.fine_mesh(), spec.faces, l_r=float(l_r),
-                              substrate=spec.substrate), st, depth=h0)
+                              **spec.cell_options), st, depth=h0)
         say(f"bending switched on: l_r = {l_r:.2e}, eps = {st.eps:.6f}")
     return _settle(fine, st, depth=h0)
 
@@ -228,12 +259,12 @@ def simulate(spec: SimulationSpec, progress=None, on_point=None) -> SimulationRe
     t_start = time.perf_counter()
     say = progress or (lambda m: None)
     tap = on_point or (lambda p: None)
-    coarse = SlabCell(spec.support, spec.nucleation_mesh(), spec.faces, substrate=spec.substrate)
+    coarse = SlabCell(spec.support, spec.nucleation_mesh(), spec.faces, **spec.cell_options)
     say(f"nucleating on the coarse mesh ({coarse.n_dofs} dofs) at eps = {spec.eps_nuc}")
     st = nucleate(coarse, spec.eps_nuc, ell=0.08, n_push=10, n_hold=2, n_release=6, n_relax=4)
     st = _settle(coarse, st)
     h0 = coarse.h(st)
-    fine = SlabCell(spec.support, spec.fine_mesh(), spec.faces, l_r=spec.l_r, substrate=spec.substrate)
+    fine = SlabCell(spec.support, spec.fine_mesh(), spec.faces, l_r=spec.l_r, **spec.cell_options)
     say(f"creased: h = {h0:.4f}, eps = {st.eps:.5f}; transfer to the fine mesh ({fine.n_dofs} dofs, "
         f"smallest element {fine.space.elem_h.min():.2e})")
     grid = spec.depth_grid()

@@ -6,6 +6,11 @@ Writes to ``--out``: ``result.json`` (``status``: ``running`` until the run ends
 converges), ``bifurcation.png``, ``deformed.png`` and ``sulcus.vtu``. The outputs of an
 earlier run in the same folder are removed first, so nothing stale is left. Progress goes to
 stderr. :func:`sulcasym.fe.run_files.load_run` reads a finished or partial run.
+
+With ``--loading growth`` (a film on a substrate of depth ``D``) the flat grown film's
+stability is checked first by the FE; if it wrinkles below the crease threshold, that is the
+result (``first_instability``: ``wrinkle``, the FE's and the theory's strains and growth ratios)
+and no branch is traced.
 """
 
 from __future__ import annotations
@@ -56,7 +61,8 @@ def plan(spec, problem, constants, out) -> dict:
     if spec.substrate is not None:  # the film's cell and the substrate layer below it
         from outer.substrate_fe import with_substrate
 
-        mesh = with_substrate(mesh, spec.substrate[1])
+        depth = spec.substrate[1] * (1.0 - spec.depth_strain if spec.loading == "growth" else 1.0)
+        mesh = with_substrate(mesh, depth)
     n_v, n_e, n_t = mesh.p.shape[1], mesh.facets.shape[1], mesh.t.shape[1]
     return {"dry_run": True, **problem.to_json(), "L": spec.L, "quick": spec.quick,
             "elements": int(n_t), "dofs": int(2 * (n_v + n_e + n_t) + 3 * n_t),  # Q2 u, P1disc p
@@ -73,13 +79,11 @@ def run(args) -> int:
     from ..theory import alpha
 
     problem = problem_from_args(args)
-    if problem.growth:
-        raise ParameterError("--loading growth: the nonlinear FE of a grown film is not implemented "
-                             "(the theory commands take it)", parameter="loading")
-    spec = simulation_spec(problem, args.L, quick=args.quick, stability_every=args.stability_every,
-                           l_r=args.l_r)
     constants = constants_from(args)
-    alpha(args.L, problem.support, problem.faces, constants)  # refuses a flat layer already buckled
+    spec = simulation_spec(problem, args.L, constants=constants, quick=args.quick,
+                           stability_every=args.stability_every, l_r=args.l_r)
+    if not problem.growth:  # refuses a flat layer already buckled (a grown film: the FE checks it)
+        alpha(args.L, problem.support, problem.faces, constants)
     out = check_output_dir(args.out, "out", create=not args.dry_run)
     if args.dry_run:
         p = plan(spec, problem, constants, out)
@@ -109,6 +113,8 @@ def run(args) -> int:
         raise
     record = json_safe(record)
     files.finish(record)
+    if result is None:  # the flat grown film wrinkles first: no branch
+        return _report_wrinkle(record, args)
     plot_bifurcation(record, out / "bifurcation.png")
     plot_deformed(result.cell, result.states, out / "deformed.png")
     write_vtu(result.cell, result.states[max(result.states)], out / "sulcus.vtu")
@@ -122,6 +128,25 @@ def run(args) -> int:
               f"alpha_fe (energy route, the better estimate) = {record['alpha_fe_energy']:.4f}\n"
               f"alpha_fe (direct fit of the branch) = {record['alpha_fe']:.4f}\n"
               f"eps_c_fe = {record['eps_c_fe']:.5f}   eps_c = {record['eps_c']:.5f}")
+        if spec.loading == "growth":
+            print(f"growth ratio at the threshold: g_c_fe = {record['growth_ratio_c_fe_energy']:.6f} "
+                  f"(energy route)   g_c = {record['growth_ratio_c']:.6f}; the flat film is stable up to "
+                  f"eps = {record['flat_stable_up_to']:g}" if record["flat_instability_fe"] is None else
+                  f"growth ratio at the threshold: g_c_fe = {record['growth_ratio_c_fe_energy']:.6f}; the flat "
+                  f"film wrinkles at eps = {record['flat_instability_fe']:.6f}, above eps_c")
         if record["energy_route_note"]:
             print(f"note: {record['energy_route_note']}")
+    return 0
+
+
+def _report_wrinkle(record: dict, args) -> int:
+    """The result of a grown film whose flat state wrinkles before it creases."""
+    if args.json:
+        emit_json({"status": "complete", **record}, args)
+        return 0
+    e, ew = record["flat_instability_fe"], record["wrinkling_theory"]
+    print(f"the flat grown film wrinkles before it creases: FE eps = {e:.6f} (g = {1 / (1 - e):.6f}), "
+          f"theory eps_w = {ew:.6f} (g_w = {1 / (1 - ew):.6f}, period {record['wrinkling_theory_period']:g}; "
+          f"relative difference in eps {record['flat_instability_rel_error']:+.1e}); crease threshold "
+          f"eps_c = {record['eps_c']:.6f} (g_c = {record['growth_ratio_c']:.6f})")
     return 0

@@ -47,7 +47,7 @@ from ..theory.patterns import alpha as theory_alpha
 from .fits import simulation_keys
 from .spec import spec_problem
 
-__all__ = ["compare", "run_comparison", "window_spread", "branch_row"]
+__all__ = ["compare", "run_comparison", "flat_check", "window_spread", "branch_row"]
 
 def branch_row(p) -> dict:
     """One branch point (a :class:`inner.slab.branch.SlabBranchPoint`) as a record row, with
@@ -60,7 +60,7 @@ log = logging.getLogger(__name__)
 def _theory(spec, constants: InnerConstants):
     try:
         p = spec_problem(spec)
-        r = theory_alpha(spec.L, p.support, p.faces, constants)
+        r = theory_alpha(spec.L, p.support, p.faces, constants, loading=p.loading)
         return r.alpha, r.reduced_energy, None
     except ParameterError as exc:  # e.g. a free slab already buckled at eps_c
         return float("nan"), float("nan"), str(exc)
@@ -176,12 +176,50 @@ def _dipole_from_branch(h, slope, fit_range, eps_c, n_creases: int = 1) -> float
     return dipole_from_energy_slope(float(k0), eps_c)
 
 
+def flat_check(spec, progress=None) -> dict:
+    """The first instability of the flat cell of ``spec`` up to its nucleation strain, by the
+    FE (:func:`inner.slab.flat.flat_instability` on the fine mesh, to 1e-5 in strain), against
+    the theory's wrinkling strain of the periods the mirror cell admits (``L/n``,
+    :meth:`outer.problem.Problem.wrinkling_strain`) for the substrate's depth at that strain.
+    Keys ``flat_instability_fe`` (None: stable up to ``eps_nucleate``), its growth ratio, the
+    bracket, the modes counted, ``wrinkling_theory``, its period and the relative difference."""
+    from dataclasses import replace as with_depth
+
+    from inner.slab.cell import SlabCell
+    from inner.slab.flat import flat_instability
+
+    cell = SlabCell(spec.support, spec.fine_mesh(), spec.faces, **spec.cell_options)
+    say = progress or (lambda m: None)
+    say(f"flat cell's stability up to eps = {spec.eps_nuc:g} ({cell.n_dofs} dofs)")
+    fi = flat_instability(cell, spec.eps_nuc)
+    out = {"flat_instability_fe": fi.eps, "flat_instability_bracket": [fi.eps_stable, fi.eps_unstable],
+           "flat_instability_modes": fi.modes, "flat_stable_up_to": spec.eps_nuc}
+    if fi.eps is None:
+        return out | {"flat_instability_growth_ratio_fe": None}
+    problem = spec_problem(spec)
+    s = problem.substrate
+    if spec.loading == "growth":  # the depth at that strain (the cell is meshed in the grown frame)
+        problem = with_depth(problem, support=type(s)(s.modulus, s.depth * (1 - spec.depth_strain) / (1 - fi.eps)))
+    n_max = max(1, int(spec.L / 0.25))
+    strains = [(problem.wrinkling_strain(spec.L / n), spec.L / n) for n in range(1, n_max + 1)]
+    eps_w, period = min((e, P) for e, P in strains if math.isfinite(e)) if any(
+        math.isfinite(e) for e, _ in strains) else (float("nan"), float("nan"))
+    say(f"the flat cell first loses stability at eps = {fi.eps:.6f} (theory: wrinkles of period "
+        f"{period:g} at {eps_w:.6f})")
+    return out | {"flat_instability_growth_ratio_fe": 1.0 / (1.0 - fi.eps), "wrinkling_theory": eps_w,
+                  "wrinkling_theory_period": period, "wrinkling_theory_depth": problem.substrate.depth,
+                  "flat_instability_rel_error": fi.eps / eps_w - 1.0}
+
+
 def run_comparison(spec, constants: InnerConstants, progress=None, on_point=None):
     """Simulate ``spec`` and compare; returns ``(result, record)``.
 
     ``progress(message)`` reports stages; ``on_point(row)`` receives each branch point as it
     converges (a :func:`branch_row` dict, in the order traced), so a caller can write the
     branch incrementally; an exception raised there (e.g. ``KeyboardInterrupt``) ends the run.
+    A grown film's flat cell is checked first (:func:`flat_check`); when it loses stability
+    below the crease threshold ``eps_c`` there is no crease branch: ``result`` is None and the
+    record says what the film does instead (``first_instability``: ``'wrinkle'``).
     """
     from inner.slab.simulation import SimulationSpec, simulate
 
@@ -189,6 +227,19 @@ def run_comparison(spec, constants: InnerConstants, progress=None, on_point=None
     check_instance(constants, "constants", InnerConstants, "an InnerConstants")
     check_callable(progress, "progress")
     check_callable(on_point, "on_point")
+    flat = {}
+    if spec.loading == "growth":
+        flat = flat_check(spec, progress)
+        if flat["flat_instability_fe"] is not None and flat["flat_instability_fe"] < constants.eps_c:
+            return None, {**spec_problem(spec).to_json(), "L": spec.L, "quick": spec.quick,
+                          "first_instability": "wrinkle", "eps_c": constants.eps_c,
+                          "growth_ratio_c": 1.0 / (1.0 - constants.eps_c), **flat, "branch": []}
     tap = None if on_point is None else (lambda p: on_point(branch_row(p)))
     result = simulate(spec, progress=progress, on_point=tap)
-    return result, compare(result, constants)
+    record = compare(result, constants)
+    if spec.loading == "growth":
+        record = record | {"first_instability": "crease", **flat,
+                           "growth_ratio_c": 1.0 / (1.0 - constants.eps_c),
+                           "growth_ratio_c_fe_energy": 1.0 / (1.0 - record["eps_c_fe_energy"]),
+                           "depth_strain": spec.depth_strain}
+    return result, record

@@ -53,8 +53,8 @@ class _Floored:
     def __getattr__(self, name):
         return getattr(self._m, name)
 
-    def residual(self, z):
-        return self._m.residual(z) + self._A * self._s * self._rng.choice((-1.0, 1.0), self._s.size)
+    def residual(self, z, eps=None):
+        return self._m.residual(z, eps) + self._A * self._s * self._rng.choice((-1.0, 1.0), self._s.size)
 
 
 class _Stiffer:
@@ -67,8 +67,8 @@ class _Stiffer:
     def __getattr__(self, name):
         return getattr(self._m, name)
 
-    def tangent(self, z):
-        K = self._m.tangent(z).copy()
+    def tangent(self, z, eps=None):
+        K = self._m.tangent(z, eps).copy()
         K.data *= 2.0
         return K
 
