@@ -19,8 +19,8 @@ import numpy as np
 from outer.biot import eps_biot
 from outer.errors import ConvergenceError, ParameterError
 from outer.pattern import Pattern
-from outer.validate import (check_bending_length, check_callable, check_choice, check_flag, check_instance, check_int,
-                            check_modulus_ratio, check_real, check_segments, check_sequence,
+from outer.validate import (check_bending_length, check_callable, check_choice, check_flag, check_instance,
+                            check_int, check_modulus_ratio, check_real, check_segments, check_sequence,
                             check_simulation_period, check_strain, check_substrate_depth,
                             check_tip_depth, check_tip_element)
 

@@ -233,6 +233,7 @@ def run_comparison(spec, constants: InnerConstants, progress=None, on_point=None
         if flat["flat_instability_fe"] is not None and flat["flat_instability_fe"] < constants.eps_c:
             return None, {**spec_problem(spec).to_json(), "L": spec.L, "quick": spec.quick,
                           "first_instability": "wrinkle", "eps_c": constants.eps_c,
+                          "constants_source": constants.source,
                           "growth_ratio_c": 1.0 / (1.0 - constants.eps_c), **flat, "branch": []}
     tap = None if on_point is None else (lambda p: on_point(branch_row(p)))
     result = simulate(spec, progress=progress, on_point=tap)
