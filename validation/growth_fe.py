@@ -52,7 +52,7 @@ def run(R: float, L: float, out: Path) -> dict:
         raise SystemExit(f"sulcasym {' '.join(argv)} exited {code}")
     record = json.loads(buf.getvalue())
     record["constants_source"] = repo_path(record["constants_source"])
-    record.pop("out", None)  # a temporary folder (the command's --out)
+    record.get("input", {})["out"] = "DIR"  # a temporary folder (the command's --out)
     record["provenance"] = {
         "command": "sulcasym " + " ".join(argv[:-3] + ["--out", "DIR", "--json"]),
         "made_by": command(__file__), "version": __version__,
