@@ -22,9 +22,10 @@
 # gives the spacing `L*` selected at onset and whether the creases deepen gradually
 # (supercritical, `alpha > 0`) or jump (subcritical).
 #
-# The nonlinear finite elements of a growing film are not implemented: the checks here are
-# the theory's own (its two outer routes agree to 1e-10, `tests/outer/test_growth.py`).
-# Runtime: about 15 s (`QUICK = True`: 12 modulus ratios instead of 30).
+# The theory's outer problem is checked by two routes that agree to 1e-10
+# (`tests/outer/test_growth.py`); the last section compares it with the nonlinear finite
+# elements of a grown film (`sulcasym simulate --loading growth`, records in
+# `docs/data/growth_fe/`). Runtime: about 15 s (`QUICK = True`: 12 modulus ratios instead of 30).
 
 # %%
 import pathlib
@@ -87,3 +88,40 @@ fig.savefig(OUT / "growing_cortex.png", dpi=150, bbox_inches="tight")
 # wrinkle first, at a growth ratio that falls with `R`. Near `R = 1` the grown cortex wrinkles
 # much earlier than a film compressed together with its substrate (`R* = 0.65` there): the
 # unstressed substrate resists less.
+
+# %% [markdown]
+# ## The finite-element check
+#
+# `python validation/growth_fe.py --out docs/data/growth_fe` runs `sulcasym simulate --support
+# substrate --loading growth` on a substrate of depth 3 (full resolution): the grown film is
+# meshed in its own frame, the unstressed substrate's reference moving with the growth
+# ({class}`inner.core.neohooke.MovingReference`). On the crease side (`R = 2`, 10 at `L = 2`)
+# the branch's `alpha_fe` (energy route) against the theory's `alpha` of the grown film; on
+# the wrinkle side (`R = 0.5`) the strain at which the flat film's discrete tangent first has an
+# unstable mode against the wrinkling theory for the cell's periods.
+
+# %%
+import json
+
+from sulcasym import alpha as pattern_alpha
+from outer.substrate import Substrate
+
+FE_DATA = pathlib.Path(globals().get("FE_DATA", pathlib.Path(pattern_alpha.__code__.co_filename).resolve()
+                                     .parents[2] / "docs" / "data" / "growth_fe"))
+records = [json.loads(p.read_text()) for p in sorted(FE_DATA.glob("*.json"))] if FE_DATA.is_dir() else []
+checks = []
+for r in records:
+    R, L = r["substrate_modulus"], r["L"]
+    if r["first_instability"] == "crease":
+        theory = pattern_alpha(L, Substrate(R, r["substrate_depth"]), constants=constants, loading="growth").alpha
+        err = r["alpha_fe_energy"] / theory - 1
+        checks.append(("crease", R, L, err))
+        print(f"R = {R:g}, L = {L:g}: creases first; alpha_fe = {r['alpha_fe_energy']:.4f} (energy route), "
+              f"theory {theory:.4f} ({100 * err:+.2f}%); g_c,fe = {r['growth_ratio_c_fe_energy']:.5f}, "
+              f"g_c = {g_c:.5f}")
+    else:
+        e, ew = r["flat_instability_fe"], r["wrinkling_theory"]
+        err = (1 - ew) / (1 - e) - 1  # in the growth ratio
+        checks.append(("wrinkle", R, L, err))
+        print(f"R = {R:g}, L = {L:g}: wrinkles first; FE g = {1 / (1 - e):.5f}, theory g_w = {1 / (1 - ew):.5f} "
+              f"({err:+.1e}), below g_c = {g_c:.5f}")

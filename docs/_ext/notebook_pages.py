@@ -56,14 +56,18 @@ CHECKS = {
         "assert abs(buckled.points[0].eps - buckled.eps_buckling) < 1e-3\n"
         "assert buckled.points[-1].eps < buckled.points[0].eps - 1e-3\n"),
     # the grown cortex: the figure is drawn; each diagram's rows crease first exactly above its
-    # R* and wrinkle first below it; the minimal wrinkling growth ratio rises with R
+    # R* and wrinkle first below it; the minimal wrinkling growth ratio rises with R; the FE
+    # records have both sides, alpha within 5 % (crease) and g_w within 1 % (wrinkle)
     "growing_cortex": (
         "assert (OUT / 'growing_cortex.png').stat().st_size > 10_000\n"
         "for _d in diagrams.values():\n"
         "    for _r in _d.rows:\n"
         "        assert (_r.first_instability == 'crease') == (_r.R > _d.R_star), _r.R\n"
         "    _e = [_r.eps_wrinkle for _r in _d.rows]\n"
-        "    assert all(b >= a - 1e-12 for a, b in zip(_e, _e[1:]))\n"),
+        "    assert all(b >= a - 1e-12 for a, b in zip(_e, _e[1:]))\n"
+        "assert {_c[0] for _c in checks} == {'crease', 'wrinkle'}\n"
+        "for _kind, _R, _L, _err in checks:\n"
+        "    assert abs(_err) < (0.05 if _kind == 'crease' else 0.01), (_kind, _R, _L, _err)\n"),
 }
 
 

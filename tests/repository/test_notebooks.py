@@ -68,3 +68,8 @@ def test_growing_cortex_notebook(tmp_path):
             assert (r.first_instability == "crease") == (r.R > d.R_star), r.R
         e = [r.eps_wrinkle for r in d.rows]
         assert all(b >= a - 1e-12 for a, b in zip(e, e[1:]))
+    # the FE records (docs/data/growth_fe) cover both sides; issue 27's limits: alpha within
+    # 5 % on the crease side, the growth ratio of the first wrinkle within 1 %
+    assert {c[0] for c in ns["checks"]} == {"crease", "wrinkle"}
+    for kind, R, L, err in ns["checks"]:
+        assert abs(err) < (0.05 if kind == "crease" else 0.01), (kind, R, L, err)
