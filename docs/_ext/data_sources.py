@@ -483,6 +483,26 @@ def theory_speed(opts) -> Table:
                  f"medians of {d['runs']} interleaved pairs ({d['provenance']['command']})")
 
 
+FE_SPEED = DATA / "fe_speed.json"
+
+
+@builder("fe-speed")
+def fe_speed(opts) -> Table:
+    """``python benchmarks/fe_speed.py OTHER --out docs/data/fe_speed.json``: the two
+    full-resolution branches, this tree against the one before (medians of two interleaved
+    pairs), with the changes that must stay small."""
+    d = json.loads(FE_SPEED.read_text())
+    rows = [[r["branch"], f"{r['cpu_this']:.1f}", f"{r['cpu_other']:.1f}", f"{r['cpu_ratio']:.2f}",
+             f"{r['wall_ratio']:.2f}", f"{r['points_this']} / {r['points_other']}", f"{r['d_alpha_fe']:+.1e}",
+             f"{r['d_alpha_fe_energy']:+.1e}", f"{r['d_kappa_fe']:+.1e} / {r['kappa_fe_spread_width']:.1e}",
+             f"{r['stderr_ratio']:.2f} / {r['energy_stderr_ratio']:.2f}"] for r in d["branches"]]
+    p = d["provenance"]
+    return Table(["branch", "CPU s", "before, CPU s", "CPU ratio", "wall ratio", "points (before)",
+                  "change of `alpha_fe`", "of `alpha_fe_energy`", "of `kappa_fe` / its spread",
+                  "stderr ratios (direct / energy)"], rows, [FE_SPEED],
+                 f"`{p['command']}`: this tree {p['this']}, before {p['other']}, {p['date']}")
+
+
 LINEAR_CROSSCHECK = DATA / "linear_fe_crosscheck.json"
 
 
