@@ -4,11 +4,12 @@ Usage::
 
     python benchmarks/branch_choices.py [--support sliding] [--L 2] [--quick] [--json FILE]
 
-Runs :func:`inner.slab.simulation.simulate` (full resolution unless ``--quick``) three times in
-this process, interleaved twice: as it is; without the self-similar predictor
-(:class:`inner.slab.similarity.SimilarityPredictor` replaced by the plain secant); and with
-the full depth grid (every power of the ring ratio up to ``h_max``, instead of ``q**2`` steps
-beyond 1.5 times the fit range). Prints for each the CPU seconds (median of the two), the
+Runs :func:`inner.slab.simulation.simulate` (full resolution unless ``--quick``) in this
+process, each variant twice, interleaved: as it is; without the self-similar predictor
+(:class:`inner.slab.similarity.SimilarityPredictor` replaced by the plain secant); with the
+crease transferred unscaled (converged at the coarse mesh's depth, then pinned at the nearest
+grid depth, as before the scaled transfer); and with ``q**2`` steps beyond 1.5 times the fit
+range (the deep part of the bifurcation diagram; not used: it saves nothing). Prints for each the CPU seconds (median of the two), the
 branch points, the Newton iterates (one per residual evaluation of an iterate, in every solve,
 the failed attempts' included; nucleation too), the Newton steps of the kept branch points, and
 the ``alpha_fe`` of both routes (which must not move). The machine should be otherwise idle.
@@ -42,25 +43,44 @@ class _Counter(logging.Handler):
             self.iterations += 1
 
 
-def _full_grid(spec: SimulationSpec) -> np.ndarray:
+def _deep_steps(spec: SimulationSpec) -> np.ndarray:
+    """The depth grid with every other depth beyond 1.5 times the fit range, from the deepest."""
     q = spec.fine_mesh().ratio
     k_hi = int(np.floor(np.log(2.0 / spec.fit_range[0]) / np.log(q)))
     k_lo = int(np.ceil(np.log(1.0 / spec.h_max) / np.log(q)))
-    return q ** -np.arange(k_lo, k_hi + 1, dtype=float)
+    k = np.arange(k_lo, k_hi + 1)
+    k_deep = int(np.ceil(np.log(1.0 / (1.5 * spec.fit_range[1])) / np.log(q)))
+    return q ** -k[(k >= k_deep) | ((k - k_lo) % 2 == 0)].astype(float)
+
+
+def _unscaled_start(spec, st, depth, fine, say):
+    """Converge the transferred (unscaled) crease at its own depth, then pinned at ``depth``."""
+    from inner.core.newton import NewtonOptions
+
+    st = fine.solve(st, depth=fine.h(st), options=NewtonOptions(max_iter=40))
+    return fine.solve(st, depth=depth, options=NewtonOptions(max_iter=40))
 
 
 @contextlib.contextmanager
 def _variant(name: str):
-    """Patch the module for one variant (``as is``, ``plain secant``, ``full grid``)."""
-    saved = (simulation.SimilarityPredictor, SimulationSpec.depth_grid)
+    """Patch the module for one variant (:data:`VARIANTS`)."""
+    saved = (simulation.SimilarityPredictor, SimulationSpec.depth_grid, simulation.transfer,
+             simulation._switch_on_bending)
     if name == "plain secant":
         simulation.SimilarityPredictor = lambda cell: (lambda st, prev, h: None)
-    elif name == "full grid":
-        SimulationSpec.depth_grid = _full_grid
+    elif name == "unscaled transfer":
+        simulation.transfer = lambda st, src, dst, depth=None: saved[2](st, src, dst)
+        simulation._switch_on_bending = _unscaled_start
+    elif name == "q**2 deep steps":
+        SimulationSpec.depth_grid = _deep_steps
     try:
         yield
     finally:
-        simulation.SimilarityPredictor, SimulationSpec.depth_grid = saved
+        (simulation.SimilarityPredictor, SimulationSpec.depth_grid, simulation.transfer,
+         simulation._switch_on_bending) = saved
+
+
+VARIANTS = ("as is", "plain secant", "unscaled transfer", "q**2 deep steps")
 
 
 def run(spec: SimulationSpec, name: str) -> dict:
@@ -95,7 +115,7 @@ def main(argv=None) -> int:
     ap.add_argument("--json", default=None, help="write the runs to FILE")
     opts = ap.parse_args(argv)
     spec = SimulationSpec(support=opts.support, L=opts.L, quick=opts.quick)
-    names = ("as is", "plain secant", "full grid")
+    names = VARIANTS
     runs = [run(spec, n) for _ in range(2) for n in names]
     base = next(r for r in runs if r["variant"] == "as is")
     cpu0 = statistics.median(r["cpu"] for r in runs if r["variant"] == "as is")

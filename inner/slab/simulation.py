@@ -183,16 +183,13 @@ class SimulationSpec:
         """Tip depths ``q**-k`` commensurate with the fine mesh (``q`` its ring ratio), from
         half the fit range's lower end to ``h_max``: the mesh seen from the tip is then the
         same at every point, so the discretisation error of the crease is a constant offset
-        of ``eps`` rather than noise in ``h`` (see :mod:`inner.slab.mesh`). Beyond 1.5 times
-        the fit range's upper end (the deep part of the bifurcation diagram, which no fit
-        uses) every other depth from the deepest: steps of ``q**2``."""
+        of ``eps`` rather than noise in ``h`` (see :mod:`inner.slab.mesh`). (Steps of ``q**2``
+        beyond the fit range, which the self-similar predictor converges as fast, save no
+        measurable time: ``benchmarks/branch_choices.py``.)"""
         q = self.fine_mesh().ratio
         k_hi = int(np.floor(np.log(2.0 / self.fit_range[0]) / np.log(q)))
         k_lo = int(np.ceil(np.log(1.0 / self.h_max) / np.log(q)))
-        k = np.arange(k_lo, k_hi + 1)
-        k_deep = int(np.ceil(np.log(1.0 / (1.5 * self.fit_range[1])) / np.log(q)))  # first q**-k <= 1.5 h_hi
-        k = k[(k >= k_deep) | ((k - k_lo) % 2 == 0)]
-        return q ** -k.astype(float)
+        return q ** -np.arange(k_lo, k_hi + 1, dtype=float)
 
 
 @dataclass
