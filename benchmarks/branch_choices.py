@@ -129,8 +129,18 @@ def main(argv=None) -> int:
               f"{r['branch_iterations']:5d} {r['alpha_fe'] / base['alpha_fe'] - 1:+.1e} "
               f"{r['alpha_fe_energy'] / base['alpha_fe_energy'] - 1:+.1e}")
     if opts.json:
+        import datetime
+        import subprocess
+        import sys
+
+        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
+        args = [a if "/" not in a else a.rsplit("/", 2)[-2] + "/" + a.rsplit("/", 1)[-1]
+                for a in (argv if argv is not None else sys.argv[1:])]
         with open(opts.json, "w") as f:
-            json.dump({"spec": {"support": spec.support, "L": spec.L, "quick": spec.quick}, "runs": runs}, f, indent=1)
+            json.dump({"spec": {"support": spec.support, "L": spec.L, "quick": spec.quick}, "runs": runs,
+                       "provenance": {"command": " ".join(["python benchmarks/branch_choices.py", *args]),
+                                      "commit": commit, "date": datetime.date.today().isoformat(),
+                                      "machine": "2 cores, otherwise idle"}}, f, indent=1)
     return 0
 
 

@@ -483,6 +483,32 @@ def theory_speed(opts) -> Table:
                  f"medians of {d['runs']} interleaved pairs ({d['provenance']['command']})")
 
 
+BRANCH_CHOICES = DATA / "branch_choices.json"
+
+
+@builder("branch-choices")
+def branch_choices(opts) -> Table:
+    """``python benchmarks/branch_choices.py --json docs/data/branch_choices.json``: one
+    full-resolution branch with each choice of the continuation undone in turn."""
+    import statistics
+
+    d = json.loads(BRANCH_CHOICES.read_text())
+    names = list(dict.fromkeys(r["variant"] for r in d["runs"]))
+    cpu = {n: statistics.median(r["cpu"] for r in d["runs"] if r["variant"] == n) for n in names}
+    first = {n: next(r for r in d["runs"] if r["variant"] == n) for n in names}
+    base = first["as is"]
+    rows = [[n, f"{cpu[n]:.1f}", f"{cpu[n] / cpu['as is']:.2f}", str(first[n]["points"]),
+             str(first[n]["iterations"]), str(first[n]["branch_iterations"]),
+             f"{first[n]['alpha_fe'] / base['alpha_fe'] - 1:+.1e}",
+             f"{first[n]['alpha_fe_energy'] / base['alpha_fe_energy'] - 1:+.1e}"] for n in names]
+    s = d["spec"]
+    return Table(["variant", "CPU s", "ratio", "branch points", "Newton iterates (all)", "steps (kept points)",
+                  "change of `alpha_fe`", "of `alpha_fe_energy`"], rows, [BRANCH_CHOICES],
+                 f"{s['support']} slab, L = {s['L']:g}, {'quick' if s['quick'] else 'full resolution'}; "
+                 f"medians of two interleaved runs (`{d['provenance']['command']}`, {d['provenance']['commit']}, "
+                 f"{d['provenance']['date']})")
+
+
 FE_SPEED = DATA / "fe_speed.json"
 
 
@@ -501,6 +527,19 @@ def fe_speed(opts) -> Table:
                   "change of `alpha_fe`", "of `alpha_fe_energy`", "of `kappa_fe` / its spread",
                   "stderr ratios (direct / energy)"], rows, [FE_SPEED],
                  f"`{p['command']}`: this tree {p['this']}, before {p['other']}, {p['date']}")
+
+
+@builder("fe-sweep")
+def fe_sweep(opts) -> Table:
+    """The Fig. 1c sweep of ``python benchmarks/fe_speed.py OTHER --sweep --out
+    docs/data/fe_speed.json``: its wall time and the largest change of each column against the
+    stored table, period by period."""
+    d = json.loads(FE_SPEED.read_text())
+    w = d["sweep"]
+    rows = [[key, f"{v['largest']:.1e}", f"{v['at'][0]}, L = {v['at'][1]:g}"] for key, v in w["largest_change"].items()]
+    return Table(["column", "largest change (relative; `eps_c_fe_energy`: absolute)", "at"], rows, [FE_SPEED],
+                 f"{w['tasks']} tasks ({w['failed']} failed) in {w['wall_this']:.0f} s of wall time on {w['workers']} "
+                 f"workers, against `{w['against']}`")
 
 
 LINEAR_CROSSCHECK = DATA / "linear_fe_crosscheck.json"
