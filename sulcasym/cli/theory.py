@@ -76,9 +76,6 @@ class Alpha:
             raise ParameterError("--higher-order is computed for the slabs (sliding, bonded, free), "
                                  "not for --support substrate", "higher_order")
         c = constants_from(args)
-        if args.next_order and problem.growth:
-            raise ParameterError("--next-order is computed for --loading compression (the grown "
-                                 "film's kappa is not implemented)", parameter="next_order")
         results = alpha_curve(args.L, problem.support, problem.faces, c, problem.loading)
         rows = [{"L": r.pattern.L, "alpha": r.alpha, "reduced_energy": r.reduced_energy,
                  "nature": r.nature} for r in results]

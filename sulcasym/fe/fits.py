@@ -271,11 +271,8 @@ def simulation_keys(spec, constants, h, eps, eps0) -> dict:
     from .spec import spec_problem
 
     p = spec_problem(spec)
-    if p.growth:  # sulcasym.theory.next_order is derived for compression
-        return {"finite_depth_note": "the next order (kappa) of a grown film is not derived: "
-                                     "sulcasym.theory.next_order is for compression"} | tip_mesh_keys(spec, h, eps0)
     try:
-        theory = next_order(spec.L, p.support, p.faces, constants)
+        theory = next_order(spec.L, p.support, p.faces, constants, loading=p.loading)
     except ParameterError as exc:
         return {"finite_depth_note": str(exc)} | tip_mesh_keys(spec, h, eps0)
     return finite_depth_record(h, eps, eps0, theory, constants.eps_c, spec.fit_range[0]) | {

@@ -96,6 +96,14 @@ whose flexural mode softens like ``1/(eps_buckle - eps)``: there it is as large 
 ``O(h)`` terms at ``h ~ 0.03``. :attr:`NextOrderResult.inverse_alpha_strain_derivative` is
 ``A'``.
 
+**The film grown on an unstressed substrate** (``loading='growth'``). The crease lies in the
+film's material, so ``a``, ``b`` and the pairings above are unchanged; only the outer fields
+differ: those of :class:`outer.growth_fields.GrownFilm` (the grown film's top-face compliance,
+half-space part summed in closed form), which :func:`expand` takes in place of the layered slab.
+``A'`` is the derivative in the film's strain with the substrate unstressed at every strain;
+the gauge is the same (a rigid base under the substrate; the ``k = 0`` mode omitted). The outer
+cubic energy (``cubic=True``) is the layered slab's and is refused for a grown film.
+
 **Terms that vanish or are of higher order.** Horizontal translation, rotation, odd degree-2
 terms (mirror symmetry); the translation equation (symmetry); the change of ``a`` with
 ``delta`` and the strain dependence above (relative ``O(h**2)``); the outer field's own nonlinearity
@@ -171,6 +179,7 @@ import numpy as np
 from outer.errors import ParameterError
 from outer.halfspace import degree3_coupling
 from outer.cubic import pattern_cubic_energy, pattern_taylor_coefficients
+from outer.growth_fields import GrownFilm
 from outer.layer import Source, interaction_matrices, interaction_matrix, moment_per_amplitude, source_field
 
 from ..constants import InnerConstants, load_cached_constants
@@ -340,25 +349,75 @@ def pin_point(pattern: Pattern) -> tuple[float, float] | None:
     return (0.25 * pattern.L, -0.5) if pattern.support == "free" else None
 
 
-def _u2_sum(X, sources, slab, eps_c, L) -> float:
-    X = np.array([[X[0]], [X[1]]], dtype=float)
-    return float(sum(source_field(X, s, slab, eps_c, L)["u2"][0] for s in sources))
+class _LayeredFields:
+    """The interaction interface of :class:`outer.growth_fields.GrownFilm` for a layered
+    :class:`outer.modes.Slab` (the functions of :mod:`outer.layer`)."""
+
+    def __init__(self, slab):
+        self.slab = slab
+
+    def interaction_matrices(self, sources, eps, L, components):
+        return interaction_matrices(sources, self.slab, eps, L, components)
+
+    def interaction_matrix(self, sources, eps, L, component="u11"):
+        return interaction_matrix(sources, self.slab, eps, L, component=component)
+
+    def u2(self, X, source, eps, L) -> float:
+        return float(source_field(np.array([[X[0]], [X[1]]], dtype=float), source, self.slab, eps, L)["u2"][0])
+
+
+class _GrownFields:
+    """:class:`outer.growth_fields.GrownFilm` with the point field of :class:`_LayeredFields`
+    (top-face points only: the far shift's ``(L/2, 0)``; a substrate has no pin)."""
+
+    def __init__(self, film: GrownFilm):
+        self.film = film
+
+    def interaction_matrices(self, sources, eps, L, components):
+        return self.film.interaction_matrices(sources, eps, L, components)
+
+    def interaction_matrix(self, sources, eps, L, component="u11"):
+        return self.film.interaction_matrix(sources, eps, L, component)
+
+    def u2(self, X, source, eps, L) -> float:
+        if X[1] != 0.0:
+            raise ParameterError("the grown film's fields are computed on its top face", parameter="X")
+        return self.film.surface_field(X[0], source, eps, L, ("u2",))["u2"]
+
+
+def _fields(slab):
+    """The outer fields' interface of ``slab``: a layered :class:`outer.modes.Slab` or a
+    :class:`outer.growth_fields.GrownFilm` (the film grown on an unstressed substrate)."""
+    return _GrownFields(slab) if isinstance(slab, GrownFilm) else _LayeredFields(slab)
+
+
+def _u2_sum(X, sources, fields, eps_c, L) -> float:
+    return float(sum(fields.u2(X, s, eps_c, L) for s in sources))
 
 
 def next_order(L: float, support: str = "sliding", faces: str = "one",
                constants: InnerConstants | None = None, alpha: float | None = None,
-               cubic: bool = False) -> NextOrderResult:
+               cubic: bool = False, loading: str = "compression") -> NextOrderResult:
     """``kappa`` and the next-order energy coefficient of a periodic pattern of equal sulci.
 
     ``alpha`` may be passed if already known (it is recomputed otherwise). Uses ``constants.b``;
     if it is not a number, the quadrupole terms are NaN (``kappa_depth`` is still returned).
     ``cubic``: also the outer cubic energy's coefficient (:attr:`NextOrderResult.cubic_energy_coefficient`,
-    a fraction of a second). Raises :class:`~outer.errors.ParameterError` like :func:`sulcasym.theory.alpha`.
+    a fraction of a second; slabs and films compressed with their substrate). ``loading='growth'``: the
+    film grown on an unstressed substrate (``support`` a :class:`~outer.substrate.Substrate`; the
+    outer fields of :class:`outer.growth_fields.GrownFilm`, ``eps_c`` the film's strain). Raises
+    :class:`~outer.errors.ParameterError` like :func:`sulcasym.theory.alpha`.
     """
     c = load_cached_constants() if constants is None else constants
-    pattern = Pattern(support=support, L=L, faces=faces)
-    pattern.problem.check_flat_stable(pattern.L, c.eps_c)
-    result = expand(pattern, pattern.slab, pattern.sources(), pin_point(pattern), c, alpha)
+    pattern = Pattern(support=support, L=L, faces=faces, loading=loading)
+    problem = pattern.problem
+    if cubic and problem.growth:
+        raise ParameterError("cubic = True (the outer cubic energy) is computed for compression, not "
+                             "for a grown film (its Taylor coefficients are the layered slab's)",
+                             parameter="cubic")
+    problem.check_flat_stable(pattern.L, c.eps_c)
+    slab = GrownFilm(problem.substrate) if problem.growth else pattern.slab
+    result = expand(pattern, slab, pattern.sources(), pin_point(pattern), c, alpha)
     return with_cubic(result, c) if cubic else result
 
 
@@ -376,21 +435,23 @@ def with_cubic(result: NextOrderResult, constants: InnerConstants) -> NextOrderR
 def expand(pattern, slab, dipoles: list, pin: tuple[float, float] | None, c: InnerConstants,
            alpha: float | None = None) -> NextOrderResult:
     """The next-order coefficients of equal sulci ``dipoles`` (row 0 represents all) on the
-    layered ``slab`` of period ``pattern.L``; ``pin``: where the rigid vertical translation is
-    fixed (unsupported slabs), else ``None``. Shared by :func:`next_order` and the film on a
-    substrate (:func:`sulcasym.theory.film.crease_next_order`); no stability check here."""
+    layered ``slab`` (an :class:`outer.modes.Slab`, or an :class:`outer.growth_fields.GrownFilm`
+    for the film grown on an unstressed substrate) of period ``pattern.L``; ``pin``: where the
+    rigid vertical translation is fixed (unsupported slabs), else ``None``. No stability check
+    here (:func:`next_order` makes it)."""
     eps_c, L = c.eps_c, pattern.L
+    fields = _fields(slab)
     quads = [Source(s.x1, s.face, "quadrupole", 1.0) for s in dipoles]
-    d = {k: m.sum(axis=1) for k, m in interaction_matrices(dipoles, slab, eps_c, L, ("u11", "u2", "u1111")).items()}
+    d = {k: m.sum(axis=1) for k, m in fields.interaction_matrices(dipoles, eps_c, L, ("u11", "u2", "u1111")).items()}
     M, U2, U3 = d["u11"], d["u2"], d["u1111"]
-    Mq = interaction_matrix(quads, slab, eps_c, L, component="u11").sum(axis=1)
+    Mq = fields.interaction_matrix(quads, eps_c, L, "u11").sum(axis=1)
     if alpha is None:
         alpha = 1.0 / (c.a * M[0])
-    shift0 = _u2_sum(pin, dipoles, slab, eps_c, L) if pin else 0.0
+    shift0 = _u2_sum(pin, dipoles, fields, eps_c, L) if pin else 0.0
     R = float(U2[0]) - shift0
-    far = _u2_sum((0.5 * L, 0.0), dipoles, slab, eps_c, L) - shift0
+    far = _u2_sum((0.5 * L, 0.0), dipoles, fields, eps_c, L) - shift0
     b = c.b if isinstance(c.b, (int, float)) else float("nan")
-    A_prime = _inverse_alpha_slope(dipoles, slab, L, c)
+    A_prime = _inverse_alpha_slope(dipoles, fields, L, c)
     k_depth = 2.0 * c.a * R / alpha
     k_quad = 2.5 * b * float(Mq[0])
     return NextOrderResult(
@@ -402,14 +463,16 @@ def expand(pattern, slab, dipoles: list, pin: tuple[float, float] | None, c: Inn
         degree3_amplitude=c.a * float(U3[0]) / degree3_coupling(eps_c))
 
 
-def _inverse_alpha_slope(dipoles: list, slab, L: float, c: InnerConstants, d: float = 2.5e-3) -> float:
+def _inverse_alpha_slope(dipoles: list, fields, L: float, c: InnerConstants, d: float = 2.5e-3) -> float:
     """``A' = d(1/alpha)/d eps`` of the outer problem linearised about ``x_r(eps)`` (centred
-    difference; ``1/alpha = a M(eps)`` with ``a`` fixed)."""
-    from .bifurcation import bifurcation_system
+    difference; ``1/alpha = a M(eps)`` with ``a`` fixed; for a grown film the film's strain,
+    the substrate unstressed at every ``eps``)."""
+    from .bifurcation import BifurcationSystem
 
     vals = []
     for e in (c.eps_c - d, c.eps_c + d):
         ce = InnerConstants(eps_c=e, a=c.a, b=c.b)
-        system = bifurcation_system(dipoles, slab, ce, L)
+        sources = tuple(Source(s.x1, s.face, "dipole", 1.0) for s in dipoles)
+        system = BifurcationSystem(sources, fields.interaction_matrix(sources, e, L, "u11"), ce, L)
         vals.append(1.0 / system.depths_squared_per_delta()[0])
     return float((vals[1] - vals[0]) / (2 * d))

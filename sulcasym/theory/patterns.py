@@ -55,11 +55,7 @@ class PatternResult:
         from .next_order import next_order
 
         p = self.pattern
-        if p.loading != "compression":
-            raise ParameterError(f"the next order is computed for loading = 'compression', not "
-                                 f"{p.loading!r} (the grown film's kappa needs its regular fields "
-                                 "beyond the surface strain)", parameter="loading")
-        return next_order(p.L, p.support, p.faces, self.constants, alpha=self.alpha)
+        return next_order(p.L, p.support, p.faces, self.constants, alpha=self.alpha, loading=p.loading)
 
     @functools.cached_property
     def crease_law(self):

@@ -67,14 +67,12 @@ def test_phase_diagram_in_growth_has_its_own_R_star():
 
 @pytest.mark.parametrize("argv, parameter", [
     (["alpha", "--support", "sliding", "--L", "2", "--loading", "growth"], "--loading"),
-    (["simulate", "--support", "substrate", "--substrate-modulus", "2", "--substrate-depth", "3",
-      "--L", "2", "--out", "{d}/s", "--loading", "growth", "--dry-run"], "--loading"),
-    (["alpha", "--support", "substrate", "--substrate-modulus", "2", "--L", "2", "--loading", "growth",
-      "--json", "--next-order"], "--next-order"),
+    (["simulate", "--support", "substrate", "--substrate-modulus", "2",
+      "--L", "2", "--out", "{d}/s", "--loading", "growth", "--dry-run"], "--substrate-depth"),
 ])
 def test_growth_refusals_name_the_option(argv, parameter, tmp_path, capsys):
-    # reason: growth is a film on a substrate; its FE and next order are not implemented: each
-    # refusal is exit 2 and one line naming the option
+    # reason: growth is a film on a substrate, and its FE a substrate layer on a rigid base (not
+    # a half-space): each refusal is exit 2 and one line naming the option
     assert main([a.format(d=tmp_path) for a in argv]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and parameter in err[0]
