@@ -3,8 +3,8 @@
 Scaling: lengths by the reference slab thickness, stresses by the shear modulus; energies per
 cell (half a period) unless said otherwise.
 
-Expected runtime on 2 cores: ``quick`` (~3e4 dofs) about 1-2 minutes, full resolution
-(~7e4 dofs, tip elements ~5e-7) about 5-10 minutes per branch.
+Expected runtime on one core: ``quick`` (~3e4 dofs) about 10-20 s, full resolution (~7e4
+dofs, tip elements ~5e-7) about 25-60 s per branch (docs/performance.md).
 """
 
 from __future__ import annotations

@@ -38,7 +38,7 @@ def add_args(parser: argparse.ArgumentParser) -> None:
                         help=f"reference period in thicknesses, {SIM_L_MIN:g} <= L <= "
                              f"{SIM_L_MAX:g}")
     parser.add_argument("--quick", action="store_true",
-                        help="coarse meshes (about half a minute)")
+                        help="coarse meshes (about 15 s; the full resolution about 30 s)")
     parser.add_argument("--out", required=True, metavar="DIR",
                         help="output folder (created; earlier outputs in it are replaced)")
     parser.add_argument("--json", action="store_true", help="print the result JSON to stdout")
