@@ -157,11 +157,9 @@ def main(argv=None) -> int:
     opts = ap.parse_args(argv)
     trees = {"this": HERE, "other": opts.other.resolve()}
     result = {}
-    if opts.theory:
-        sys.path.insert(0, str(HERE / "benchmarks"))
-        import theory_speed
-
-        theory_speed.main([str(trees["other"])])
+    if opts.theory:  # a script of its own, run as one
+        subprocess.run([sys.executable, str(HERE / "benchmarks" / "theory_speed.py"), str(trees["other"])],
+                       cwd=HERE, check=True)
     if not opts.no_branches:
         result["branches"] = _simulate(trees, opts.quick)
     if opts.sweep:

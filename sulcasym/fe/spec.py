@@ -35,6 +35,10 @@ def simulation_spec(problem: Problem, L: float, constants=None, **options):
     from inner.slab.simulation import SimulationSpec
 
     check_instance(problem, "problem", Problem)
+    if constants is not None:
+        from ..constants import InnerConstants
+
+        check_instance(constants, "constants", InnerConstants, "an InnerConstants")
     allowed = {f.name for f in fields(SimulationSpec)} - {"L"} - _PROBLEM_FIELDS
     for name in options:
         if name not in allowed:

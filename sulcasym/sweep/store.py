@@ -34,10 +34,18 @@ def task_name(task) -> str:
     return getattr(task, "task_name", None) or f"{task.__module__}.{task.__qualname__}"
 
 
+#: Fields added to :class:`inner.slab.simulation.SimulationSpec` after stores were written, with
+#: the value that means what a spec without them meant: at that value they are left out of the
+#: hashed spec, so the stores written before them keep their keys.
+LATER_FIELDS = {"loading": "compression", "depth_strain": None}
+
+
 def task_key(spec: SimulationSpec, constants: InnerConstants, task=None) -> str:
-    """The content address (sha256 hex) of a task: its full spec, the package version, the
-    inner constants' values and the task function's name."""
-    payload = {"spec": asdict(spec), "version": __version__, "task": task_name(task),
+    """The content address (sha256 hex) of a task: its full spec (the :data:`LATER_FIELDS` at
+    their old meaning left out), the package version, the inner constants' values and the task
+    function's name."""
+    fields = {k: v for k, v in asdict(spec).items() if not (k in LATER_FIELDS and v == LATER_FIELDS[k])}
+    payload = {"spec": fields, "version": __version__, "task": task_name(task),
                "constants": {"eps_c": repr(constants.eps_c), "a": repr(constants.a), "b": repr(constants.b)}}
     return hashlib.sha256(json.dumps(payload, sort_keys=True, default=repr).encode()).hexdigest()
 

@@ -179,9 +179,9 @@ def targets(tmp: Path) -> dict[str, Target]:
                     progress=CALLBACK, on_point=CALLBACK),
                traps=((simulation_module, "simulate"),), heavy=True),
         Target("simulation_spec", sulcasym.simulation_spec,
-               dict(problem=sliding, L=2.0, quick=True, stability_every=0, l_r=0.0),
-               dict(problem=Arg("object", cls=Problem), L=REAL, quick=FLAG, stability_every=INT,
-                    l_r=REAL)),
+               dict(problem=sliding, L=2.0, constants=None, quick=True, stability_every=0, l_r=0.0),
+               dict(problem=Arg("object", cls=Problem), L=REAL, constants=CONSTANTS, quick=FLAG,
+                    stability_every=INT, l_r=REAL)),
         Target("Problem", Problem, dict(support="sliding", faces="one", loading="compression",
                                         material="neo-hookean"),
                dict(support=SUPPORT, faces=CHOICE, loading=CHOICE, material=CHOICE)),
@@ -204,6 +204,10 @@ def targets(tmp: Path) -> dict[str, Target]:
                dict(support="bonded", L=2.0, substrate=(2.0, 3.0)),
                dict(substrate=Arg("sequence", optional=True, length=2,
                                   names=("substrate", "substrate_modulus", "substrate_depth")))),
+        Target("SimulationSpec(growth)", sulcasym.SimulationSpec,
+               dict(support="bonded", L=2.0, substrate=(2.0, 3.0), loading="growth", depth_strain=0.35),
+               dict(loading=Arg("choice", names=("loading", "depth_strain")),
+                    depth_strain=Arg("real", names=("depth_strain",)))),
         Target("simulate", sulcasym.simulate, dict(spec=spec, progress=None, on_point=None),
                dict(spec=Arg("object", cls=simulation_module.SimulationSpec), progress=CALLBACK,
                     on_point=CALLBACK),
@@ -483,6 +487,7 @@ def test_every_public_callable_is_a_target_or_excluded(tmp_path):
 def test_every_argument_is_fuzzed(tmp_path):
     # reason: an argument not listed is never replaced, so its validation is never tested
     skip = {("simulation_spec", "options"), ("SimulationSpec", "substrate"),  # the film's targets
+            ("SimulationSpec", "loading"), ("SimulationSpec", "depth_strain"),  # the grown film's
             ("SweepGrid", "substrate_modulus"), ("SweepGrid", "substrate_depth")}
     for t in targets(tmp_path).values():
         if t.name.endswith(")"):
@@ -496,7 +501,7 @@ TARGET_NAMES = [
     "alpha", "reduced_energy", "alpha_curve", "select_wavelength", "longest_stable_period",
     "linear_thresholds", "phase_diagram", "InnerConstants", "load_cached_constants", "compare",
     "run_comparison", "simulation_spec", "Problem", "Pattern", "Substrate", "SimulationSpec",
-    "SimulationSpec(film)", "simulate", "BuckledSpec", "buckled_branch", "SweepGrid",
+    "SimulationSpec(film)", "SimulationSpec(growth)", "simulate", "BuckledSpec", "buckled_branch", "SweepGrid",
     "SweepGrid(film)", "parse_periods", "load_grid_file"]
 
 
