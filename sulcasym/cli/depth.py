@@ -69,21 +69,24 @@ class Depth:
                 emit_json(data, args)
             else:
                 print(f"A {problem.describe()}, L = {args.L:g} ({r.nature}, alpha = {r.alpha:.4g}): a crease "
-                      f"h = {s.h:g} deep sits at eps = {s.eps:.6f} +- {s.eps_error:.1e} (eps_c = {c.eps_c:.6f} "
-                      f"+- {s.eps_c_error:.1e} besides).")
+                      f"h = {s.h:g} deep sits at eps = {s.eps:.6f} +- {s.eps_error:.1e} (plus eps_c's own "
+                      f"+- {s.eps_c_error:.1e}, which moves every strain alike; eps_c = {c.eps_c:.6f}).")
                 _print_turnings(fold, jump)
             return 0
         d = law.depth(args.eps)
-        data = _with_notes({**base, "eps": d.eps, "h": d.h, "h_error": d.h_error, "stable": d.stable,
+        data = _with_notes({**base, "eps": d.eps, "h": d.h, "h_error": d.h_error, "h_eps_c_error": d.h_eps_c_error,
+                            "stable": d.stable,
                             "barrier_h": d.barrier_h, "at_depth": _strain_json(d.at_depth), "fold": _turning(d.fold),
                             "jump": _turning(d.jump)})
         if args.json:
             emit_json(data, args)
         else:
             kind = "" if d.stable else " (the unstable state: the nucleation barrier)"
+            rise = d.at_depth.far_surface_shift
+            rise = (f"rises by {rise:.2e}" if abs(rise) > 1e-9 * d.h**2 else "does not rise (to round-off)")
             print(f"A {problem.describe()}, L = {args.L:g} ({r.nature}, alpha = {r.alpha:.4g}): at eps = "
-                  f"{d.eps:g} the crease is h = {d.h:.5f} +- {d.h_error:.1e} deep{kind}; the surface at "
-                  f"mid-period rises by {d.at_depth.far_surface_shift:.2e}.")
+                  f"{d.eps:g} the crease is h = {d.h:.5f} +- {d.h_error:.1e} deep{kind} (plus +- "
+                  f"{d.h_eps_c_error:.1e} from eps_c's own uncertainty); the surface at mid-period {rise}.")
             _print_turnings(d.fold, d.jump)
         return 0
 
@@ -91,7 +94,8 @@ class Depth:
 NOTES = {"fold": "a supercritical pattern has no fold (or none up to h = 0.3)",
          "jump": "a supercritical pattern has no jump (or the branch does not return to eps_c up to h = 0.3)",
          "barrier_h": "no barrier state at this strain in the law's range",
-         "eps_c_error": "the constants carry no uncertainty of eps_c"}
+         "eps_c_error": "the constants carry no uncertainty of eps_c",
+         "h_eps_c_error": "the constants carry no uncertainty of eps_c"}
 
 
 def _with_notes(data: dict) -> dict:

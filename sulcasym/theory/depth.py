@@ -117,7 +117,9 @@ class DepthResult:
     """The crease at the strain ``eps``: its depth ``h +- h_error`` (``stable``: the equilibrium
     is stable, else it is the nucleation barrier of a subcritical pattern), the strain's own
     estimate at that depth (:class:`StrainResult`), the ``barrier_h`` of a subcritical pattern
-    (NaN if none in range) and, for a subcritical pattern, its ``fold`` and ``jump``."""
+    (NaN if none in range) and, for a subcritical pattern, its ``fold`` and ``jump``.
+    ``h_eps_c_error`` is what ``eps_c``'s own uncertainty moves ``h`` by (apart from
+    ``h_error``, as for the strain: module notes; NaN when the constants carry none)."""
 
     eps: float
     h: float
@@ -128,6 +130,7 @@ class DepthResult:
     barrier_h: float = float("nan")
     fold: Turning | None = None
     jump: Turning | None = None
+    h_eps_c_error: float = float("nan")
 
 
 @dataclass(frozen=True)
@@ -315,11 +318,16 @@ class CreaseLaw:
         where = (f"the fold at h = {fold.h:.3g} and the strain {fold.eps:.6g}" if fold else "no fold up to h = 0.3") + (
             f", the jump at eps_c to h = {jump.h:.3g}" if jump else "")
         if not roots:
-            if eps < c.eps_c and (fold is None or eps < fold.eps) and fold is not None and fold.within_range:
-                raise ParameterError(f"eps = {eps:g} is below the fold (the strain {fold.eps:.6g}): no crease "
-                                     "exists there", parameter="eps")
-            raise ParameterError(f"eps = {eps:g}: a subcritical pattern whose crease at this strain, if any, lies "
-                                 f"beyond the law's range h <= {hm:g} ({where}; extrapolated)", parameter="eps")
+            beyond = "" if fold is None or fold.within_range else ", extrapolated beyond the law's range"
+            if eps < c.eps_c and fold is not None and eps < fold.eps:
+                raise ParameterError(f"eps = {eps:g} is below the fold of the subcritical branch (h = {fold.h:.3g} at "
+                                     f"the strain {fold.eps:.6g}{beyond}): no crease exists there", parameter="eps")
+            if eps >= c.eps_c:
+                to = f" to h = {jump.h:.3g} (extrapolated)" if jump else ""
+                raise ParameterError(f"eps = {eps:g} is above eps_c = {c.eps_c:.6g}: a subcritical crease has jumped"
+                                     f"{to}, beyond the law's range h <= {hm:g}", parameter="eps")
+            raise ParameterError(f"eps = {eps:g}: the barrier crease of this subcritical pattern lies beyond the "
+                                 f"law's range h <= {hm:g} ({where}; extrapolated)", parameter="eps")
         # on a subcritical branch the shallower root is the barrier, a root past the fold stable
         stable = [r for r in roots if fold is not None and r > fold.h]
         barrier = [r for r in roots if fold is None or r <= fold.h]
@@ -330,8 +338,10 @@ class CreaseLaw:
         s = self.strain(h)
         d = 1e-4 * h
         slope = float(np.diff(self.branch_strain(np.array([h - d, h + d])))[0] / (2 * d))
-        return DepthResult(eps=eps, h=h, h_error=s.eps_error / abs(slope) if slope else math.inf, stable=stable,
-                           nature=nature, at_depth=s, barrier_h=barrier, fold=fold, jump=jump)
+        per_strain = 1.0 / abs(slope) if slope else math.inf
+        return DepthResult(eps=eps, h=h, h_error=s.eps_error * per_strain, stable=stable,
+                           nature=nature, at_depth=s, barrier_h=barrier, fold=fold, jump=jump,
+                           h_eps_c_error=s.eps_c_error * per_strain)
 
 
 def crease_law(next_order: NextOrderResult, constants: InnerConstants) -> CreaseLaw:

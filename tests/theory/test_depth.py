@@ -116,3 +116,16 @@ def test_narrow_cell_estimate_is_not_cancelled(constants):
     tr, _ = law.errors(h, route="energy")
     largest_part = max(abs(n.cubic_energy_coefficient), 0.5 * abs(n.degree3_amplitude) * abs(c.kappa3)) * h**4
     assert np.all(tr >= largest_part * h / (0.5 * n.pattern.L) * (1 - 1e-9))
+
+
+@pytest.mark.parametrize("support,L,faces", CASES[:2])
+def test_eps_c_uncertainty_moves_the_depth_as_the_branch_says(constants, support, L, faces):
+    # reason: eps_c's own uncertainty shifts the whole branch in strain, so the depth at a
+    # strain moves by eps_c_error / (d eps / d h): the branch strains at h -+ h_eps_c_error must
+    # differ by twice eps_c_error (to the branch's curvature, 2e-2 relative at these depths)
+    r = alpha(L, support, faces, constants)
+    d = r.depth(r.strain(0.02).eps)
+    dh, de = d.h_eps_c_error, d.at_depth.eps_c_error
+    assert de > 0 and dh > 0
+    spread = r.strain(d.h + dh).eps - r.strain(d.h - dh).eps
+    assert spread == pytest.approx(2 * de, rel=2e-2)
