@@ -159,21 +159,25 @@ def growth_fe(opts) -> Table:
     files = sorted((DATA / "growth_fe").glob("*.json"),
                    key=lambda p: (-json.loads(p.read_text())["substrate_modulus"], json.loads(p.read_text())["L"]))
     header = ["`R`", "`L`", "first instability (FE)", "FE: `eps` (`g`)", "theory: `eps` (`g`)",
-              "`alpha` theory", "`alpha_fe`, energy route", "direct fit"]
+              "`alpha` theory", "`alpha_fe`, energy route", "direct fit", "`kappa_E`: theory, FE's cubic",
+              "`alpha_fe`, cubic held at the theory's"]
     g = lambda e: f"{e:.6f} ({1 / (1 - e):.5f})"  # noqa: E731
     out = []
     for p in files:
         d = json.loads(p.read_text())
         if d["first_instability"] == "wrinkle":
             fe, th = g(d["flat_instability_fe"]), g(d["wrinkling_theory"])
-            rest = ["—", "—", "—"]
+            rest = ["—"] * 5
             what = (f"wrinkle (theory: period {d['wrinkling_theory_period']:g}, "
                     f"`D` = {d['wrinkling_theory_depth']:.3f} there)")
         else:
             fe, th = g(d["eps_c_fe_energy"]), g(d["eps_c"])
             e, ed = d["alpha_fe_energy"] / d["alpha_theory"] - 1, d["alpha_fe"] / d["alpha_theory"] - 1
+            ec = d["alpha_fe_constrained_energy"] / d["alpha_theory"] - 1
             rest = [f"{d['alpha_theory']:.4f}", f"{d['alpha_fe_energy']:.4f} (**{100 * e:+.1f}%**)",
-                    f"{d['alpha_fe']:.4f} ({100 * ed:+.1f}%)"]
+                    f"{d['alpha_fe']:.4f} ({100 * ed:+.1f}%)",
+                    f"{d['kappa_energy_route_theory']:.3f}, {d['kappa_fe_energy']:.3f}",
+                    f"{d['alpha_fe_constrained_energy']:.4f} ({100 * ec:+.1f}%)"]
             what = "crease"
         out.append([f"{d['substrate_modulus']:g}", f"{d['L']:g}", what, fe, th, *rest])
     return Table(header, out, files)

@@ -123,17 +123,21 @@ def run(args) -> int:
         emit_json({"status": "complete", **record}, args)
     else:
         th = record["alpha_theory"]
-        theory = f"{th:.4f}" if isinstance(th, float) and th == th else "not computed"
+        known = isinstance(th, float) and th == th
+        theory = f"{th:.4f}" if known else "not computed"
+        rel = lambda v: f" ({100 * (v / th - 1):+.1f}% of the theory)" if known else ""  # noqa: E731
         print(f"alpha_theory = {theory}\n"
-              f"alpha_fe (energy route, the better estimate) = {record['alpha_fe_energy']:.4f}\n"
-              f"alpha_fe (direct fit of the branch) = {record['alpha_fe']:.4f}\n"
+              f"alpha_fe (energy route, the better estimate) = {record['alpha_fe_energy']:.4f}"
+              f"{rel(record['alpha_fe_energy'])}\n"
+              f"alpha_fe (direct fit of the branch) = {record['alpha_fe']:.4f}{rel(record['alpha_fe'])}\n"
               f"eps_c_fe = {record['eps_c_fe']:.5f}   eps_c = {record['eps_c']:.5f}")
         if spec.loading == "growth":
-            print(f"growth ratio at the threshold: g_c_fe = {record['growth_ratio_c_fe_energy']:.6f} "
-                  f"(energy route)   g_c = {record['growth_ratio_c']:.6f}; the flat film is stable up to "
-                  f"eps = {record['flat_stable_up_to']:g}" if record["flat_instability_fe"] is None else
-                  f"growth ratio at the threshold: g_c_fe = {record['growth_ratio_c_fe_energy']:.6f}; the flat "
-                  f"film wrinkles at eps = {record['flat_instability_fe']:.6f}, above eps_c")
+            flat = (f"the flat film is stable up to eps = {record['flat_stable_up_to']:g}"
+                    if record["flat_instability_fe"] is None else
+                    f"the flat film wrinkles at eps = {record['flat_instability_fe']:.6f}, above eps_c")
+            print(f"growth ratio at the threshold: g_c_fe = {1 / (1 - record['eps_c_fe']):.6f} (direct fit), "
+                  f"{record['growth_ratio_c_fe_energy']:.6f} (energy route)   g_c = {record['growth_ratio_c']:.6f}; "
+                  f"{flat}")
         if record["energy_route_note"]:
             print(f"note: {record['energy_route_note']}")
     return 0
@@ -148,5 +152,8 @@ def _report_wrinkle(record: dict, args) -> int:
     print(f"the flat grown film wrinkles before it creases: FE eps = {e:.6f} (g = {1 / (1 - e):.6f}), "
           f"theory eps_w = {ew:.6f} (g_w = {1 / (1 - ew):.6f}, period {record['wrinkling_theory_period']:g}; "
           f"relative difference in eps {record['flat_instability_rel_error']:+.1e}); crease threshold "
-          f"eps_c = {record['eps_c']:.6f} (g_c = {record['growth_ratio_c']:.6f})")
+          f"eps_c = {record['eps_c']:.6f} (g_c = {record['growth_ratio_c']:.6f})\n"
+          f"the theory is taken at the substrate's depth at that strain, "
+          f"{record['wrinkling_theory_depth']:.4g}: the cell is meshed in the grown film's frame, where the "
+          f"substrate's depth is --substrate-depth at eps_c")
     return 0
