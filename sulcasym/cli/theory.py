@@ -56,7 +56,7 @@ class Alpha:
         parser.add_argument("--next-order", action="store_true",
                             help="with --json: also the next order per period (kappa, "
                                  "kappa_energy_route, the depth gauge and the quadrupole terms; "
-                                 "about 10 ms a period)")
+                                 "about 8 ms a period)")
         parser.add_argument("--higher-order", action="store_true",
                             help="with --json, slabs only: the complete law beyond the cubic: the next order and "
                                  "the h^4 and h^5 terms per L (cubic_energy_coefficient, degree4_amplitude, "
