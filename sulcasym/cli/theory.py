@@ -209,10 +209,16 @@ class Plot:
         fig.savefig(out, dpi=150, bbox_inches="tight")
         i, edge = energy_minimum(Ls, a, E)
         if args.json:
-            emit_json({"wrote": str(out), **problem.to_json(), **_constants_json(c),
-                       "poles": poles(Ls, a),
-                       "minimum": None if i is None else {"L": float(Ls[i]), "reduced_energy":
-                                                          float(E[i]), "at_range_edge": edge}}, args)
+            data = {"wrote": str(out), **problem.to_json(), **_constants_json(c), "poles": poles(Ls, a),
+                    "minimum": None if i is None else {"L": float(Ls[i]), "reduced_energy": float(E[i]),
+                                                       "at_range_edge": edge}}
+            notes = {}
+            if i is None:
+                notes["minimum"] = "no minimum of the reduced energy away from the poles in the range"
+            elif data["poles"]:
+                notes["minimum"] = ("the lowest reduced energy away from the poles; with a pole of alpha in the "
+                                    "range no period is selected (sulcasym wavelength refuses)")
+            emit_json(data | ({"notes": notes} if notes else {}), args)
         else:
             print(f"wrote {out}")
         return 0

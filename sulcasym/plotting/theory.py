@@ -74,7 +74,9 @@ def plot_energy(L, a, E, title: str = "", ax=None):
     i, edge = energy_minimum(L, a, E)
     if i is not None:
         where = " (range edge)" if edge else ""
-        ax.plot(L[i], E[i], "o", color="tab:green", label=f"min at L = {L[i]:.3g}{where}")
+        label = (f"lowest away from the pole, L = {L[i]:.3g}{where}: no selection" if poles(L, a)
+                 else f"min at L = {L[i]:.3g}{where}")  # a pole in range: wavelength selects nothing
+        ax.plot(L[i], E[i], "o", color="tab:green", label=label)
         ax.legend(frameon=False)
     ax.set_xlabel("L (reference period / thickness)")
     ax.set_ylabel(r"$\Delta\tilde E$")
