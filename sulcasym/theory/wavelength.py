@@ -217,16 +217,35 @@ def select_wavelength(support: str | Substrate = "sliding", faces: str = "one",
                             tuple((float(a), float(b)) for a, b in windows))
 
 
+def _pole_beyond(problem, c, edge: float, far: float, n: int = 41) -> float | None:
+    """The nearest period between ``edge`` and ``far`` at which ``alpha`` changes sign (the
+    geometric midpoint of the two samples of ``n``), or None."""
+    Ls = np.geomspace(edge, far, n)
+    try:
+        a, _ = energy_curve(problem, Ls, c)
+    except ParameterError:  # beyond a stable window: no pole to name
+        return None
+    s = np.sign(a)
+    j = np.nonzero((s[1:] != s[:-1]) & np.isfinite(a[1:]) & np.isfinite(a[:-1]))[0]
+    return float(np.sqrt(Ls[j[0]] * Ls[j[0] + 1])) if j.size else None
+
+
 def _no_selection(problem, c, grid, i, lo, hi, windows) -> NoSelection:
     L_edge = float(grid[i])
     a_edge, e_edge = energy_curve(problem, [L_edge], c)
     energy, a_edge = float(e_edge[0]), float(a_edge[0])
     if i == 0 and L_edge == lo:
+        pole = _pole_beyond(problem, c, lo, lo / 2)
         edge, way = "L_min", (f"toward shorter periods, below L_min = {lo:g}; lower L_min to widen "
-                              "the search")
+                              "the search" if pole is None else
+                              f"toward shorter periods, to a pole of alpha near L = {pole:.4g} (alpha changes "
+                              "sign there): a wider range meets the pole, where no period is selected")
     elif i == grid.size - 1 and L_edge == hi:
+        pole = _pole_beyond(problem, c, hi, 2 * hi)
         edge, way = "L_max", (f"toward longer periods, above L_max = {hi:g}; raise L_max to widen "
-                              "the search")
+                              "the search" if pole is None else
+                              f"toward longer periods, to a pole of alpha near L = {pole:.4g} (alpha changes "
+                              "sign there): a wider range meets the pole, where no period is selected")
     else:
         edge = "stability"
         way = (f"toward L = {L_edge:.5g}, the end of the periods at which the flat layer is still "

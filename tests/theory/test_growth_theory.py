@@ -84,3 +84,18 @@ def test_growth_json_gives_the_growth_ratio(capsys):
                  "growth", "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
     assert d["loading"] == "growth" and d["g_c"] == pytest.approx(1 / (1 - d["eps_c"]), rel=1e-14)
+
+
+def test_no_selection_below_a_pole_names_the_pole():
+    # reason: the grown film at R = 0.5 has a pole of alpha near L = 2.16 (alpha 23.7 at 2.1,
+    # -20.0 at 2.2); a search ending at L = 2 below it falls toward the pole, and raising
+    # --L-max there meets the pole, so the refusal must name the pole (within the sampling,
+    # 2 %), not advise a wider range
+    from sulcasym.theory.wavelength import NoSelection, select_wavelength
+
+    with pytest.raises(NoSelection) as info:
+        select_wavelength(Substrate(0.5), L_range=(0.25, 2.0), loading="growth")
+    msg = str(info.value)
+    assert "pole of alpha near L = " in msg and "raise L_max" not in msg
+    L_pole = float(msg.split("pole of alpha near L = ")[1].split()[0])
+    assert abs(L_pole / 2.16 - 1) < 0.02
