@@ -58,8 +58,11 @@ def run(args) -> int:
     print(f"{grown} {where}; eps_c = {c.eps_c:.6f}{growth_text(d.loading == 'growth', c.eps_c)}, "
           f"a = {c.a:.6f}. {first}")
     growth = d.loading == "growth"
-    print("L_w: the period that wrinkles first; alpha, L*, nature: the creases at eps_c (where wrinkles "
-          "come first, those of cells short enough to stay flat to eps_c)")
+    print("L_w: the period of the flat film's first wrinkle (its lowest wrinkling strain; above R* that "
+          "strain lies above eps_c); alpha, L*, nature: the creases at eps_c (where wrinkles come first, "
+          "those of cells short enough to stay flat to eps_c); L* is the selected period, or, where the "
+          "nature is indeterminate, the pole of alpha, at which the next order decides "
+          "(sulcasym alpha --L ... --json --next-order)")
     print(f"{'R':>9} {'first':>8} {'strain':>9}" + (f" {'g':>7}" if growth else "")
           + f" {'L_w':>8} {'alpha':>9} {'L*':>8}  nature")
     for r in d.rows:
