@@ -20,6 +20,8 @@ __all__ = ["simulation_spec", "spec_problem"]
 
 
 _PROBLEM_FIELDS = {"support", "faces", "substrate", "loading"}
+#: The deepest substrate layer the FE meshes (about 2e5 dofs at L = 2).
+FE_DEPTH_MAX = 50.0
 
 
 def simulation_spec(problem: Problem, L: float, constants=None, **options):
@@ -54,6 +56,10 @@ def simulation_spec(problem: Problem, L: float, constants=None, **options):
     if s.depth is None:
         raise ParameterError("the FE of a film meshes a substrate layer on a rigid base, not a "
                              "half-space: give the substrate depth D", parameter="substrate_depth")
+    if s.depth > FE_DEPTH_MAX:
+        raise ParameterError(f"substrate_depth = {s.depth:g}: the FE meshes the whole layer (about 1.2e5 dofs at "
+                             f"D = 20, 3.3e5 at D = 100); a layer deeper than 10 is a half-space to 1e-10 for the "
+                             f"theory, so the FE takes 0.001 <= D <= {FE_DEPTH_MAX:g}", parameter="substrate_depth")
     if problem.growth:
         if options.get("depth_strain") is None:
             if constants is None:

@@ -79,3 +79,16 @@ def test_invalid_substrate_parameters_exit_2_naming_them(cache, capsys, flag, va
     argv = ["alpha", "--support", "substrate", "--substrate-modulus", "2", "--L", "2"]
     assert main(argv + [flag, value]) == 2  # exit status 2, no SystemExit and no traceback
     assert name in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("loading", ["compression", "growth"])
+def test_simulate_refuses_a_substrate_deeper_than_the_fe_meshes(capsys, tmp_path, loading):
+    # reason: the FE meshes the whole layer (dofs grow linearly with D: 3.3e5 at D = 100) while
+    # a layer deeper than 10 is a half-space to 1e-10, so D > 50 is refused before any work,
+    # in one line naming --substrate-depth; D = 50 is still planned
+    argv = ["simulate", "--support", "substrate", "--substrate-modulus", "2", "--loading", loading,
+            "--L", "2", "--out", str(tmp_path / "o"), "--dry-run", "--substrate-depth"]
+    assert main(argv + ["500"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--substrate-depth" in err[0] and "50" in err[0]
+    assert main(argv + ["50"]) == 0
