@@ -68,7 +68,8 @@ from .material import Gent, Material, check_material, incremental_moduli
 from .validate import check_choice
 
 __all__ = ["SurfaceInstability", "secular_moduli", "secular_function", "mode_determinant",
-           "surface_instability", "gent_secular_function", "gent_critical_stiffening"]
+           "surface_instability", "gent_secular_function", "gent_critical_stiffening",
+           "mode_matrices", "char_poly"]
 
 logger = logging.getLogger(__name__)
 
@@ -112,8 +113,9 @@ def gent_secular_function(Jm: float, eps) -> float:
     return cubic + 2 * (z**2 - 1) ** 2 / (g.Jm - (z - 1) ** 2 / z)
 
 
-def _mode_matrices(C: np.ndarray, lam: float):
-    """Real ``M0, M1, M2`` with ``M(m) = M0 + m M1 + m**2 M2`` (module Notes, ``k = 1``)."""
+def mode_matrices(C: np.ndarray, lam: float):
+    """Real ``M0, M1, M2`` with ``M(m) = M0 + m M1 + m**2 M2`` (module Notes, ``k = 1``; the
+    unknowns ``(U1, U2, Q)`` of ``u1 = U1 sin X1 exp(m X2)``, ``u2 = U2 cos``, ``q = Q cos``)."""
     cofA = np.diag([1.0 / lam, lam])
     # complex form with n = (i, m): K_ik = C_iakb n_a n_b, pressure column -cofA_ia n_a,
     # constraint row cofA_kb n_b; then U1 -> -i U1 (sin) and row 1 times i make it real.
@@ -130,7 +132,7 @@ def _mode_matrices(C: np.ndarray, lam: float):
     return [M.real for M in out]
 
 
-def _char_poly(M0, M1, M2) -> np.ndarray:
+def char_poly(M0, M1, M2) -> np.ndarray:
     """Coefficients (highest first) of ``det(M0 + m M1 + m**2 M2)``, by the permutation expansion
     of the 3x3 determinant in exact polynomial arithmetic (no sampling, no fit)."""
     P = [[np.array([M2[i, j], M1[i, j], M0[i, j]]) for j in range(3)] for i in range(3)]
@@ -144,8 +146,8 @@ def _char_poly(M0, M1, M2) -> np.ndarray:
 
 def _decaying_modes(C: np.ndarray, lam: float):
     """The two roots ``m`` with ``Re m > 0`` and their null vectors ``(U1, U2=1, Q)``."""
-    M0, M1, M2 = _mode_matrices(C, lam)
-    coeffs = _char_poly(M0, M1, M2)
+    M0, M1, M2 = mode_matrices(C, lam)
+    coeffs = char_poly(M0, M1, M2)
     coeffs = np.trim_zeros(coeffs / np.max(abs(coeffs)), "f")
     w = np.roots(coeffs)
     w = w[w.real > 0]
