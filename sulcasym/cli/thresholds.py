@@ -27,15 +27,7 @@ def run(args) -> int:
         emit_json(t.to_json(), args)
         return 0
     if not problem.neo_hookean:
-        what = f"Gent solid, Jm = {problem.material.Jm:g}"
-        if t.eps_biot is None:
-            print(f"{what}: no surface instability below lock-up ({t.reason})")
-        else:
-            again = (f"; stable again from eps = {t.eps_restable:.10f}" if t.eps_restable is not None
-                     else "; unstable up to lock-up")
-            print(f"{what}: Biot's surface instability of the half-space at eps_B = {t.eps_biot:.10f}{again}")
-        print(f"lock-up of the compression at eps = {t.eps_lockup:.10f}; the slab's own thresholds "
-              "(L = {:g}) are not computed for a Gent solid yet".format(args.L))
+        _print_stiffening(t, problem, args.L)
         return 0
     what = problem.describe().split(",")[0]
 
@@ -54,3 +46,29 @@ def run(args) -> int:
              else f"eps = {t.lowest_eps:.10g}{g(t.lowest_eps)}")
     print(f"lowest over all periods: {where} ({t.lowest_note})")
     return 0
+
+
+def _print_stiffening(t, problem, L) -> None:
+    """The text report of a strain-stiffening slab (:class:`StiffeningThresholds`)."""
+    what = f"Gent solid, Jm = {problem.material.Jm:g}"
+    if t.eps_biot is None:
+        print(f"{what}: no surface instability below lock-up ({t.reason})")
+    else:
+        again = (f"; stable again from eps = {t.eps_restable:.10f}" if t.eps_restable is not None
+                 else "; unstable up to lock-up")
+        print(f"{what}: Biot's surface instability of the half-space at eps_B = {t.eps_biot:.10f}{again}")
+    print(f"lock-up of the compression at eps = {t.eps_lockup:.10f}")
+    slab = problem.describe().split(",")[0]
+    below = "eps_B" if t.searched_to == "eps_B" else "lock-up"
+    b = t.buckling
+    if b is None:
+        print(f"{slab}, L = {L:g}: no linear instability below {below} (harmonics k = 2 pi n / L, "
+              f"n <= {t.harmonics})")
+    else:
+        again = (f"; stable again from eps = {t.buckling_restable:.10f}" if t.buckling_restable is not None
+                 else "; unstable up to lock-up")
+        print(f"{slab}, L = {L:g}: {b.family} buckling at eps = {b.eps:.10f} (k = {b.k:.6g}){again}")
+    if t.lowest_eps is None:
+        print(f"lowest over all periods: none ({t.lowest_note})")
+    else:
+        print(f"lowest over all periods: eps = {t.lowest_eps:.10g} ({t.lowest_note})")

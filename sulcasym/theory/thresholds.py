@@ -98,12 +98,12 @@ def linear_thresholds(L: float, support: str | Substrate = "sliding",
     material
         ``'neo-hookean'`` or a law of :mod:`outer.material`; for a strain-stiffening law
         (``Gent(Jm)``, finite ``Jm``) the result is Biot's strain of its half-space, its
-        restabilisation and the lock-up strain (:func:`gent_thresholds`): the slab's own
-        thresholds for such a law are not computed yet.
+        restabilisation, the lock-up strain and the slab's own thresholds
+        (:func:`gent_thresholds`).
     """
     problem = Problem(support, "one", loading, material)
     if not problem.neo_hookean:
-        return gent_thresholds(L, problem)
+        return gent_thresholds(L, problem, harmonics)
     L = check_period(L)
     harmonics = check_int(harmonics, "harmonics", lo=1, hi=1000, reason="harmonics of the period searched")
     eb = eps_biot()
@@ -122,9 +122,19 @@ def linear_thresholds(L: float, support: str | Substrate = "sliding",
 
 @dataclass(frozen=True)
 class StiffeningThresholds:
-    """Biot's strain of a strain-stiffening half-space (``None`` if it stays stable up to
-    lock-up), the strain at which it is stable again, and the lock-up strain of the loading
-    (:func:`outer.material_biot.surface_instability`)."""
+    """The thresholds of a strain-stiffening slab: Biot's strain of its half-space (``None`` if
+    it stays stable up to lock-up), the strain at which that surface is stable again, the lock-up
+    strain of the loading (:func:`outer.material_biot.surface_instability`), and the slab's own
+    lowest threshold of the period over the first harmonics
+    (:func:`outer.material_layer.layer_buckling_strain`), searched below ``eps_max`` (Biot's
+    strain where it exists, else lock-up; ``searched_to`` says which), with ``buckling_restable``
+    the strain at which that mode is stable again before lock-up (``None`` if it is not, or if
+    there is no buckling; :func:`outer.material_layer.mode_restabilisation`).
+
+    ``lowest_eps``/``lowest_L``/``lowest_note``: the lowest threshold over all periods, as in
+    :class:`LinearThresholds` (``lowest_eps`` ``None`` for a supported slab whose half-space
+    stays stable up to lock-up: no threshold at vanishing wavelength).
+    """
 
     problem: Problem
     L: float
@@ -132,29 +142,69 @@ class StiffeningThresholds:
     eps_restable: float | None
     eps_lockup: float
     reason: str
+    buckling: Threshold | None = None
+    buckling_restable: float | None = None
+    harmonics: int = N_HARMONICS
+    eps_max: float | None = None
+    searched_to: str = ""
+    lowest_eps: float | None = None
+    lowest_L: float | None = None
+    lowest_note: str = ""
 
     def to_json(self) -> dict:
         """The thresholds as JSON fields (``null`` values with their reasons in ``notes``)."""
+        t = self.buckling
         p = self.problem.to_json()
         notes = dict(p.pop("notes", {}))
-        notes["buckling_strain"] = ("the slab's own thresholds are not computed for a "
-                                    "strain-stiffening material yet: only the half-space's")
+        if t is None:
+            below = "eps_B" if self.searched_to == "eps_B" else "lock-up"
+            notes["buckling_strain"] = notes["buckling_mode"] = (
+                f"no linear instability of the flat layer below {below} (harmonics n <= {self.harmonics})")
+        if self.buckling_restable is None:
+            notes["buckling_restable"] = ("no buckling below the bound searched" if t is None else
+                                          "the buckling mode stays unstable up to lock-up")
         if self.eps_biot is None:
             notes["eps_biot"] = self.reason
         if self.eps_restable is None:
             notes["eps_restable"] = ("the surface is not unstable below lock-up" if self.eps_biot is None
                                      else "the surface stays unstable up to lock-up")
+        lowest = {"eps": self.lowest_eps, "L": self.lowest_L, "note": self.lowest_note}
+        if self.lowest_L is None:
+            lowest["notes"] = {"L": self.lowest_note}
+        if self.lowest_eps is None:
+            lowest["notes"]["eps"] = self.lowest_note
         return {**p, "L": self.L, "eps_biot": self.eps_biot, "eps_restable": self.eps_restable,
-                "eps_lockup": self.eps_lockup, "buckling_strain": None, "notes": notes}
+                "eps_lockup": self.eps_lockup,
+                "buckling_strain": None if t is None else t.eps,
+                "buckling_mode": None if t is None else {"k": t.k, "family": t.family},
+                "buckling_restable": self.buckling_restable,
+                "lowest_over_periods": lowest,
+                "searched": {"eps_max": self.eps_max, "bound": self.searched_to,
+                             "harmonics": self.harmonics},
+                "notes": notes}
 
 
-def gent_thresholds(L: float, problem: Problem) -> StiffeningThresholds:
-    """The half-space thresholds of a strain-stiffening slab (see :class:`StiffeningThresholds`);
-    a film on a substrate of such a material is refused (not computed yet)."""
+def gent_thresholds(L: float, problem: Problem, harmonics: int = N_HARMONICS) -> StiffeningThresholds:
+    """The thresholds of a strain-stiffening slab (see :class:`StiffeningThresholds`); a film on
+    a substrate of such a material is refused (not computed yet)."""
     from outer.material_biot import surface_instability
+    from outer.material_layer import layer_buckling_strain, mode_restabilisation, search_bound
 
     if problem.substrate is not None:
         raise ParameterError("a film of a strain-stiffening material is not computed yet (for the "
-                             "slab supports: Biot's strain of the half-space)", parameter="material")
+                             "slab supports: the slab's thresholds)", parameter="material")
+    L = check_period(L)
+    harmonics = check_int(harmonics, "harmonics", lo=1, hi=1000, reason="harmonics of the period searched")
     s = surface_instability(problem.material)
-    return StiffeningThresholds(problem, check_period(L), s.eps_B, s.eps_R, s.eps_lock, s.reason)
+    eps_max, bound = search_bound(problem.material)
+    t = layer_buckling_strain(problem.material, problem.support, L, harmonics, eps_max)
+    again = None if t is None else mode_restabilisation(problem.material, t, problem.support)
+    if problem.support == "free":
+        low = (0.0, None, "flexural buckling, vanishing as L -> inf (Euler: pi^2 / (3 L^2))")
+    elif s.eps_B is not None:
+        low = (s.eps_B, None, "Biot's, at vanishing wavelength: a supported slab has no lower threshold")
+    else:
+        low = (None, None, "no threshold at vanishing wavelength: the half-space stays stable up to "
+                           "lock-up (each period's own threshold is buckling_strain)")
+    return StiffeningThresholds(problem, L, s.eps_B, s.eps_R, s.eps_lock, s.reason, t, again, harmonics,
+                                eps_max, bound, *low)
