@@ -107,3 +107,15 @@ def test_stiffening_raises_the_thresholds(support):
         gent = layer_mode_thresholds(g, k, support, eps_max=g.lockup_strain * (1 - 1e-9))
         neo = mode_thresholds(k, Slab(bottom=support), eps_max=0.7)[0].eps
         assert (gent[0].eps if gent else g.lockup_strain) > neo + 1e-6
+
+
+@pytest.mark.parametrize("support", ["sliding", "bonded"])
+def test_a_supported_gent_slab_has_no_threshold_below_eps_B(support):
+    # reason: the note "a supported slab has no lower threshold" of the thresholds command: at
+    # the periods 0.3, 1, 3 the first root below lock-up is at or above eps_B(10), to round-off
+    # (1e-12; at L = 0.3 it is eps_B to 1e-14)
+    g = Gent(10.0)
+    eps_B = surface_instability(g).eps_B
+    for L in (0.3, 1.0, 3.0):
+        t = layer_mode_thresholds(g, 2 * math.pi / L, support, eps_max=g.lockup_strain * (1 - 1e-9))
+        assert not t or t[0].eps > eps_B - 1e-12
