@@ -55,7 +55,7 @@ from .modes import check_support
 from .thresholds import Threshold
 from .validate import check_int, check_period, check_real
 
-__all__ = ["LayerModes", "layer_modes", "layer_bc_matrix", "layer_determinant",
+__all__ = ["LayerModes", "layer_modes", "layer_face_system", "layer_bc_matrix", "layer_determinant",
            "family_determinants", "layer_mode_thresholds", "layer_buckling_strain",
            "search_bound", "mode_restabilisation"]
 
@@ -140,11 +140,15 @@ def _cached_modes(material: Material, eps: float) -> LayerModes:
     return layer_modes(material, eps)
 
 
-def layer_bc_matrix(modes: LayerModes, k: float, support: str) -> np.ndarray:
-    """The 4x4 boundary matrix at wavenumber ``k``: rows top (2) then bottom (2), columns the
-    top-referred pair then the bottom-referred pair (module Notes)."""
+def layer_face_system(modes: LayerModes, k, support: str) -> np.ndarray:
+    """The rows of :func:`layer_bc_matrix` and the top face's displacements, for an array of
+    wavenumbers ``k``: shape ``k.shape + (6, 4)``, rows ``0..3`` the boundary matrix, rows
+    ``4, 5`` the ``(U1, U2)`` (``sin``, ``cos`` coefficients) of each basis function at
+    ``X2 = 0``; columns as :func:`layer_bc_matrix`. A top load ``(T1 sin, T2 cos)`` of
+    ``dS . e2`` enters rows 0, 1 as ``(T1, T2) / k``."""
+    k = np.asarray(k, dtype=float)
     C, lam = modes.C, 1.0 - modes.eps
-    rows = np.zeros((4, 4))
+    rows = np.zeros(k.shape + (6, 4))
     for pair, (sign, ref) in enumerate(((1.0, 0.0), (-1.0, -1.0))):
         for j in range(2):
             m = sign * k * modes.mu[j]
@@ -152,16 +156,24 @@ def layer_bc_matrix(modes: LayerModes, k: float, support: str) -> np.ndarray:
             Q = k * Q1
             t1 = (C[0, 1, 0, 1] * m * U1 - C[0, 1, 1, 0] * k * U2) / k
             t2 = (C[1, 1, 0, 0] * k * U1 + C[1, 1, 1, 1] * m * U2 - lam * Q) / k
-            top = np.array([t1, t2]) * np.exp(m * (0.0 - ref))
+            top = np.exp(m * (0.0 - ref))
             phi = np.exp(m * (-1.0 - ref))
-            bottom = {"free": (-t1, -t2), "sliding": (U2, -t1), "bonded": (U1, U2)}[support]
-            col = np.concatenate([top, np.array(bottom) * phi])
+            bottom = {"free": (-t1, -t2), "sliding": (U2 + 0 * k, -t1),
+                      "bonded": (U1 + 0 * k, U2 + 0 * k)}[support]
+            col = np.stack([t1 * top, t2 * top, bottom[0] * phi, bottom[1] * phi,
+                            U1 * top, U2 * top], axis=-1)
             if modes.complex_pair:  # the real and imaginary parts of the first root's mode
                 if j == 0:
-                    rows[:, 2 * pair], rows[:, 2 * pair + 1] = col.real, col.imag
+                    rows[..., 2 * pair], rows[..., 2 * pair + 1] = col.real, col.imag
             else:
-                rows[:, 2 * pair + j] = col.real
+                rows[..., 2 * pair + j] = col.real
     return rows
+
+
+def layer_bc_matrix(modes: LayerModes, k: float, support: str) -> np.ndarray:
+    """The 4x4 boundary matrix at wavenumber ``k``: rows top (2) then bottom (2), columns the
+    top-referred pair then the bottom-referred pair (module Notes)."""
+    return layer_face_system(modes, float(k), support)[:4]
 
 
 def layer_determinant(modes: LayerModes, k: float, support: str) -> float:

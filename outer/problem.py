@@ -19,7 +19,9 @@ Every public function and command takes the same description, validated once, he
   film's thickness and ``L`` is the grown film's reference period.
 - ``material``: ``'neo-hookean'`` (incompressible, shear modulus 1), or a law of
   :mod:`outer.material` (:class:`~outer.material.Gent`, strain-stiffening: so far Biot's strain
-  of its half-space, :mod:`outer.material_biot`, through :func:`sulcasym.linear_thresholds`).
+  of its half-space, :mod:`outer.material_biot`, through :func:`sulcasym.linear_thresholds`, the
+  slab's thresholds, :mod:`outer.material_layer`, and its dipole response,
+  :mod:`outer.material_dipole`, through :meth:`Problem.regular_surface_strains`).
 
 Examples
 --------
@@ -121,7 +123,17 @@ class Problem:
     def regular_surface_strains(self, eps: float, Ls) -> np.ndarray:
         """The regular surface strain ``M(L)`` of a row of unit dipoles on the top face, one
         sulcus a period (``alpha = 1 / (a M)``): :func:`outer.layer.regular_surface_strains`,
-        or :func:`outer.growth.regular_surface_strains` for a grown film."""
+        :func:`outer.growth.regular_surface_strains` for a grown film, or
+        :func:`outer.material_dipole.regular_surface_strains` for a slab of a strain-stiffening
+        law (a film of such a law is refused: not computed yet)."""
+        if not self.neo_hookean:
+            if self.substrate is not None:
+                raise ParameterError("the dipole response of a film of a strain-stiffening "
+                                     "material is not computed yet (for the slab supports: "
+                                     "outer.material_dipole)", parameter="material")
+            from .material_dipole import regular_surface_strains as material_strains
+
+            return material_strains(self.material, self.support, eps, Ls)
         if self.growth:
             from .growth import regular_surface_strains as growth_strains
 
