@@ -156,15 +156,15 @@ def substrate_fe(opts) -> Table:
 @builder("growth-fe")
 def growth_fe(opts) -> Table:
     """The grown film's FE runs of ``docs/data/growth_fe/*.json`` (``validation/growth_fe.py``)."""
-    files = sorted((DATA / "growth_fe").glob("*.json"),
-                   key=lambda p: (-json.loads(p.read_text())["substrate_modulus"], json.loads(p.read_text())["L"]))
+    records = {p: json.loads(p.read_text()) for p in (DATA / "growth_fe").glob("*.json")}
+    files = sorted(records, key=lambda p: (-records[p]["substrate_modulus"], records[p]["L"]))
     header = ["`R`", "`L`", "first instability (FE)", "FE: `eps` (`g`)", "theory: `eps` (`g`)",
               "`alpha` theory", "`alpha_fe`, energy route", "direct fit", "`kappa_E`: theory, FE's cubic",
               "`alpha_fe`, cubic held at the theory's"]
     g = lambda e: f"{e:.6f} ({1 / (1 - e):.5f})"  # noqa: E731
     out = []
     for p in files:
-        d = json.loads(p.read_text())
+        d = records[p]
         if d["first_instability"] == "wrinkle":
             fe, th = g(d["flat_instability_fe"]), g(d["wrinkling_theory"])
             rest = ["—"] * 5

@@ -44,12 +44,19 @@ from ..core.neohooke import MovingReference, NeoHookeMixed
 from ..core.newton import Constraints, ContactSet, NewtonOptions, newton
 from .mesh import SlabMeshSpec, slab_cell_mesh
 
-__all__ = ["SlabCell", "CellState"]
+__all__ = ["SlabCell", "CellState", "mesh_substrate_depth"]
 
 log = logging.getLogger(__name__)
 
 
 CellState = State  # a state of a SlabCell (usually a converged equilibrium)
+
+
+def mesh_substrate_depth(depth: float, growth: float | None) -> float:
+    """The depth of the substrate layer in the cell's mesh: ``depth``, or for a grown film,
+    meshed in its grown frame, ``depth (1 - eps_D)`` with ``eps_D = growth`` (the strain at
+    which the layer is ``depth`` deep; :class:`SlabCell`)."""
+    return depth * (1.0 if growth is None else 1.0 - growth)
 
 
 @dataclass
@@ -105,8 +112,7 @@ class SlabCell:
 
             if self.support != "bonded" or self.faces != "one":
                 raise ParameterError("a substrate needs support='bonded' (its base) and faces='one'")
-            depth = self.substrate[1] * (1.0 if self.growth is None else 1.0 - self.growth)
-            self.fe_mesh = with_substrate(self.fe_mesh, depth)
+            self.fe_mesh = with_substrate(self.fe_mesh, mesh_substrate_depth(self.substrate[1], self.growth))
             modulus = element_modulus(self.fe_mesh, self.substrate[0])
             if self.growth is not None:
                 reference = MovingReference(self.fe_mesh.p[1, self.fe_mesh.t].mean(axis=0) < -1.0)
@@ -153,6 +159,13 @@ class SlabCell:
             self.bottom_tip = int(np.flatnonzero((np.abs(X[0] - self.w) < 1e-12) & (np.abs(X[1] + 1) < 1e-12))[0])
 
     # ------------------------------------------------------------------ states
+    def substrate_depth_at(self, eps: float) -> float:
+        """The substrate's depth at the strain ``eps``: ``D``, or for a grown film (meshed in its
+        grown frame) ``D (1 - eps_D) / (1 - eps)``."""
+        if self.substrate is None:
+            raise ParameterError("the cell has no substrate")
+        return mesh_substrate_depth(self.substrate[1], self.growth) / (1.0 if self.growth is None else 1.0 - eps)
+
     @property
     def n_dofs(self) -> int:
         return self.space.n

@@ -61,8 +61,9 @@ def plan(spec, problem, constants, out) -> dict:
     if spec.substrate is not None:  # the film's cell and the substrate layer below it
         from outer.substrate_fe import with_substrate
 
-        depth = spec.substrate[1] * (1.0 - spec.depth_strain if spec.loading == "growth" else 1.0)
-        mesh = with_substrate(mesh, depth)
+        from inner.slab.cell import mesh_substrate_depth
+
+        mesh = with_substrate(mesh, mesh_substrate_depth(spec.substrate[1], spec.cell_options["growth"]))
     n_v, n_e, n_t = mesh.p.shape[1], mesh.facets.shape[1], mesh.t.shape[1]
     return {"dry_run": True, **problem.to_json(), "L": spec.L, "quick": spec.quick,
             "elements": int(n_t), "dofs": int(2 * (n_v + n_e + n_t) + 3 * n_t),  # Q2 u, P1disc p

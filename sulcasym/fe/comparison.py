@@ -183,7 +183,7 @@ def flat_check(spec, progress=None) -> dict:
     :meth:`outer.problem.Problem.wrinkling_strain`) for the substrate's depth at that strain.
     Keys ``flat_instability_fe`` (None: stable up to ``eps_nucleate``), its growth ratio, the
     bracket, the modes counted, ``wrinkling_theory``, its period and the relative difference."""
-    from dataclasses import replace as with_depth
+    from dataclasses import replace
 
     from inner.slab.cell import SlabCell
     from inner.slab.flat import flat_instability
@@ -198,12 +198,12 @@ def flat_check(spec, progress=None) -> dict:
         return out | {"flat_instability_growth_ratio_fe": None}
     problem = spec_problem(spec)
     s = problem.substrate
-    if spec.loading == "growth":  # the depth at that strain (the cell is meshed in the grown frame)
-        problem = with_depth(problem, support=type(s)(s.modulus, s.depth * (1 - spec.depth_strain) / (1 - fi.eps)))
+    if s is not None:  # the depth at that strain (a grown film's cell is meshed in its grown frame)
+        problem = replace(problem, support=type(s)(s.modulus, cell.substrate_depth_at(fi.eps)))
     n_max = max(1, int(spec.L / 0.25))
-    strains = [(problem.wrinkling_strain(spec.L / n), spec.L / n) for n in range(1, n_max + 1)]
-    eps_w, period = min((e, P) for e, P in strains if math.isfinite(e)) if any(
-        math.isfinite(e) for e, _ in strains) else (float("nan"), float("nan"))
+    strains = [(e, spec.L / n) for n in range(1, n_max + 1)
+               if math.isfinite(e := problem.wrinkling_strain(spec.L / n))]
+    eps_w, period = min(strains) if strains else (float("nan"), float("nan"))
     say(f"the flat cell first loses stability at eps = {fi.eps:.6f} (theory: wrinkles of period "
         f"{period:g} at {eps_w:.6f})")
     return out | {"flat_instability_growth_ratio_fe": 1.0 / (1.0 - fi.eps), "wrinkling_theory": eps_w,
